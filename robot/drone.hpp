@@ -1,0 +1,146 @@
+// The ducted-fan drone as a Bullet multibody (Featherstone):
+//   base   B  fuselage, ducts, motors, battery, electronics (floating, or clamped on a stand)
+//   link 0 I  inner carbon ring, revolute about the fuselage's y axis (servo 1, angle α)
+//   link 1 C  outer carbon ring + resin cage, revolute about the inner ring's x axis (servo 2, β)
+// so R_WC = R_WB · Ry(α) · Rx(β). All three centres of mass sit at the cage centre for every
+// servo angle (the paper's balanced design), which is also the origin of every frame.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/rotation.hpp"
+#include "robot/rotors.hpp"
+#include "robot/servo.hpp"
+#include "robot/settings.hpp"
+
+class btMultiBody;
+class btMultiBodyDynamicsWorld;
+class btMultiBodyLinkCollider;
+class btCollisionShape;
+
+namespace zerog {
+
+// Mass and geometry. The totals are the paper's (Tables I–II); the split between the bodies is
+// zerog's estimate for the materials the paper names: the rings are thin carbon hoops in the
+// body x–y plane at zero servo angles (I = m r²/2 about a diameter, m r² about the axis), the
+// resin cage a thin spherical lattice (I = 2/3 m r² about every axis). The fuselage gets the
+// rest of the mass and of the inertia; it must come out physical (positive, triangle inequality).
+struct AirframeSpec {
+  double mass_kg{0.898};                                   // whole vehicle (Table I)
+  std::array<double, 3> inertia_kg_m2{3.65e-3, 5.08e-3, 6.61e-3};  // whole vehicle, at α = β = 0
+  double arm_length_m{0.115};                              // l: centre to rotor axis (Table II)
+  double duct_radius_m{0.03};
+  double duct_height_m{0.05};
+  double inner_ring_mass_kg{0.030};
+  double inner_ring_radius_m{0.150};
+  double outer_ring_mass_kg{0.030};
+  double outer_ring_radius_m{0.170};
+  double cage_mass_kg{0.060};
+  double cage_radius_m{0.180};  // also the collision sphere of the cage
+};
+
+struct DroneSpec {
+  AirframeSpec airframe;
+  RotorSpec rotor;
+  ServoSpec servo;
+  bool fixed_base{false};  // clamped to the world (thrust stand)
+  // Initial cage centre; unset: resting on the floor, cage touching it.
+  std::optional<std::array<double, 3>> initial_position_m;
+  double initial_yaw_deg{0.0};
+};
+
+struct MassSplit {
+  double base_mass_kg, inner_mass_kg, cage_mass_kg;
+  Vec3 base_inertia_kg_m2, inner_inertia_kg_m2, cage_inertia_kg_m2;  // principal, own frames
+};
+
+// The split of AirframeSpec; `error` says why it is not physical (empty when it is).
+MassSplit SplitMass(const AirframeSpec& a, std::string* error = nullptr);
+
+template <class A>
+void Visit(A& a, AirframeSpec& s) {
+  a.Field("mass_kg", s.mass_kg, Check::Positive());
+  a.Field("inertia_kg_m2", s.inertia_kg_m2, Check::Positive());
+  a.Field("arm_length_m", s.arm_length_m, Check::Positive());
+  a.Field("duct_radius_m", s.duct_radius_m, Check::Positive());
+  a.Field("duct_height_m", s.duct_height_m, Check::Positive());
+  a.Field("inner_ring_mass_kg", s.inner_ring_mass_kg, Check::Positive());
+  a.Field("inner_ring_radius_m", s.inner_ring_radius_m, Check::Positive());
+  a.Field("outer_ring_mass_kg", s.outer_ring_mass_kg, Check::Positive());
+  a.Field("outer_ring_radius_m", s.outer_ring_radius_m, Check::Positive());
+  a.Field("cage_mass_kg", s.cage_mass_kg, Check::Positive());
+  a.Field("cage_radius_m", s.cage_radius_m, Check::Positive());
+  const auto& J = s.inertia_kg_m2;
+  a.Require(J[0] + J[1] >= J[2] && J[1] + J[2] >= J[0] && J[0] + J[2] >= J[1], "inertia_kg_m2",
+            "principal moments violate the triangle inequality (not a rigid body)");
+  a.Require(s.inner_ring_radius_m < s.outer_ring_radius_m &&
+                s.outer_ring_radius_m <= s.cage_radius_m,
+            "outer_ring_radius_m", "rings must nest: inner < outer <= cage radius");
+  a.Require(s.arm_length_m + s.duct_radius_m < s.inner_ring_radius_m, "arm_length_m",
+            "ducts must fit inside the inner ring (arm_length_m + duct_radius_m < inner radius)");
+  std::string why;
+  SplitMass(s, &why);
+  a.Require(why.empty(), "mass_kg", why);
+}
+
+template <class A>
+void Visit(A& a, DroneSpec& s) {
+  a.Section("airframe", s.airframe);
+  a.Section("rotor", s.rotor);
+  a.Section("servo", s.servo);
+  a.Field("fixed_base", s.fixed_base);
+  a.Field("initial_position_m", s.initial_position_m);
+  a.Field("initial_yaw_deg", s.initial_yaw_deg, Check::Range(-360, 360));
+}
+
+// Kinematic state of the drone, read from the multibody.
+struct DroneState {
+  Vec3 p_W;           // cage centre = vehicle COM = fuselage origin, m
+  Mat3 R_WB;          // fuselage attitude
+  Vec3 v_W;           // m/s
+  Vec3 w_W;           // fuselage angular velocity, world frame, rad/s
+  Vec3 w_B;           // fuselage angular velocity, body frame, rad/s
+  double alpha_rad;   // servo 1 (inner ring about B's y)
+  double beta_rad;    // servo 2 (outer ring about I's x)
+  double alpha_rate_rad_s;
+  double beta_rate_rad_s;
+  Mat3 R_WC() const { return R_WB * RotY(alpha_rad) * RotX(beta_rad); }
+  Vec3 w_cage_W() const;  // cage angular velocity, world frame
+};
+
+class DroneBody {
+ public:
+  DroneBody(const DroneSpec& spec, btMultiBodyDynamicsWorld* world);
+  ~DroneBody();
+  DroneBody(const DroneBody&) = delete;
+  DroneBody& operator=(const DroneBody&) = delete;
+
+  DroneState State() const;
+  // Forces for the next physics step (cleared by Bullet after it).
+  void AddForceAtPoint_B(const Vec3& f_B, const Vec3& point_B);  // at a point of the fuselage
+  void AddTorque_B(const Vec3& tau_B);
+  void AddServoTorques(double tau1_Nm, double tau2_Nm);
+
+  // Total angular momentum of the three bodies about the common COM, world frame, N·m·s.
+  Vec3 AngularMomentum_W() const;
+  // Angular momentum of the fuselage alone, world frame.
+  Vec3 BaseAngularMomentum_W() const;
+
+  const MassSplit& mass_split() const { return split_; }
+  btMultiBody* multibody() { return mb_.get(); }
+  double total_mass_kg() const { return spec_.airframe.mass_kg; }
+
+ private:
+  DroneSpec spec_;
+  MassSplit split_;
+  btMultiBodyDynamicsWorld* world_;
+  std::unique_ptr<btMultiBody> mb_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+};
+
+}  // namespace zerog

@@ -1,0 +1,36 @@
+#include "robot/rotation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace zerog {
+
+Mat3 RotationFromEuler(const Euler& e) {
+  const double cf = std::cos(e.roll_rad), sf = std::sin(e.roll_rad);
+  const double ct = std::cos(e.pitch_rad), st = std::sin(e.pitch_rad);
+  const double cp = std::cos(e.yaw_rad), sp = std::sin(e.yaw_rad);
+  Mat3 R;
+  R << ct * cp, cp * st * sf - sp * cf, cp * st * cf + sp * sf,  //
+      ct * sp, sp * st * sf + cp * cf, sp * st * cf - cp * sf,   //
+      -st, sf * ct, cf * ct;
+  return R;
+}
+
+Euler EulerFromRotation(const Mat3& R) {
+  Euler e;
+  e.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  e.roll_rad = std::atan2(R(2, 1), R(2, 2));
+  e.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+  return e;
+}
+
+Mat3 RotX(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
+Mat3 RotY(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
+Mat3 RotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+
+double WrapAngle(double a) {
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+}  // namespace zerog

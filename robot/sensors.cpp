@@ -1,0 +1,124 @@
+#include "robot/sensors.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace zerog {
+
+int StepsPerSample(double rate_hz, double dt_s, const char* what) {
+  const double n = 1.0 / (rate_hz * dt_s);
+  const long r = std::lround(n);
+  if (r < 1 || std::abs(n - static_cast<double>(r)) > 1e-6 * n) {
+    throw std::invalid_argument(std::string(what) + " = " + std::to_string(rate_hz) +
+                                " Hz does not divide the physics rate " +
+                                std::to_string(1.0 / dt_s) + " Hz");
+  }
+  return static_cast<int>(r);
+}
+
+namespace {
+// First-order low-pass, one sample of period dt at cutoff fc (exact for a held input).
+double LowPassGain(double fc_hz, double dt_s) { return 1.0 - std::exp(-2.0 * kPi * fc_hz * dt_s); }
+double Quantize(double v, double step) { return step > 0.0 ? step * std::round(v / step) : v; }
+}  // namespace
+
+Sensors::Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, double gravity_m_s2)
+    : spec_(spec),
+      dt_s_(dt_s),
+      gravity_(gravity_m_s2),
+      imu_every_(StepsPerSample(spec.imu.rate_hz, dt_s, "sensors.imu.rate_hz")),
+      mocap_every_(StepsPerSample(spec.mocap.rate_hz, dt_s, "sensors.mocap.rate_hz")),
+      attitude_delay_steps_(spec.enabled ? static_cast<int>(std::lround(spec.attitude.delay_s / dt_s)) : 0),
+      mocap_delay_steps_(spec.enabled ? static_cast<int>(std::lround(spec.mocap.latency_s / dt_s)) : 0),
+      gyro_rng_(seed, 1),
+      accel_rng_(seed, 2),
+      att_rng_(seed, 3),
+      mocap_rng_(seed, 4) {
+  gyro_bias_.setZero();
+  accel_bias_.setZero();
+  if (spec.enabled) {
+    for (int i = 0; i < 3; ++i) gyro_bias_[i] = spec.imu.gyro_bias_rad_s * gyro_rng_.Normal();
+    for (int i = 0; i < 3; ++i) accel_bias_[i] = spec.imu.accel_bias_m_s2 * accel_rng_.Normal();
+  }
+  history_.resize(static_cast<size_t>(std::max(attitude_delay_steps_, mocap_delay_steps_) + 1));
+}
+
+void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W) {
+  const bool on = spec_.enabled;
+  const size_t n = history_.size();
+  history_[static_cast<size_t>(history_count_ % static_cast<std::int64_t>(n))] = {
+      truth.p_W, EulerFromRotation(truth.R_WB)};
+  ++history_count_;
+  // Entry `delay` steps back, or the oldest one held before the buffer has filled.
+  auto past = [&](int delay) -> const Sample& {
+    const std::int64_t back = std::min<std::int64_t>(delay, history_count_ - 1);
+    return history_[static_cast<size_t>((history_count_ - 1 - back) % static_cast<std::int64_t>(n))];
+  };
+
+  if (step % imu_every_ == 0) {
+    const double dt_imu = imu_every_ * dt_s_;
+    const Vec3 f_B = truth.R_WB.transpose() * (accel_W + Vec3(0, 0, gravity_));
+    m_.gyro_B = truth.w_B;
+    m_.accel_B = f_B;
+    if (on) {
+      const double sg = spec_.imu.gyro_noise_rad_s_rt_hz / std::sqrt(dt_imu);
+      const double sa = spec_.imu.accel_noise_m_s2_rt_hz / std::sqrt(dt_imu);
+      const double walk = spec_.imu.gyro_bias_walk_rad_s2_rt_hz * std::sqrt(dt_imu);
+      for (int i = 0; i < 3; ++i) {
+        gyro_bias_[i] += walk * gyro_rng_.Normal();
+        m_.gyro_B[i] += gyro_bias_[i] + sg * gyro_rng_.Normal();
+        m_.accel_B[i] += accel_bias_[i] + sa * accel_rng_.Normal();
+      }
+    }
+
+    Euler att = past(attitude_delay_steps_).attitude;
+    if (on) {
+      const double s = DegToRad(spec_.attitude.noise_deg);
+      att.roll_rad += s * att_rng_.Normal();
+      att.pitch_rad += s * att_rng_.Normal();
+      att.yaw_rad = WrapAngle(att.yaw_rad + s * att_rng_.Normal());
+    }
+    m_.attitude = att;
+
+    // Servo encoders, read with the IMU.
+    const std::array<double, 2> q = {truth.alpha_rad, truth.beta_rad};
+    const std::array<double, 2> qd = {truth.alpha_rate_rad_s, truth.beta_rate_rad_s};
+    for (int j = 0; j < 2; ++j) {
+      if (!on) {
+        m_.servo_rad[j] = q[j];
+        m_.servo_rate_rad_s[j] = qd[j];
+        continue;
+      }
+      const double meas = Quantize(q[j], DegToRad(spec_.encoder.resolution_deg));
+      if (have_encoder_) {
+        const double raw = (meas - last_encoder_[j]) / dt_imu;
+        m_.servo_rate_rad_s[j] +=
+            LowPassGain(spec_.encoder.velocity_cutoff_hz, dt_imu) * (raw - m_.servo_rate_rad_s[j]);
+      }
+      last_encoder_[j] = meas;
+      m_.servo_rad[j] = meas;
+    }
+    have_encoder_ = true;
+  }
+
+  if (step % mocap_every_ == 0) {
+    if (!on) {
+      m_.p_W = truth.p_W;
+      m_.v_W = truth.v_W;
+    } else {
+      const double dt_mocap = mocap_every_ * dt_s_;
+      Vec3 p = past(mocap_delay_steps_).p_W;
+      for (int i = 0; i < 3; ++i) p[i] += spec_.mocap.noise_m * mocap_rng_.Normal();
+      if (have_mocap_) {
+        const Vec3 raw = (p - last_mocap_p_) / dt_mocap;
+        m_.v_W += LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap) * (raw - m_.v_W);
+      }
+      last_mocap_p_ = p;
+      have_mocap_ = true;
+      m_.p_W = p;
+    }
+  }
+}
+
+}  // namespace zerog

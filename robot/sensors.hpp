@@ -1,0 +1,129 @@
+// Onboard and lab sensing: IMU (gyro, accelerometer), the attitude estimate the flight
+// controller reads (the paper's EKF output: delayed and noisy), motion-capture position at a
+// lab rate with latency, and the servo encoders. Every noise source is seeded; with
+// `enabled: false` every measurement is the exact, undelayed truth (sampling rates stay).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "robot/drone.hpp"
+#include "robot/random.hpp"
+#include "robot/rotation.hpp"
+#include "robot/settings.hpp"
+
+namespace zerog {
+
+// Defaults: ADIS16448-class MEMS IMU as modelled by RotorS (gyro noise density ≈ 2.9e-4
+// rad/s/√Hz, REFERENCES.md); lab motion capture at 200 Hz with a few ms latency.
+struct ImuSpec {
+  double rate_hz{1000.0};
+  double gyro_noise_rad_s_rt_hz{2.9e-4};   // white noise density
+  double gyro_bias_rad_s{2e-3};            // turn-on bias, 1σ per axis, drawn once
+  double gyro_bias_walk_rad_s2_rt_hz{4e-5};  // bias random walk
+  double accel_noise_m_s2_rt_hz{2e-3};
+  double accel_bias_m_s2{2e-2};            // turn-on bias, 1σ per axis
+};
+struct AttitudeEstimateSpec {
+  double delay_s{0.01};    // filter lag of the onboard estimate
+  double noise_deg{0.05};  // white noise, 1σ per angle
+};
+struct MocapSpec {
+  double rate_hz{200.0};
+  double latency_s{0.005};
+  double noise_m{1e-4};              // 1σ per axis (sub-millimetre lab systems)
+  double velocity_cutoff_hz{8.0};    // low-pass on the differenced velocity
+};
+struct EncoderSpec {
+  double resolution_deg{0.022};      // 14-bit magnetic encoder
+  double velocity_cutoff_hz{50.0};   // low-pass on the differenced rate
+};
+struct SensorsSpec {
+  bool enabled{true};
+  ImuSpec imu;
+  AttitudeEstimateSpec attitude;
+  MocapSpec mocap;
+  EncoderSpec encoder;
+};
+
+template <class A>
+void Visit(A& a, ImuSpec& s) {
+  a.Field("rate_hz", s.rate_hz, Check::Positive());
+  a.Field("gyro_noise_rad_s_rt_hz", s.gyro_noise_rad_s_rt_hz, Check::NonNegative());
+  a.Field("gyro_bias_rad_s", s.gyro_bias_rad_s, Check::NonNegative());
+  a.Field("gyro_bias_walk_rad_s2_rt_hz", s.gyro_bias_walk_rad_s2_rt_hz, Check::NonNegative());
+  a.Field("accel_noise_m_s2_rt_hz", s.accel_noise_m_s2_rt_hz, Check::NonNegative());
+  a.Field("accel_bias_m_s2", s.accel_bias_m_s2, Check::NonNegative());
+}
+template <class A>
+void Visit(A& a, AttitudeEstimateSpec& s) {
+  a.Field("delay_s", s.delay_s, Check::Range(0, 1));
+  a.Field("noise_deg", s.noise_deg, Check::NonNegative());
+}
+template <class A>
+void Visit(A& a, MocapSpec& s) {
+  a.Field("rate_hz", s.rate_hz, Check::Positive());
+  a.Field("latency_s", s.latency_s, Check::Range(0, 1));
+  a.Field("noise_m", s.noise_m, Check::NonNegative());
+  a.Field("velocity_cutoff_hz", s.velocity_cutoff_hz, Check::Positive());
+}
+template <class A>
+void Visit(A& a, EncoderSpec& s) {
+  a.Field("resolution_deg", s.resolution_deg, Check::NonNegative());
+  a.Field("velocity_cutoff_hz", s.velocity_cutoff_hz, Check::Positive());
+}
+template <class A>
+void Visit(A& a, SensorsSpec& s) {
+  a.Field("enabled", s.enabled);
+  a.Section("imu", s.imu);
+  a.Section("attitude", s.attitude);
+  a.Section("mocap", s.mocap);
+  a.Section("encoder", s.encoder);
+}
+
+// What the flight controller sees.
+struct Measurements {
+  Vec3 gyro_B{Vec3::Zero()};       // rad/s
+  Vec3 accel_B{Vec3::Zero()};      // specific force, m/s²
+  Euler attitude;                  // estimate
+  Vec3 p_W{Vec3::Zero()};          // mocap position, m
+  Vec3 v_W{Vec3::Zero()};          // velocity from mocap, m/s
+  std::array<double, 2> servo_rad{};    // encoders
+  std::array<double, 2> servo_rate_rad_s{};
+};
+
+// Number of physics steps per sample of a rate; throws std::invalid_argument unless the rate
+// divides the physics rate exactly.
+int StepsPerSample(double rate_hz, double dt_s, const char* what);
+
+class Sensors {
+ public:
+  Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, double gravity_m_s2);
+
+  // Called once per physics step, after the step, with the true state and the true linear
+  // acceleration over the step. Sensors sample at their own rates.
+  void Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W);
+  const Measurements& measured() const { return m_; }
+
+ private:
+  struct Sample {
+    Vec3 p_W;
+    Euler attitude;
+  };
+  SensorsSpec spec_;
+  double dt_s_, gravity_;
+  int imu_every_, mocap_every_;
+  int attitude_delay_steps_, mocap_delay_steps_;
+  Rng gyro_rng_, accel_rng_, att_rng_, mocap_rng_;
+  Vec3 gyro_bias_, accel_bias_;
+  std::vector<Sample> history_;  // ring buffer of past truth, one entry per physics step
+  std::int64_t history_count_{0};
+  bool have_mocap_{false};
+  Vec3 last_mocap_p_{Vec3::Zero()};
+  std::array<double, 2> last_encoder_{};
+  bool have_encoder_{false};
+  Measurements m_;
+};
+
+}  // namespace zerog

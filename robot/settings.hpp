@@ -1,0 +1,45 @@
+// The settings-struct protocol shared by every spec in zerog.
+//
+// Each spec struct has one free function `template <class A> void Visit(A& a, Spec& s)` that
+// names its fields once:
+//   a.Field("mass_kg", s.mass_kg, Check::Positive());   // scalar, array, vector, optional
+//   a.Enum("mode", s.mode, kModeNames);                  // enum spelled as a string
+//   a.Section("rotor", s.rotor);                         // nested spec
+//   a.List("script", s.script);                          // sequence of specs
+//   a.Require(cond, "inertia_kg_m2", "why");             // cross-field rule, reported at key
+// The same description drives YAML loading (strict: unknown keys, wrong types and values
+// outside a Check are errors naming file, line, key and value), `--set` overrides, and the
+// echo of the effective scene into each run's output (sim/yaml_archive.hpp).
+#pragma once
+
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace zerog {
+
+// Admissible interval for a number (applied to each element of arrays and vectors).
+struct Check {
+  double lo{-std::numeric_limits<double>::infinity()};
+  double hi{std::numeric_limits<double>::infinity()};
+  bool lo_open{false};
+  bool hi_open{false};
+
+  static Check Any() { return {}; }
+  static Check Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Check NonNegative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  static Check Range(double lo, double hi) { return {lo, hi}; }
+
+  bool Admits(double v) const {
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+  }
+  std::string Describe() const;
+};
+
+template <class E>
+using EnumNames = std::vector<std::pair<const char*, E>>;
+
+}  // namespace zerog

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages zerog builds against. Idempotent: packages already present
+# are left alone, and apt-get is not called at all when nothing is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libbullet-dev        # Bullet 3.24; the project links its double-precision (-float64) build
+  libeigen3-dev        # linear algebra, quaternions
+  libyaml-cpp-dev      # scene files, with line numbers for error messages
+  libcli11-dev         # command line
+  nlohmann-json3-dev   # summary.json, events.jsonl
+  libgtest-dev         # test suite
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

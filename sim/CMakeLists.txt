@@ -1,0 +1,14 @@
+add_library(zerog_sim
+  run_writer.cpp
+  scene.cpp
+  trial.cpp
+  world.cpp
+  yaml_archive.cpp)
+add_library(zerog::sim ALIAS zerog_sim)
+target_link_libraries(zerog_sim PUBLIC zerog::robot yaml-cpp nlohmann_json::nlohmann_json)
+zerog_warnings(zerog_sim)
+
+add_executable(zerog zerog_main.cpp)
+target_link_libraries(zerog PRIVATE zerog::sim CLI11::CLI11)
+zerog_warnings(zerog)
+set_target_properties(zerog PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

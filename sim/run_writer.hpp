@@ -1,0 +1,37 @@
+// The files of one run (DESIGN §7): timeseries.csv, events.jsonl, summary.json, scene.yaml.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace zerog {
+
+using Json = nlohmann::ordered_json;
+
+class RunWriter {
+ public:
+  // Creates `dir` (and parents). Throws std::runtime_error when it cannot.
+  explicit RunWriter(const std::filesystem::path& dir);
+  ~RunWriter();
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  void WriteSceneEcho(const std::string& yaml);
+  void WriteHeader(const std::vector<std::string>& columns);
+  void WriteRow(const double* values, std::size_t n);
+  void WriteEvent(const Json& event);
+  void WriteSummary(const Json& summary);
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::FILE* csv_{nullptr};
+  std::FILE* events_{nullptr};
+  std::string line_;
+};
+
+}  // namespace zerog

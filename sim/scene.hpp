@@ -1,0 +1,117 @@
+// A scene: what a trial is (immutable once loaded). Everything that changes while it runs lives
+// in sim/trial.hpp.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/controller.hpp"
+#include "robot/drone.hpp"
+#include "robot/sensors.hpp"
+#include "robot/settings.hpp"
+#include "sim/scene_error.hpp"
+
+namespace zerog {
+
+struct PhysicsSpec {
+  double dt_s{0.001};          // fixed step; ≥ 1 kHz by default
+  double gravity_m_s2{9.81};
+  double floor_friction{0.8};
+};
+struct LogSpec {
+  double rate_hz{100.0};  // rows of timeseries.csv per second
+};
+struct MetricsSpec {
+  double from_s{0.0};        // tracking figures count from here (after take-off)
+  double settle_band{0.05};  // settled: error within this fraction of the step, for good
+};
+
+// One entry of the experiment script: from t_s on, the fields it sets hold until a later entry
+// changes them. Servo moves are smooth (minimum-jerk) over servo_move_s.
+struct ScriptEntry {
+  double t_s{0.0};
+  std::string label;
+  std::optional<FlightMode> mode;
+  std::optional<std::array<double, 3>> position_m;  // position mode setpoint
+  std::optional<double> yaw_deg;
+  std::optional<double> roll_deg;   // attitude mode
+  std::optional<double> pitch_deg;  // attitude mode
+  std::optional<double> thrust_N;   // attitude mode; unset on entering it: altitude held
+  std::optional<std::array<double, 4>> throttle;  // open-loop mode
+  std::optional<double> servo1_deg;
+  std::optional<double> servo2_deg;
+  double servo_move_s{0.0};
+};
+
+struct SceneSpec {
+  std::string name;
+  double duration_s{10.0};
+  std::uint64_t seed{1};
+  PhysicsSpec physics;
+  DroneSpec drone;
+  SensorsSpec sensors;
+  ControlSpec control;
+  LogSpec log;
+  MetricsSpec metrics;
+  std::vector<ScriptEntry> script;
+};
+
+template <class A>
+void Visit(A& a, PhysicsSpec& s) {
+  a.Field("dt_s", s.dt_s, Check{0.0, 0.01, true, false});
+  a.Field("gravity_m_s2", s.gravity_m_s2, Check::NonNegative());
+  a.Field("floor_friction", s.floor_friction, Check::NonNegative());
+}
+template <class A>
+void Visit(A& a, LogSpec& s) {
+  a.Field("rate_hz", s.rate_hz, Check::Positive());
+}
+template <class A>
+void Visit(A& a, MetricsSpec& s) {
+  a.Field("from_s", s.from_s, Check::NonNegative());
+  a.Field("settle_band", s.settle_band, Check{0.0, 1.0, true, true});
+}
+template <class A>
+void Visit(A& a, ScriptEntry& s) {
+  a.Field("t_s", s.t_s, Check::NonNegative());
+  a.Field("label", s.label);
+  a.Enum("mode", s.mode, kFlightModeNames);
+  a.Field("position_m", s.position_m);
+  a.Field("yaw_deg", s.yaw_deg, Check::Range(-360, 360));
+  a.Field("roll_deg", s.roll_deg, Check::Range(-60, 60));
+  a.Field("pitch_deg", s.pitch_deg, Check::Range(-60, 60));
+  a.Field("thrust_N", s.thrust_N, Check::NonNegative());
+  a.Field("throttle", s.throttle, Check::Range(0, 1));
+  a.Field("servo1_deg", s.servo1_deg, Check::Range(-360, 360));
+  a.Field("servo2_deg", s.servo2_deg, Check::Range(-360, 360));
+  a.Field("servo_move_s", s.servo_move_s, Check::NonNegative());
+}
+template <class A>
+void Visit(A& a, SceneSpec& s) {
+  a.Field("name", s.name);
+  a.Field("duration_s", s.duration_s, Check::Positive());
+  a.Field("seed", s.seed);
+  a.Section("physics", s.physics);
+  a.Section("drone", s.drone);
+  a.Section("sensors", s.sensors);
+  a.Section("control", s.control);
+  a.Section("log", s.log);
+  a.Section("metrics", s.metrics);
+  a.List("script", s.script);
+  bool sorted = true;
+  for (std::size_t i = 1; i < s.script.size(); ++i) sorted &= s.script[i - 1].t_s <= s.script[i].t_s;
+  a.Require(sorted, "script", "entries must be in order of t_s");
+}
+
+// Loads and validates a scene; `overrides` are "dotted.key=value" strings applied first.
+// Throws SceneError with "file:line: key: why".
+SceneSpec LoadScene(const std::string& path, const std::vector<std::string>& overrides = {});
+SceneSpec LoadSceneFromString(const std::string& yaml, const std::string& name_for_errors,
+                              const std::vector<std::string>& overrides = {});
+// The effective scene, defaults included, as YAML that LoadScene reads back to the same spec.
+std::string SceneToYaml(const SceneSpec& scene);
+
+}  // namespace zerog

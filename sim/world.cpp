@@ -1,0 +1,35 @@
+#include "sim/world.hpp"
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <LinearMath/btDefaultMotionState.h>
+
+namespace zerog {
+
+World::World(const PhysicsSpec& physics) : dt_s_(physics.dt_s) {
+  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                      solver_.get(), config_.get());
+  world_->setGravity(btVector3(0, 0, -physics.gravity_m_s2));
+
+  floor_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
+  floor_motion_ = std::make_unique<btDefaultMotionState>();
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, floor_motion_.get(), floor_shape_.get());
+  info.m_friction = physics.floor_friction;
+  floor_ = std::make_unique<btRigidBody>(info);
+  world_->addRigidBody(floor_.get());
+}
+
+World::~World() { world_->removeRigidBody(floor_.get()); }
+
+void World::Step() { world_->stepSimulation(dt_s_, 1, dt_s_); }
+
+}  // namespace zerog

@@ -1,0 +1,167 @@
+#include "sim/yaml_archive.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace zerog {
+
+std::string YamlWriter::Num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, r.ptr);
+  // Keep it a float in YAML's eyes ("1" would read back as an integer, which is still accepted,
+  // but "1.0" says what it is).
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string YamlReader::Show(const YAML::Node& n) {
+  if (n.IsNull()) return "null";
+  std::string text;
+  if (n.IsScalar()) {
+    text = n.Scalar();
+  } else {
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    text = e.c_str();
+  }
+  // Appended rather than concatenated: GCC 12 reports a false -Wrestrict on "'" + s + "'".
+  std::string quoted;
+  quoted.reserve(text.size() + 2);
+  quoted.push_back('\'');
+  quoted.append(text);
+  quoted.push_back('\'');
+  return quoted;
+}
+
+void YamlReader::Fail(const YAML::Node& n, const std::string& path, const std::string& why) const {
+  std::string where;
+  if (source_) {
+    // An overridden key (or one below an overridden key) is reported against the command line.
+    for (const auto& [key, origin] : source_->overrides) {
+      if (path == key || path.rfind(key + ".", 0) == 0 || path.rfind(key + "[", 0) == 0) {
+        where = origin;
+      }
+    }
+    if (where.empty()) {
+      where = source_->file;
+      if (n && n.Mark().line >= 0) where += ":" + std::to_string(n.Mark().line + 1);
+    }
+  }
+  throw SceneError(where + ": " + path + ": " + why);
+}
+
+void YamlReader::Finish() const {
+  if (!node_ || !node_.IsMap()) return;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (!seen_.count(key)) Fail(it->first, Path(key.c_str()), "unknown key");
+  }
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, double& v,
+                         const Check& c) const {
+  double x = 0.0;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, x)) {
+    Fail(n, path, Show(n) + " is not a number");
+  }
+  // yaml-cpp accepts "true"-like spellings for nothing numeric, but does accept .nan / .inf.
+  if (!std::isfinite(x)) Fail(n, path, Show(n) + " must be finite");
+  if (!c.Admits(x)) Fail(n, path, Show(n) + " must be " + c.Describe());
+  v = x;
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, bool& v,
+                         const Check&) const {
+  bool b = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) {
+    Fail(n, path, Show(n) + " is not a boolean (true or false)");
+  }
+  v = b;
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, std::string& v,
+                         const Check&) const {
+  if (!n.IsScalar()) Fail(n, path, Show(n) + " is not a string");
+  v = n.Scalar();
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, std::uint64_t& v,
+                         const Check& c) const {
+  const std::string& s = n.IsScalar() ? n.Scalar() : std::string();
+  std::uint64_t x = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (!n.IsScalar() || s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    Fail(n, path, Show(n) + " is not a non-negative integer");
+  }
+  if (!c.Admits(static_cast<double>(x))) Fail(n, path, Show(n) + " must be " + c.Describe());
+  v = x;
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, int& v,
+                         const Check& c) const {
+  const std::string& s = n.IsScalar() ? n.Scalar() : std::string();
+  int x = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (!n.IsScalar() || s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    Fail(n, path, Show(n) + " is not an integer");
+  }
+  if (!c.Admits(x)) Fail(n, path, Show(n) + " must be " + c.Describe());
+  v = x;
+}
+
+void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource* source) {
+  const std::string origin = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw SceneError(origin + ": expected KEY=VALUE");
+  }
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw SceneError(origin + ": value is not valid YAML: " + e.msg);
+  }
+
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YAML::Node cur = root;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    if (p.empty()) throw SceneError(origin + ": empty component in key '" + key + "'");
+    const bool last = i + 1 == parts.size();
+    if (cur.IsSequence()) {
+      std::size_t idx = 0;
+      const auto r = std::from_chars(p.data(), p.data() + p.size(), idx);
+      if (r.ec != std::errc() || r.ptr != p.data() + p.size() || idx >= cur.size()) {
+        throw SceneError(origin + ": '" + p + "' is not an index of the list at '" + key + "'");
+      }
+      if (last) {
+        cur[idx] = value;
+      } else {
+        YAML::Node next = cur[idx];
+        cur.reset(next);
+      }
+      continue;
+    }
+    if (!cur.IsMap() && !cur.IsNull()) {
+      throw SceneError(origin + ": '" + p + "' is below a value that is not a mapping");
+    }
+    if (last) {
+      cur[p] = value;
+    } else {
+      if (!cur[p]) cur[p] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node next = cur[p];
+      cur.reset(next);
+    }
+  }
+  if (source) source->overrides[key] = origin;
+}
+
+}  // namespace zerog

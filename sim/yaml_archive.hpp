@@ -1,0 +1,237 @@
+// YAML archives for the settings protocol of robot/settings.hpp: a strict reader (unknown key,
+// wrong type, value outside its Check → SceneError naming file, line, key and value) and a
+// writer that echoes the effective settings, defaults included.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "robot/settings.hpp"
+#include "sim/scene_error.hpp"
+
+namespace zerog {
+
+// Where the text of a document came from, for messages.
+struct YamlSource {
+  std::string file;                               // shown as "file:line"
+  std::map<std::string, std::string> overrides;  // dotted key → "--set key=value"
+};
+
+// Sets `dotted_key` (e.g. "drone.airframe.mass_kg" or "script.2.t_s") in `root` to the YAML value
+// `value_text`, creating maps on the way. Throws SceneError for malformed input.
+void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource* source);
+
+class YamlReader {
+ public:
+  YamlReader(const YAML::Node& node, std::string prefix, const YamlSource* source)
+      : node_(node), prefix_(std::move(prefix)), source_(source) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(node_, prefix_, "expected a mapping");
+  }
+
+  template <class T>
+  void Field(const char* key, T& value, Check check = Check::Any()) {
+    seen_.insert(key);
+    const YAML::Node n = Child(key);
+    if (!n) return;
+    Convert(n, Path(key), value, check);
+  }
+
+  template <class E>
+  void Enum(const char* key, E& value, const EnumNames<E>& names) {
+    seen_.insert(key);
+    const YAML::Node n = Child(key);
+    if (n) ConvertEnum(n, Path(key), value, names);
+  }
+  template <class E>
+  void Enum(const char* key, std::optional<E>& value, const EnumNames<E>& names) {
+    seen_.insert(key);
+    const YAML::Node n = Child(key);
+    if (!n) return;
+    if (n.IsNull()) {
+      value.reset();
+      return;
+    }
+    E e{};
+    ConvertEnum(n, Path(key), e, names);
+    value = e;
+  }
+
+  template <class S>
+  void Section(const char* key, S& s) {
+    seen_.insert(key);
+    const YAML::Node n = Child(key);
+    YamlReader sub(n ? n : YAML::Node(), Path(key), source_);
+    Visit(sub, s);
+    sub.Finish();
+  }
+
+  template <class S>
+  void List(const char* key, std::vector<S>& v) {
+    seen_.insert(key);
+    const YAML::Node n = Child(key);
+    if (!n) return;
+    if (!n.IsSequence()) Fail(n, Path(key), "expected a list");
+    v.clear();
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      S item{};
+      YamlReader sub(n[i], Path(key) + "." + std::to_string(i), source_);
+      if (!n[i].IsMap()) Fail(n[i], sub.prefix_, "expected a mapping");
+      Visit(sub, item);
+      sub.Finish();
+      v.push_back(std::move(item));
+    }
+  }
+
+  void Require(bool ok, const char* key, const std::string& why) {
+    if (ok) return;
+    const YAML::Node n = Child(key);
+    Fail(n ? n : node_, Path(key), (n ? Show(n) + " " : std::string()) + why);
+  }
+
+  // Unknown keys are errors.
+  void Finish() const;
+
+ private:
+  YAML::Node Child(const char* key) const {
+    if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    return node_[key];
+  }
+  std::string Path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  static std::string Show(const YAML::Node& n);
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& path, const std::string& why) const;
+
+  void Convert(const YAML::Node& n, const std::string& path, double& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, bool& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, std::string& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, std::uint64_t& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, int& v, const Check& c) const;
+  template <std::size_t N>
+  void Convert(const YAML::Node& n, const std::string& path, std::array<double, N>& v,
+               const Check& c) const {
+    if (!n.IsSequence() || n.size() != N) {
+      Fail(n, path, Show(n) + " must be a list of " + std::to_string(N) + " numbers");
+    }
+    for (std::size_t i = 0; i < N; ++i) Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
+  }
+  void Convert(const YAML::Node& n, const std::string& path, std::vector<double>& v,
+               const Check& c) const {
+    if (!n.IsSequence()) Fail(n, path, Show(n) + " must be a list of numbers");
+    v.assign(n.size(), 0.0);
+    for (std::size_t i = 0; i < n.size(); ++i) Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
+  }
+  template <class T>
+  void Convert(const YAML::Node& n, const std::string& path, std::optional<T>& v,
+               const Check& c) const {
+    if (n.IsNull()) {
+      v.reset();
+      return;
+    }
+    T t{};
+    Convert(n, path, t, c);
+    v = t;
+  }
+  template <class E>
+  void ConvertEnum(const YAML::Node& n, const std::string& path, E& v,
+                   const EnumNames<E>& names) const {
+    std::string choices;
+    if (n.IsScalar()) {
+      for (const auto& [name, e] : names) {
+        if (n.Scalar() == name) {
+          v = e;
+          return;
+        }
+      }
+    }
+    for (const auto& [name, e] : names) choices += (choices.empty() ? "" : ", ") + std::string(name);
+    Fail(n, path, Show(n) + " is not one of: " + choices);
+  }
+
+  YAML::Node node_;
+  std::string prefix_;
+  const YamlSource* source_;
+  std::set<std::string> seen_;
+};
+
+class YamlWriter {
+ public:
+  explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
+
+  // Doubles as their shortest exact decimal form, so the echo reads back to the same bits.
+  static std::string Num(double v);
+  void Field(const char* key, const double& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << Num(v);
+  }
+  void Field(const char* key, const bool& v, Check = {}) { out_ << YAML::Key << key << YAML::Value << v; }
+  void Field(const char* key, const int& v, Check = {}) { out_ << YAML::Key << key << YAML::Value << v; }
+  void Field(const char* key, const std::uint64_t& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << v;
+  }
+  void Field(const char* key, const std::string& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v;
+  }
+  template <std::size_t N>
+  void Field(const char* key, const std::array<double, N>& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) out_ << Num(x);
+    out_ << YAML::EndSeq;
+  }
+  void Field(const char* key, const std::vector<double>& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) out_ << Num(x);
+    out_ << YAML::EndSeq;
+  }
+  template <class T>
+  void Field(const char* key, const std::optional<T>& v, Check c = {}) {
+    if (v) {
+      Field(key, *v, c);
+    } else {
+      out_ << YAML::Key << key << YAML::Value << YAML::Null;
+    }
+  }
+  template <class E>
+  void Enum(const char* key, const E& v, const EnumNames<E>& names) {
+    for (const auto& [name, e] : names) {
+      if (e == v) out_ << YAML::Key << key << YAML::Value << name;
+    }
+  }
+  template <class E>
+  void Enum(const char* key, const std::optional<E>& v, const EnumNames<E>& names) {
+    if (v) {
+      Enum(key, *v, names);
+    } else {
+      out_ << YAML::Key << key << YAML::Value << YAML::Null;
+    }
+  }
+  template <class S>
+  void Section(const char* key, S& s) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    Visit(*this, s);
+    out_ << YAML::EndMap;
+  }
+  template <class S>
+  void List(const char* key, std::vector<S>& v) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (S& item : v) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      Visit(*this, item);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
+  }
+  void Require(bool, const char*, const std::string&) {}
+
+ private:
+  YAML::Emitter& out_;
+};
+
+}  // namespace zerog

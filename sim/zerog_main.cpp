@@ -1,0 +1,81 @@
+// zerog: command-line front end. Subcommands:
+//   zerog run SCENE --out DIR [--seed N] [--set KEY=VALUE]...
+//   zerog check SCENE [--set KEY=VALUE]...
+// Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "sim/scene.hpp"
+#include "sim/trial.hpp"
+
+namespace {
+
+void PrintHeadline(const zerog::Json& s, const std::string& out) {
+  std::printf("zerog: %s -> %s/{summary.json,timeseries.csv,events.jsonl,scene.yaml}\n",
+              s["scene"].get<std::string>().c_str(), out.c_str());
+  const double sim = s["sim_time_s"].get<double>(), wall = s["wall_time_s"].get<double>();
+  std::printf("  status %s | %.1f s simulated in %.2f s wall (%.0fx real time, %lld steps)\n",
+              s["status"].get<std::string>().c_str(), sim, wall, wall > 0 ? sim / wall : 0.0,
+              static_cast<long long>(s["steps"].get<std::int64_t>()));
+  // Every figure the scene produced (nulls are figures that do not apply).
+  for (const char* group : {"tracking", "thrust", "saturation"}) {
+    std::string line;
+    for (const auto& [key, value] : s[group].items()) {
+      if (value.is_null() || key.find("_each") != std::string::npos) continue;
+      line += "  " + key + "=" + value.dump();
+    }
+    if (!line.empty()) std::printf("  %s:%s\n", group, line.c_str());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"zerog: simulation testbed for space-capture experiments with a ducted-fan drone"};
+  app.require_subcommand(1);
+
+  std::string scene_path, out_dir;
+  std::vector<std::string> sets;
+  std::optional<std::uint64_t> seed;
+
+  auto* run = app.add_subcommand("run", "Run one trial of a scene and write its outputs");
+  run->add_option("scene", scene_path, "Scene file (YAML)")->required();
+  run->add_option("--out", out_dir, "Output folder")->required();
+  run->add_option("--seed", seed, "Seed (overrides the scene's)");
+  run->add_option("--set", sets, "Override a scene key: --set drone.airframe.mass_kg=0.9")
+      ->take_all();
+
+  auto* check = app.add_subcommand("check", "Validate a scene and print its effective form");
+  check->add_option("scene", scene_path, "Scene file (YAML)")->required();
+  check->add_option("--set", sets, "Override a scene key")->take_all();
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    zerog::SceneSpec scene = zerog::LoadScene(scene_path, sets);
+    if (seed) scene.seed = *seed;
+    if (*check) {
+      std::cout << zerog::SceneToYaml(scene);
+      std::fprintf(stderr, "zerog: %s is valid\n", scene_path.c_str());
+      return 0;
+    }
+    zerog::Trial trial(scene, std::filesystem::path(out_dir));
+    const zerog::Json summary = trial.Run();
+    PrintHeadline(summary, out_dir);
+    if (trial.diverged()) {
+      std::fprintf(stderr, "zerog: %s\n", trial.status().c_str());
+      return 1;
+    }
+    return 0;
+  } catch (const zerog::SceneError& e) {
+    std::fprintf(stderr, "zerog: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "zerog: error: %s\n", e.what());
+    return 2;
+  }
+}
