@@ -16,6 +16,7 @@ FlightController::FlightController(const ControlSpec& spec, const DroneSpec& dro
       attitude_every_(StepsPerSample(spec.rates.attitude_hz, dt_s, "control.rates.attitude_hz")),
       rate_every_(StepsPerSample(spec.rates.rate_hz, dt_s, "control.rates.rate_hz")),
       dt_rate_s_(rate_every_ * dt_s),
+      dt_attitude_s_(attitude_every_ * dt_s),
       servo_model_{Servo(drone.servo, 0.0), Servo(drone.servo, 0.0)},
       rotors_(rotors) {
   lead_state_rad_s_.fill(rotors.omega_idle_rad_s());
@@ -32,7 +33,7 @@ const ControlOutput& FlightController::Tick(std::int64_t step, const References&
     return out_;
   }
   if (step % position_every_ == 0) PositionLoop(ref, m);
-  if (step % attitude_every_ == 0) AttitudeLoop(m);
+  if (step % attitude_every_ == 0) AttitudeLoop(ref, m);
   if (step % rate_every_ == 0) RateLoop(ref, m);
   return out_;
 }
@@ -68,11 +69,16 @@ void FlightController::PositionLoop(const References& ref, const Measurements& m
     roll *= max_tilt / tilt;
     pitch *= max_tilt / tilt;
   }
-  out_.attitude_ref.roll_rad = roll;
-  out_.attitude_ref.pitch_rad = pitch;
+  out_.tilt_demand_rad[0] = roll;
+  out_.tilt_demand_rad[1] = pitch;
 }
 
-void FlightController::AttitudeLoop(const Measurements& m) {
+void FlightController::AttitudeLoop(const References& ref, const Measurements& m) {
+  if (ref.mode == FlightMode::kPosition) {
+    const double k = 1.0 - std::exp(-2.0 * kPi * spec_.position.tilt_filter_hz * dt_attitude_s_);
+    out_.attitude_ref.roll_rad += k * (out_.tilt_demand_rad[0] - out_.attitude_ref.roll_rad);
+    out_.attitude_ref.pitch_rad += k * (out_.tilt_demand_rad[1] - out_.attitude_ref.pitch_rad);
+  }
   // Eq. (18), Euler-angle error as body-rate demand (the paper's small-angle form).
   const Euler& r = out_.attitude_ref;
   const Vec3 e(r.roll_rad - m.attitude.roll_rad, r.pitch_rad - m.attitude.pitch_rad,
@@ -90,9 +96,10 @@ void FlightController::RateLoop(const References& ref, const Measurements& m) {
   // Eq. (19): PID on e_ω = ω_d − ω, derivative low-passed, integral clamped and frozen while
   // the mixer saturates (conditional integration).
   const Vec3 e = out_.rate_ref_B - m.gyro_B;
-  if (first_rate_tick_) prev_error_ = e;
-  derivative_ += lp * ((e - prev_error_) / dt - derivative_);
-  prev_error_ = e;
+  const Vec3 d_input = g.derivative_on_measurement ? Vec3(-m.gyro_B) : e;
+  if (first_rate_tick_) prev_error_ = d_input;
+  derivative_ += lp * ((d_input - prev_error_) / dt - derivative_);
+  prev_error_ = d_input;
   if (!out_.mix.saturated()) {
     for (int i = 0; i < 3; ++i) {
       integral_Nm_[i] = std::clamp(integral_Nm_[i] + g.ki_Nm_rad[i] * e[i] * dt,

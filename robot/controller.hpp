@@ -48,6 +48,10 @@ struct PositionGainsSpec {
   double kp_z_1_s2{3.0};   // K_P of eq. (15)
   double kd_z_1_s{3.0};    // K_D of eq. (15)
   double max_tilt_deg{20.0};
+  // Low-pass, run at the attitude rate, on the roll/pitch demand the position loop holds for
+  // a whole position period: without it each 100 Hz update is a small attitude step that the
+  // rate loop's derivative turns into a torque spike. Attitude-mode setpoints are not filtered.
+  double tilt_filter_hz{10.0};
 };
 // Default gains: tuned on scenes/cage_rotation.yaml (grid over rate-loop bandwidth, D/P ratio
 // and attitude gain; README "Tuning"). The rate gains are J·ω_c with ω_c = 40 rad/s, K_D/K_P =
@@ -62,6 +66,9 @@ struct RateGainsSpec {
   std::array<double, 3> kd_Nm_s2_rad{0.0146, 0.02032, 0.02644};  // K_D
   double integral_limit_Nm{0.1};       // anti-windup clamp
   double derivative_cutoff_hz{30.0};   // low-pass on the derivative term
+  // Derivative of the error, ė_ω as eq. (19) writes it, or of the measured rate only (−ω̇),
+  // which gives the same disturbance rejection without a kick on each reference step.
+  bool derivative_on_measurement{false};
 };
 struct ControlSpec {
   bool servo_feedforward{true};
@@ -89,6 +96,7 @@ void Visit(A& a, PositionGainsSpec& s) {
   a.Field("kp_z_1_s2", s.kp_z_1_s2, Check::NonNegative());
   a.Field("kd_z_1_s", s.kd_z_1_s, Check::NonNegative());
   a.Field("max_tilt_deg", s.max_tilt_deg, Check{0.0, 80.0, true, false});
+  a.Field("tilt_filter_hz", s.tilt_filter_hz, Check::Positive());
 }
 template <class A>
 void Visit(A& a, AttitudeGainsSpec& s) {
@@ -102,6 +110,7 @@ void Visit(A& a, RateGainsSpec& s) {
   a.Field("kd_Nm_s2_rad", s.kd_Nm_s2_rad, Check::NonNegative());
   a.Field("integral_limit_Nm", s.integral_limit_Nm, Check::NonNegative());
   a.Field("derivative_cutoff_hz", s.derivative_cutoff_hz, Check::Positive());
+  a.Field("derivative_on_measurement", s.derivative_on_measurement);
 }
 template <class A>
 void Visit(A& a, ControlSpec& s) {
@@ -131,6 +140,7 @@ struct References {
 struct ControlOutput {
   std::array<double, 4> throttle{};
   Euler attitude_ref;            // the attitude the inner loops track
+  double tilt_demand_rad[2]{0.0, 0.0};  // roll, pitch of eq. (14), before the tilt filter
   double thrust_N{0.0};          // collective thrust demand
   Vec3 rate_ref_B{Vec3::Zero()};
   Vec3 torque_B{Vec3::Zero()};   // total torque demand, feedforward included
@@ -149,7 +159,7 @@ class FlightController {
 
  private:
   void PositionLoop(const References& ref, const Measurements& m);
-  void AttitudeLoop(const Measurements& m);
+  void AttitudeLoop(const References& ref, const Measurements& m);
   void RateLoop(const References& ref, const Measurements& m);
 
   ControlSpec spec_;
@@ -157,6 +167,7 @@ class FlightController {
   Mixer mixer_;
   int position_every_, attitude_every_, rate_every_;
   double dt_rate_s_;
+  double dt_attitude_s_;
   std::array<Servo, 2> servo_model_;  // the servos' own PID, as the feedforward estimate
   Vec3 integral_Nm_{Vec3::Zero()};
   Vec3 prev_error_{Vec3::Zero()};

@@ -7,7 +7,7 @@ seed: 1
 metrics:
   from_s: 5.0
 script:
-  - {t_s: 0.0, label: take-off, mode: position, position_m: [0.0, 0.0, 1.0]}
+  - {t_s: 0.0, label: take-off, mode: position, position_m: [0.0, 0.0, 1.0], position_move_s: 2.0}
   - {t_s: 5.0, label: servo 1 to 90, servo1_deg: 90.0, servo_move_s: 1.0}
   - {t_s: 7.0, label: servo 1 back, servo1_deg: 0.0, servo_move_s: 1.0}
   - {t_s: 9.0, label: servo 2 to 90, servo2_deg: 90.0, servo_move_s: 1.0}
@@ -23,4 +23,4 @@ script:
   - {t_s: 20.5, label: pitch -5, pitch_deg: -5.0}
   - {t_s: 21.5, label: pitch +5, pitch_deg: 5.0}
   - {t_s: 22.0, label: pitch 0, pitch_deg: 0.0}
-  - {t_s: 23.0, label: hover, mode: position}
+  - {t_s: 23.0, label: hover, mode: position, position_m: [0.0, 0.0, 1.0], position_move_s: 2.0}

@@ -36,6 +36,7 @@ struct ScriptEntry {
   std::string label;
   std::optional<FlightMode> mode;
   std::optional<std::array<double, 3>> position_m;  // position mode setpoint
+  double position_move_s{0.0};  // 0: a step; > 0: minimum-jerk move with v, a feedforward
   std::optional<double> yaw_deg;
   std::optional<double> roll_deg;   // attitude mode
   std::optional<double> pitch_deg;  // attitude mode
@@ -80,6 +81,7 @@ void Visit(A& a, ScriptEntry& s) {
   a.Field("label", s.label);
   a.Enum("mode", s.mode, kFlightModeNames);
   a.Field("position_m", s.position_m);
+  a.Field("position_move_s", s.position_move_s, Check::NonNegative());
   a.Field("yaw_deg", s.yaw_deg, Check::Range(-360, 360));
   a.Field("roll_deg", s.roll_deg, Check::Range(-60, 60));
   a.Field("pitch_deg", s.pitch_deg, Check::Range(-60, 60));

@@ -49,6 +49,23 @@ double Trial::ServoMove::At(double t) const {
   return from_rad + (to_rad - from_rad) * blend;
 }
 
+void Trial::PositionMove::At(double t, Vec3& p, Vec3& v, Vec3& a) const {
+  if (duration_s <= 0.0 || t >= t0_s + duration_s || t < t0_s) {
+    p = t < t0_s ? from_W : to_W;
+    v.setZero();
+    a.setZero();
+    return;
+  }
+  const double T = duration_s, s = (t - t0_s) / T;
+  const double b = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+  const double db = 30.0 * s * s * (1.0 - s) * (1.0 - s) / T;
+  const double ddb = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T);
+  const Vec3 d = to_W - from_W;
+  p = from_W + b * d;
+  v = db * d;
+  a = ddb * d;
+}
+
 Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>& out_dir)
     : scene_(scene),
       dt_s_(scene.physics.dt_s),
@@ -67,6 +84,7 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
 
   const DroneState s0 = drone_->State();
   refs_.p_W = s0.p_W;
+  position_move_ = {s0.p_W, s0.p_W, 0.0, 0.0};
   refs_.yaw_rad = DegToRad(scene.drone.initial_yaw_deg);
   prev_v_W_ = s0.v_W;
   sensors_->Update(0, s0, Vec3::Zero());
@@ -125,7 +143,7 @@ void Trial::CloseOpenLoopSegment() {
     double rise = std::nan("");
     if (std::abs(w1 - w_start) > 1e-9) {
       for (std::size_t i = 0; i < n; ++i) {
-        if ((seg.omega1[i] - w_start) / (w1 - w_start) >= 1.0 - std::exp(-1.0)) {
+        if ((seg.omega1[i] - w_start) / (w1 - w_start) >= 0.632) {
           rise = static_cast<double>(i + 1) * dt_s_;
           break;
         }
@@ -151,7 +169,7 @@ void Trial::ApplyScript() {
       }
       if (refs_.mode == FlightMode::kPosition) {
         for (auto& tr : pos_steps_) {
-          if (tr.open) pos_steady_err_.push_back((s.p_W - refs_.p_W).norm());
+          if (tr.open) pos_steady_err_.push_back((s.p_W - tr.target).norm());
         }
         CloseTrackers(pos_steps_, pos_settle_);
       }
@@ -164,14 +182,14 @@ void Trial::ApplyScript() {
     }
     if (e.position_m) {
       const Vec3 p((*e.position_m)[0], (*e.position_m)[1], (*e.position_m)[2]);
-      if (refs_.mode == FlightMode::kPosition && (p - refs_.p_W).norm() > 1e-9) {
+      if (refs_.mode == FlightMode::kPosition && (p - position_move_.to_W).norm() > 1e-9) {
         for (auto& tr : pos_steps_) {
-          if (tr.open) pos_steady_err_.push_back((s.p_W - refs_.p_W).norm());
+          if (tr.open) pos_steady_err_.push_back((s.p_W - tr.target).norm());
         }
         CloseTrackers(pos_steps_, pos_settle_);
-        pos_steps_.push_back({t, (p - refs_.p_W).norm(), t, true});
+        pos_steps_.push_back({t, (p - position_move_.to_W).norm(), t, true, p});
       }
-      refs_.p_W = p;
+      position_move_ = {refs_.p_W, p, t, e.position_move_s};
     }
     if (e.yaw_deg) refs_.yaw_rad = DegToRad(*e.yaw_deg);
     auto attitude_step = [&](const std::optional<double>& deg, double& ref,
@@ -214,6 +232,7 @@ bool Trial::Step() {
   // 1–2. Script and references.
   ApplyScript();
   for (int j = 0; j < 2; ++j) refs_.servo_rad[j] = servo_moves_[j].At(t);
+  position_move_.At(t, refs_.p_W, refs_.v_W, refs_.a_W);
 
   // 3. Control.
   const ControlOutput& u = controller_->Tick(step_, refs_, sensors_->measured());
@@ -274,6 +293,9 @@ void Trial::UpdateMetrics(const DroneState& s) {
 
   const bool motor_sat = closed_loop && u.mix.saturated();
   motor_sat_steps_ += motor_sat;
+  // Airborne: the cage sphere clear of the floor by more than 1 cm.
+  const bool airborne = s.p_W.z() > scene_.drone.airframe.cage_radius_m + 0.01;
+  motor_sat_airborne_steps_ += motor_sat && airborne;
   Flag(motor_sat, motor_sat_, "motor");
   const bool servo_sat = servos_[0].flags().any() || servos_[1].flags().any();
   servo_sat_steps_ += servo_sat;
@@ -292,6 +314,16 @@ void Trial::UpdateMetrics(const DroneState& s) {
     att_err_sum_rad_[1] += std::abs(e.pitch_rad - r.pitch_rad);
     att_err_sum_rad_[2] += std::abs(WrapAngle(e.yaw_rad - r.yaw_rad));
     ++att_samples_;
+    bool moving = false;
+    for (const ServoMove& m : servo_moves_) {
+      moving |= m.to_rad != m.from_rad && t >= m.t0_s && t <= m.t0_s + m.duration_s + 0.5;
+    }
+    if (moving) {
+      move_err_sum_rad_[0] += std::abs(e.roll_rad - r.roll_rad);
+      move_err_sum_rad_[1] += std::abs(e.pitch_rad - r.pitch_rad);
+      move_err_sum_rad_[2] += std::abs(WrapAngle(e.yaw_rad - r.yaw_rad));
+      ++move_samples_;
+    }
   }
   const double band = scene_.metrics.settle_band;
   if (refs_.mode == FlightMode::kPosition) {
@@ -301,7 +333,7 @@ void Trial::UpdateMetrics(const DroneState& s) {
       ++pos_samples_;
     }
     for (auto& tr : pos_steps_) {
-      if (tr.open && err > band * tr.size) tr.last_outside_s = t;
+      if (tr.open && (s.p_W - tr.target).norm() > band * tr.size) tr.last_outside_s = t;
     }
   }
   if (refs_.mode == FlightMode::kAttitude) {
@@ -359,7 +391,7 @@ Json Trial::Run() {
   const DroneState s = drone_->State();
   if (refs_.mode == FlightMode::kPosition) {
     for (auto& tr : pos_steps_) {
-      if (tr.open) pos_steady_err_.push_back((s.p_W - refs_.p_W).norm());
+      if (tr.open) pos_steady_err_.push_back((s.p_W - tr.target).norm());
     }
   }
   CloseTrackers(pos_steps_, pos_settle_);
@@ -394,6 +426,13 @@ Json Trial::Summary() const {
   tr["roll_err_mean_deg"] = mean_deg(0);
   tr["pitch_err_mean_deg"] = mean_deg(1);
   tr["yaw_err_mean_deg"] = mean_deg(2);
+  auto move_deg = [&](int i) -> Json {
+    return move_samples_ ? Json(RadToDeg(move_err_sum_rad_[i] / static_cast<double>(move_samples_)))
+                         : Json(nullptr);
+  };
+  tr["cage_move_roll_err_mean_deg"] = move_deg(0);
+  tr["cage_move_pitch_err_mean_deg"] = move_deg(1);
+  tr["cage_move_yaw_err_mean_deg"] = move_deg(2);
   tr["roll_settle_s"] = MeanOrNull(roll_settle_);
   tr["pitch_settle_s"] = MeanOrNull(pitch_settle_);
   tr["roll_settle_each_s"] = List(roll_settle_);
@@ -423,6 +462,7 @@ Json Trial::Summary() const {
                   {"residual_lin_vel_m_s", nullptr},
                   {"residual_ang_vel_deg_s", nullptr}};
   j["saturation"] = {{"motor_s", static_cast<double>(motor_sat_steps_) * dt_s_},
+                     {"motor_airborne_s", static_cast<double>(motor_sat_airborne_steps_) * dt_s_},
                      {"servo_s", static_cast<double>(servo_sat_steps_) * dt_s_}};
   j["envelope"] = {{"ok", nullptr}, {"violations", nullptr}};
   j["fidelity"] = nullptr;

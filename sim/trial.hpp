@@ -63,9 +63,16 @@ class Trial {
     double from_rad{0.0}, to_rad{0.0}, t0_s{0.0}, duration_s{0.0};
     double At(double t) const;
   };
+  struct PositionMove {
+    Vec3 from_W{Vec3::Zero()}, to_W{Vec3::Zero()};
+    double t0_s{0.0}, duration_s{0.0};
+    // Reference position, velocity and acceleration at t.
+    void At(double t, Vec3& p, Vec3& v, Vec3& a) const;
+  };
   struct StepTracker {  // settling of one setpoint step
     double t0_s, size, last_outside_s;
     bool open;
+    Vec3 target{Vec3::Zero()};  // position steps: the final setpoint
   };
   struct OpenLoopSegment {
     double t0_s, throttle;
@@ -97,6 +104,7 @@ class Trial {
   References refs_;
   std::size_t next_entry_{0};
   std::array<ServoMove, 2> servo_moves_;
+  PositionMove position_move_;
   std::array<double, 4> omega_{};
   std::array<double, 2> servo_torque_{};
   Vec3 prev_v_W_{Vec3::Zero()};
@@ -109,12 +117,14 @@ class Trial {
   // Metrics.
   double att_err_sum_rad_[3]{0, 0, 0};
   std::int64_t att_samples_{0};
+  double move_err_sum_rad_[3]{0, 0, 0};  // while a cage move is in progress (and 0.5 s after)
+  std::int64_t move_samples_{0};
   double pos_err_sq_sum_{0.0};
   std::int64_t pos_samples_{0};
   std::vector<StepTracker> roll_steps_, pitch_steps_, pos_steps_;
   std::vector<std::optional<double>> roll_settle_, pitch_settle_, pos_settle_;
   std::vector<double> pos_steady_err_;
-  std::int64_t motor_sat_steps_{0}, servo_sat_steps_{0};
+  std::int64_t motor_sat_steps_{0}, motor_sat_airborne_steps_{0}, servo_sat_steps_{0};
   bool motor_sat_{false};
   std::array<bool, 2> servo_sat_{};
   std::optional<OpenLoopSegment> segment_;

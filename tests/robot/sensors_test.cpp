@@ -1,0 +1,104 @@
+#include "robot/sensors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace zerog {
+namespace {
+
+DroneState Truth(double t) {
+  DroneState s{};
+  s.p_W = Vec3(std::sin(t), std::cos(t), 1.0 + 0.1 * t);
+  s.R_WB = RotationFromEuler({0.1 * std::sin(3 * t), 0.05 * t, 0.2 * t});
+  s.v_W = Vec3(std::cos(t), -std::sin(t), 0.1);
+  s.w_B = Vec3(0.3, -0.2, 0.1);
+  s.w_W = s.R_WB * s.w_B;
+  s.alpha_rad = 0.5 * t;
+  s.beta_rad = -0.25 * t;
+  s.alpha_rate_rad_s = 0.5;
+  s.beta_rate_rad_s = -0.25;
+  return s;
+}
+
+TEST(Sensors, DisabledMeansExactAndUndelayed) {
+  SensorsSpec spec;
+  spec.enabled = false;
+  const double dt = 0.001;
+  Sensors s(spec, 42, dt, 9.81);
+  for (int k = 0; k <= 1000; ++k) {
+    const DroneState x = Truth(k * dt);
+    s.Update(k, x, Vec3::Zero());
+    if (k % 5 != 0) continue;  // mocap samples at 200 Hz
+    const Measurements& m = s.measured();
+    EXPECT_EQ(m.p_W, x.p_W);
+    EXPECT_EQ(m.v_W, x.v_W);
+    EXPECT_EQ(m.gyro_B, x.w_B);
+    EXPECT_EQ(m.servo_rad[0], x.alpha_rad);
+    const Euler e = EulerFromRotation(x.R_WB);
+    EXPECT_EQ(m.attitude.roll_rad, e.roll_rad);
+  }
+}
+
+TEST(Sensors, AttitudeDelayAndMocapLatency) {
+  SensorsSpec spec;
+  spec.attitude.noise_deg = 0.0;
+  spec.attitude.delay_s = 0.02;
+  spec.mocap.noise_m = 0.0;
+  spec.mocap.latency_s = 0.005;
+  const double dt = 0.001;
+  Sensors s(spec, 42, dt, 9.81);
+  for (int k = 0; k <= 500; ++k) {
+    s.Update(k, Truth(k * dt), Vec3::Zero());
+    if (k < 20 || k % 5 != 0) continue;
+    const Euler delayed = EulerFromRotation(Truth((k - 20) * dt).R_WB);
+    EXPECT_EQ(s.measured().attitude.pitch_rad, delayed.pitch_rad);
+    EXPECT_EQ(s.measured().p_W, Truth((k - 5) * dt).p_W);
+  }
+}
+
+TEST(Sensors, GyroNoiseHasTheStatedDensity) {
+  SensorsSpec spec;
+  spec.imu.gyro_bias_rad_s = 0.0;
+  spec.imu.gyro_bias_walk_rad_s2_rt_hz = 0.0;
+  const double dt = 0.001;
+  Sensors s(spec, 7, dt, 9.81);
+  DroneState x = Truth(0.0);
+  const int n = 20000;
+  double sum = 0, sum2 = 0;
+  for (int k = 0; k < n; ++k) {
+    s.Update(k, x, Vec3::Zero());
+    const double e = s.measured().gyro_B.x() - x.w_B.x();
+    sum += e;
+    sum2 += e * e;
+  }
+  const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  const double expected = spec.imu.gyro_noise_rad_s_rt_hz * std::sqrt(spec.imu.rate_hz);
+  // The sample standard deviation of 20000 normals has a relative spread of 1/√(2n) = 0.5 %;
+  // 3 % is six of those.
+  EXPECT_NEAR(sd, expected, 0.03 * expected);
+}
+
+TEST(Sensors, SameSeedSameReadingsOtherSeedOthers) {
+  SensorsSpec spec;
+  Sensors a(spec, 5, 0.001, 9.81), b(spec, 5, 0.001, 9.81), c(spec, 6, 0.001, 9.81);
+  bool differs = false;
+  for (int k = 0; k < 100; ++k) {
+    const DroneState x = Truth(k * 0.001);
+    a.Update(k, x, Vec3::Zero());
+    b.Update(k, x, Vec3::Zero());
+    c.Update(k, x, Vec3::Zero());
+    EXPECT_EQ(a.measured().gyro_B, b.measured().gyro_B);
+    EXPECT_EQ(a.measured().p_W, b.measured().p_W);
+    differs |= a.measured().gyro_B != c.measured().gyro_B;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(Sensors, RateMustDivideThePhysicsRate) {
+  EXPECT_EQ(StepsPerSample(200.0, 0.001, "x"), 5);
+  EXPECT_THROW(StepsPerSample(120.0, 0.001, "x"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace zerog

@@ -1,0 +1,79 @@
+#include "sim/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    LoadSceneFromString(yaml, "s.yaml", sets);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, ErrorsNameFileLineKeyAndValue) {
+  EXPECT_EQ(ErrorOf("duration_s: 1\ndrone:\n  airframe:\n    mass_kg: -0.5\n"),
+            "s.yaml:4: drone.airframe.mass_kg: '-0.5' must be > 0");
+  EXPECT_EQ(ErrorOf("duration_s: 1\nphysics:\n  dtt_s: 0.001\n"),
+            "s.yaml:3: physics.dtt_s: unknown key");
+  EXPECT_EQ(ErrorOf("physics:\n  dt_s: fast\n"), "s.yaml:2: physics.dt_s: 'fast' is not a number");
+  EXPECT_EQ(ErrorOf("physics:\n  dt_s: 0\n"), "s.yaml:2: physics.dt_s: '0' must be in (0, 0.01]");
+  EXPECT_EQ(ErrorOf("duration_s: .nan\n"), "s.yaml:1: duration_s: '.nan' must be finite");
+  EXPECT_EQ(ErrorOf("sensors:\n  enabled: maybe\n"),
+            "s.yaml:2: sensors.enabled: 'maybe' is not a boolean (true or false)");
+  EXPECT_EQ(ErrorOf("drone:\n  airframe:\n    inertia_kg_m2: [1, 2]\n"),
+            "s.yaml:3: drone.airframe.inertia_kg_m2: '[1, 2]' must be a list of 3 numbers");
+  EXPECT_EQ(ErrorOf("control:\n  feedforward_model: magic\n"),
+            "s.yaml:2: control.feedforward_model: 'magic' is not one of: paper, lag_compensated");
+  EXPECT_EQ(ErrorOf("script:\n  - {t_s: 1, mode: hover}\n"),
+            "s.yaml:2: script.0.mode: 'hover' is not one of: open_loop, position, attitude");
+}
+
+TEST(Scene, NonPhysicalInertiaIsRejected) {
+  // Violates the triangle inequality: no rigid body has these principal moments.
+  EXPECT_EQ(ErrorOf("drone:\n  airframe:\n    inertia_kg_m2: [1e-3, 1e-3, 5e-3]\n"),
+            "s.yaml:3: drone.airframe.inertia_kg_m2: '[1e-3, 1e-3, 5e-3]' principal moments "
+            "violate the triangle inequality (not a rigid body)");
+  // Physical in total, but smaller than what the rings and cage alone need.
+  EXPECT_NE(ErrorOf("drone:\n  airframe:\n    inertia_kg_m2: [1e-3, 1e-3, 1.5e-3]\n")
+                .find("rings and cage take more inertia than the vehicle has"),
+            std::string::npos);
+}
+
+TEST(Scene, RatesMustDivideThePhysicsRate) {
+  EXPECT_NE(ErrorOf("sensors:\n  mocap:\n    rate_hz: 120\n").find("sensors.mocap.rate_hz"),
+            std::string::npos);
+}
+
+TEST(Scene, SetOverridesAndNamesTheCommandLine) {
+  const SceneSpec s = LoadSceneFromString("duration_s: 1\n", "s.yaml",
+                                          {"drone.airframe.mass_kg=0.9", "sensors.enabled=false",
+                                           "drone.airframe.inertia_kg_m2=[4e-3, 5e-3, 7e-3]"});
+  EXPECT_DOUBLE_EQ(s.drone.airframe.mass_kg, 0.9);
+  EXPECT_FALSE(s.sensors.enabled);
+  EXPECT_DOUBLE_EQ(s.drone.airframe.inertia_kg_m2[2], 7e-3);
+  EXPECT_EQ(ErrorOf("duration_s: 1\n", {"drone.airframe.mass_kg=-1"}),
+            "--set drone.airframe.mass_kg=-1: drone.airframe.mass_kg: '-1' must be > 0");
+  EXPECT_EQ(ErrorOf("duration_s: 1\n", {"drone.wings=2"}), "--set drone.wings=2: drone.wings: unknown key");
+  EXPECT_EQ(ErrorOf("duration_s: 1\n", {"duration_s"}), "--set duration_s: expected KEY=VALUE");
+  // List entries are reachable by index.
+  const SceneSpec t = LoadSceneFromString("script:\n  - {t_s: 1}\n", "s.yaml", {"script.0.t_s=2"});
+  EXPECT_DOUBLE_EQ(t.script[0].t_s, 2.0);
+}
+
+TEST(Scene, EchoReadsBackToTheSameScene) {
+  for (const char* name : {"hover.yaml", "cage_rotation.yaml", "thrust_stand.yaml"}) {
+    const SceneSpec a = LoadScene(test::ScenePath(name));
+    const std::string echo = SceneToYaml(a);
+    const SceneSpec b = LoadSceneFromString(echo, "echo.yaml");
+    EXPECT_EQ(SceneToYaml(b), echo) << name;
+  }
+}
+
+}  // namespace
+}  // namespace zerog

@@ -1,0 +1,145 @@
+#include "sim/trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+Json RunScene(const std::string& name, const std::vector<std::string>& sets = {},
+              const std::optional<std::filesystem::path>& out = std::nullopt) {
+  Trial trial(LoadScene(test::ScenePath(name), sets), out);
+  return trial.Run();
+}
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Trial, ThrustStandReproducesFigureThreeA) {
+  const Json s = RunScene("thrust_stand.yaml");
+  ASSERT_EQ(s["status"], "ok");
+  const Json& steady = s["thrust"]["steady_N"];
+  ASSERT_EQ(steady.size(), 3u);
+  // The paper's "≈9 N at half, ≈30 N at full throttle", within the 5 %.
+  EXPECT_NEAR(steady[1].get<double>(), 9.0, 0.05 * 9.0);
+  EXPECT_NEAR(steady[2].get<double>(), 30.0, 0.05 * 30.0);
+  // Motor lag: 63.2 % of the speed change at T_m = 0.127 s, ± one 1 ms step.
+  EXPECT_NEAR(s["thrust"]["rise_63_s"][1].get<double>(), 0.127, 0.001);
+  EXPECT_NEAR(s["thrust"]["rise_63_s"][2].get<double>(), 0.127, 0.001);
+  EXPECT_TRUE(s["tracking"]["roll_err_mean_deg"].is_null());  // no closed loop: no figure
+}
+
+TEST(Trial, PositionStepsSettleWithoutSteadyErrorWhenSensorsAreOff) {
+  // The last step (at 24 s) held for 26 s: the slowest closed-loop pole of the position PD
+  // (≈ −1.1 /s) leaves e^(−1.1·24) of the transient, so any error left is a steady error.
+  Trial trial(LoadScene(test::ScenePath("hover.yaml"), {"sensors.enabled=false", "duration_s=50"}));
+  const Json s = trial.Run();
+  ASSERT_EQ(s["status"], "ok");
+  // PD on an exactly known mass with an exact mixer: no steady error, to 1e-6 m.
+  EXPECT_LT((trial.state().p_W - Vec3(0, 0, 1)).norm(), 1e-6);
+  for (const auto& t : s["tracking"]["pos_settle_each_s"]) EXPECT_FALSE(t.is_null());
+  EXPECT_EQ(s["saturation"]["motor_airborne_s"].get<double>(), 0.0);
+}
+
+TEST(Trial, HoverSceneWithSensorsFliesWithoutSaturationOnceAirborne) {
+  const Json s = RunScene("hover.yaml");
+  ASSERT_EQ(s["status"], "ok");
+  EXPECT_EQ(s["saturation"]["motor_airborne_s"].get<double>(), 0.0);
+  for (const auto& t : s["tracking"]["pos_settle_each_s"]) EXPECT_FALSE(t.is_null());
+  // Sensor noise leaves a small steady error (mocap noise through the D term, and the loss of
+  // mean thrust from rotor-speed fluctuation, K_T ⟨Ω²⟩ vs K_T ⟨Ω⟩²): under 3 cm.
+  EXPECT_LT(s["tracking"]["pos_steady_err_m"].get<double>(), 0.03);
+}
+
+TEST(Trial, CageRotationMeetsThePapersConclusion) {
+  const Json s = RunScene("cage_rotation.yaml");
+  ASSERT_EQ(s["status"], "ok");
+  const Json& t = s["tracking"];
+  // Paper §V: roll and pitch tracking errors within 0.5°, adjustment time about 0.3 s.
+  EXPECT_LE(t["roll_err_mean_deg"].get<double>(), 0.5);
+  EXPECT_LE(t["pitch_err_mean_deg"].get<double>(), 0.5);
+  EXPECT_LE(t["roll_settle_s"].get<double>(), 0.3);
+  EXPECT_LE(t["pitch_settle_s"].get<double>(), 0.3);
+}
+
+TEST(Trial, ServoFeedforwardReducesTheCageRotationDisturbance) {
+  const std::vector<std::string> moves_only = {"duration_s=17"};
+  std::vector<std::string> off = moves_only;
+  off.push_back("control.servo_feedforward=false");
+  const Json on_s = RunScene("cage_rotation.yaml", moves_only);
+  const Json off_s = RunScene("cage_rotation.yaml", off);
+  for (const char* k : {"cage_move_roll_err_mean_deg", "cage_move_pitch_err_mean_deg"}) {
+    // Measured ratio ≈ 1.4–1.6 (README); 1.2 leaves room for retuning, not for no effect.
+    EXPECT_GT(off_s["tracking"][k].get<double>(), 1.2 * on_s["tracking"][k].get<double>()) << k;
+  }
+}
+
+TEST(Trial, IdenticalSeedIdenticalOutputs) {
+  const auto dir = std::filesystem::temp_directory_path() / "zerog_trial_test";
+  std::filesystem::remove_all(dir);
+  const std::vector<std::string> sets = {"duration_s=7"};
+  RunScene("cage_rotation.yaml", sets, dir / "a");
+  RunScene("cage_rotation.yaml", sets, dir / "b");
+  std::vector<std::string> other = sets;
+  other.push_back("seed=2");
+  RunScene("cage_rotation.yaml", other, dir / "c");
+  const std::string a = ReadFile(dir / "a" / "timeseries.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, ReadFile(dir / "b" / "timeseries.csv"));
+  EXPECT_EQ(ReadFile(dir / "a" / "events.jsonl"), ReadFile(dir / "b" / "events.jsonl"));
+  EXPECT_NE(a, ReadFile(dir / "c" / "timeseries.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Trial, OutputsFollowTheContract) {
+  const auto dir = std::filesystem::temp_directory_path() / "zerog_contract_test";
+  std::filesystem::remove_all(dir);
+  RunScene("thrust_stand.yaml", {"duration_s=1"}, dir);
+  std::ifstream csv(dir / "timeseries.csv");
+  std::string header;
+  std::getline(csv, header);
+  std::set<std::string> columns;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) columns.insert(c);
+  for (const char* col :
+       {"t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "roll_ref_deg",
+        "pitch_ref_deg", "yaw_ref_deg", "servo1_deg", "servo2_deg", "servo1_ref_deg",
+        "servo2_ref_deg", "thrust_N", "omega1_rad_s", "omega4_rad_s", "throttle1", "throttle4",
+        "cage_x_m", "cage_qw", "cage_qz", "cage_vx_m_s", "cage_wz_rad_s"}) {
+    EXPECT_TRUE(columns.count(col)) << col;
+  }
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 101);  // 1 s at 100 Hz, both ends
+  const Json summary = Json::parse(ReadFile(dir / "summary.json"));
+  for (const char* k : {"status", "mode", "scene", "seed", "sim_time_s", "wall_time_s", "steps"}) {
+    EXPECT_TRUE(summary.contains(k)) << k;
+  }
+  EXPECT_TRUE(summary["capture"]["captured"].is_null());  // no arm: null, not a made-up value
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Trial, RunawayStopsWithAReason) {
+  // Full throttle, floating, no gravity: the speed passes any lab flight and the guard stops it.
+  Trial trial(LoadScene(test::ScenePath("thrust_stand.yaml"),
+                        {"drone.fixed_base=false", "physics.gravity_m_s2=0", "duration_s=60",
+                         "script.0.throttle=[1, 1, 1, 1]", "script.1.throttle=[1, 1, 1, 1]",
+                         "script.2.throttle=[1, 1, 1, 1]"}));
+  const Json s = trial.Run();
+  EXPECT_TRUE(trial.diverged());
+  EXPECT_EQ(s["status"].get<std::string>().rfind("diverged: step ", 0), 0u) << s["status"];
+  EXPECT_NE(s["status"].get<std::string>().find("fuselage: speed"), std::string::npos);
+  EXPECT_LT(s["sim_time_s"].get<double>(), 60.0);
+}
+
+}  // namespace
+}  // namespace zerog
