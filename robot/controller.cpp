@@ -115,10 +115,10 @@ void FlightController::RateLoop(const References& ref, const Measurements& m) {
   // Servo 1 acts about B's y, servo 2 about the inner ring's x = Ry(α) x̂ in B; the rotors must
   // supply what the servos take from the fuselage. The paper's [M_servoX, M_servoY, 0] is the
   // α = 0 case of this vector.
-  const double tau1 = servo_model_[0].Update(ref.servo_rad[0], m.servo_rad[0],
-                                             m.servo_rate_rad_s[0], dt);
-  const double tau2 = servo_model_[1].Update(ref.servo_rad[1], m.servo_rad[1],
-                                             m.servo_rate_rad_s[1], dt);
+  const double tau1 =
+      servo_model_[0].Update(ref.servo_rad[0], m.servo_rad[0], m.servo_rate_rad_s[0], dt);
+  const double tau2 =
+      servo_model_[1].Update(ref.servo_rad[1], m.servo_rad[1], m.servo_rate_rad_s[1], dt);
   const double a = m.servo_rad[0];
   Vec3 ff = tau1 * Vec3::UnitY() + tau2 * Vec3(std::cos(a), 0.0, -std::sin(a));
   if (spec_.feedforward_model == FeedforwardModel::kLagCompensated) {
@@ -144,7 +144,8 @@ void FlightController::RateLoop(const References& ref, const Measurements& m) {
     for (int i = 0; i < 4; ++i) {
       const double u = rotors_.SteadyOmega(out_.mix.throttle[i]);
       lead_state_rad_s_[i] += k * (u - lead_state_rad_s_[i]);
-      const double y = lead_state_rad_s_[i] + rotor_time_constant_s_ / tau * (u - lead_state_rad_s_[i]);
+      const double y =
+          lead_state_rad_s_[i] + rotor_time_constant_s_ / tau * (u - lead_state_rad_s_[i]);
       const double throttle = rotors_.ThrottleFor(y);
       if (throttle < 0.0 || throttle > 1.0) out_.mix.thrust_limited = true;
       out_.throttle[i] = std::clamp(throttle, 0.0, 1.0);

@@ -24,10 +24,9 @@
 namespace zerog {
 
 enum class FlightMode { kOpenLoop, kPosition, kAttitude };
-inline const EnumNames<FlightMode> kFlightModeNames = {
-    {"open_loop", FlightMode::kOpenLoop},
-    {"position", FlightMode::kPosition},
-    {"attitude", FlightMode::kAttitude}};
+inline const EnumNames<FlightMode> kFlightModeNames = {{"open_loop", FlightMode::kOpenLoop},
+                                                       {"position", FlightMode::kPosition},
+                                                       {"attitude", FlightMode::kAttitude}};
 
 // How the servo reaction is estimated for the feedforward.
 enum class FeedforwardModel {
@@ -61,11 +60,11 @@ struct AttitudeGainsSpec {
   double max_rate_deg_s{360.0};
 };
 struct RateGainsSpec {
-  std::array<double, 3> kp_Nm_s_rad{0.146, 0.2032, 0.2644};    // K_P of eq. (19)
-  std::array<double, 3> ki_Nm_rad{0.292, 0.4064, 0.5288};      // K_I
+  std::array<double, 3> kp_Nm_s_rad{0.146, 0.2032, 0.2644};      // K_P of eq. (19)
+  std::array<double, 3> ki_Nm_rad{0.292, 0.4064, 0.5288};        // K_I
   std::array<double, 3> kd_Nm_s2_rad{0.0146, 0.02032, 0.02644};  // K_D
-  double integral_limit_Nm{0.1};       // anti-windup clamp
-  double derivative_cutoff_hz{30.0};   // low-pass on the derivative term
+  double integral_limit_Nm{0.1};                                 // anti-windup clamp
+  double derivative_cutoff_hz{30.0};                             // low-pass on the derivative term
   // Derivative of the error, ė_ω as eq. (19) writes it, or of the measured rate only (−ω̇),
   // which gives the same disturbance rejection without a kick on each reference step.
   bool derivative_on_measurement{false};
@@ -130,7 +129,7 @@ struct References {
   Vec3 v_W{Vec3::Zero()};
   Vec3 a_W{Vec3::Zero()};
   double yaw_rad{0.0};
-  double roll_rad{0.0};               // attitude mode
+  double roll_rad{0.0};  // attitude mode
   double pitch_rad{0.0};
   std::optional<double> thrust_N;     // attitude mode; unset: altitude held by eq. (15)
   std::array<double, 4> throttle{};   // open-loop mode
@@ -139,11 +138,11 @@ struct References {
 
 struct ControlOutput {
   std::array<double, 4> throttle{};
-  Euler attitude_ref;            // the attitude the inner loops track
+  Euler attitude_ref;                   // the attitude the inner loops track
   double tilt_demand_rad[2]{0.0, 0.0};  // roll, pitch of eq. (14), before the tilt filter
-  double thrust_N{0.0};          // collective thrust demand
+  double thrust_N{0.0};                 // collective thrust demand
   Vec3 rate_ref_B{Vec3::Zero()};
-  Vec3 torque_B{Vec3::Zero()};   // total torque demand, feedforward included
+  Vec3 torque_B{Vec3::Zero()};  // total torque demand, feedforward included
   Vec3 feedforward_B{Vec3::Zero()};
   MixerOutput mix;
 };

@@ -1,7 +1,7 @@
 #include "robot/drone.hpp"
 
-#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -35,8 +35,8 @@ MassSplit SplitMass(const AirframeSpec& a, std::string* error) {
         << " kg) leave no mass for the fuselage";
   } else if (Jb.minCoeff() <= 0.0 || Jb.x() + Jb.y() < Jb.z() || Jb.y() + Jb.z() < Jb.x() ||
              Jb.x() + Jb.z() < Jb.y()) {
-    why << "rings and cage take more inertia than the vehicle has: fuselage would get ["
-        << Jb.x() << ", " << Jb.y() << ", " << Jb.z() << "] kg m^2";
+    why << "rings and cage take more inertia than the vehicle has: fuselage would get [" << Jb.x()
+        << ", " << Jb.y() << ", " << Jb.z() << "] kg m^2";
   }
   if (error) *error = why.str();
   return m;

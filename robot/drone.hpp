@@ -30,9 +30,9 @@ namespace zerog {
 // resin cage a thin spherical lattice (I = 2/3 m r² about every axis). The fuselage gets the
 // rest of the mass and of the inertia; it must come out physical (positive, triangle inequality).
 struct AirframeSpec {
-  double mass_kg{0.898};                                   // whole vehicle (Table I)
+  double mass_kg{0.898};                                           // whole vehicle (Table I)
   std::array<double, 3> inertia_kg_m2{3.65e-3, 5.08e-3, 6.61e-3};  // whole vehicle, at α = β = 0
-  double arm_length_m{0.115};                              // l: centre to rotor axis (Table II)
+  double arm_length_m{0.115};  // l: centre to rotor axis (Table II)
   double duct_radius_m{0.03};
   double duct_height_m{0.05};
   double inner_ring_mass_kg{0.030};
@@ -77,9 +77,9 @@ void Visit(A& a, AirframeSpec& s) {
   const auto& J = s.inertia_kg_m2;
   a.Require(J[0] + J[1] >= J[2] && J[1] + J[2] >= J[0] && J[0] + J[2] >= J[1], "inertia_kg_m2",
             "principal moments violate the triangle inequality (not a rigid body)");
-  a.Require(s.inner_ring_radius_m < s.outer_ring_radius_m &&
-                s.outer_ring_radius_m <= s.cage_radius_m,
-            "outer_ring_radius_m", "rings must nest: inner < outer <= cage radius");
+  a.Require(
+      s.inner_ring_radius_m < s.outer_ring_radius_m && s.outer_ring_radius_m <= s.cage_radius_m,
+      "outer_ring_radius_m", "rings must nest: inner < outer <= cage radius");
   a.Require(s.arm_length_m + s.duct_radius_m < s.inner_ring_radius_m, "arm_length_m",
             "ducts must fit inside the inner ring (arm_length_m + duct_radius_m < inner radius)");
   std::string why;
@@ -99,13 +99,13 @@ void Visit(A& a, DroneSpec& s) {
 
 // Kinematic state of the drone, read from the multibody.
 struct DroneState {
-  Vec3 p_W;           // cage centre = vehicle COM = fuselage origin, m
-  Mat3 R_WB;          // fuselage attitude
-  Vec3 v_W;           // m/s
-  Vec3 w_W;           // fuselage angular velocity, world frame, rad/s
-  Vec3 w_B;           // fuselage angular velocity, body frame, rad/s
-  double alpha_rad;   // servo 1 (inner ring about B's y)
-  double beta_rad;    // servo 2 (outer ring about I's x)
+  Vec3 p_W;          // cage centre = vehicle COM = fuselage origin, m
+  Mat3 R_WB;         // fuselage attitude
+  Vec3 v_W;          // m/s
+  Vec3 w_W;          // fuselage angular velocity, world frame, rad/s
+  Vec3 w_B;          // fuselage angular velocity, body frame, rad/s
+  double alpha_rad;  // servo 1 (inner ring about B's y)
+  double beta_rad;   // servo 2 (outer ring about I's x)
   double alpha_rate_rad_s;
   double beta_rate_rad_s;
   Mat3 R_WC() const { return R_WB * RotY(alpha_rad) * RotX(beta_rad); }

@@ -2,10 +2,9 @@
 // X-configuration geometry and the allocation matrix the mixer inverts.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
-
-#include <Eigen/Core>
 
 #include "robot/rotation.hpp"
 #include "robot/settings.hpp"
@@ -13,11 +12,11 @@
 namespace zerog {
 
 struct RotorSpec {
-  double k_thrust_N_s2{5.7e-7};        // K_T: thrust per rotor = K_T Ω², N/(rad/s)²  (Table II)
-  double k_torque_Nm_s2{6e-8};         // K_Q: drag torque per rotor = K_Q Ω², N·m/(rad/s)²
-  double time_constant_s{0.127};       // T_m of eq. (10)
-  double full_throttle_thrust_N{30.0}; // total thrust of four rotors at δ = 1 (paper §III-C)
-  double half_throttle_thrust_N{9.0};  // total thrust of four rotors at δ = 0.5
+  double k_thrust_N_s2{5.7e-7};         // K_T: thrust per rotor = K_T Ω², N/(rad/s)²  (Table II)
+  double k_torque_Nm_s2{6e-8};          // K_Q: drag torque per rotor = K_Q Ω², N·m/(rad/s)²
+  double time_constant_s{0.127};        // T_m of eq. (10)
+  double full_throttle_thrust_N{30.0};  // total thrust of four rotors at δ = 1 (paper §III-C)
+  double half_throttle_thrust_N{9.0};   // total thrust of four rotors at δ = 0.5
 };
 
 template <class A>
@@ -48,14 +47,16 @@ class RotorSet {
   RotorSet(const RotorSpec& spec, double arm_length_m);
 
   // Eq. (10) constants derived from the stated full- and half-throttle thrusts.
-  double c_m_rad_s() const { return c_m_rad_s_; }           // C_m
+  double c_m_rad_s() const { return c_m_rad_s_; }          // C_m
   double omega_idle_rad_s() const { return omega_idle_; }  // Ω_m, speed at δ = 0
   double omega_max_rad_s() const { return c_m_rad_s_ + omega_idle_; }
   double time_constant_s() const { return spec_.time_constant_s; }
 
   double SteadyOmega(double throttle) const { return c_m_rad_s_ * throttle + omega_idle_; }
   double ThrottleFor(double omega_rad_s) const { return (omega_rad_s - omega_idle_) / c_m_rad_s_; }
-  double Thrust(double omega_rad_s) const { return spec_.k_thrust_N_s2 * omega_rad_s * omega_rad_s; }
+  double Thrust(double omega_rad_s) const {
+    return spec_.k_thrust_N_s2 * omega_rad_s * omega_rad_s;
+  }
   double DragTorque(double omega_rad_s) const {
     return spec_.k_torque_Nm_s2 * omega_rad_s * omega_rad_s;
   }

@@ -29,8 +29,10 @@ Sensors::Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, doubl
       gravity_(gravity_m_s2),
       imu_every_(StepsPerSample(spec.imu.rate_hz, dt_s, "sensors.imu.rate_hz")),
       mocap_every_(StepsPerSample(spec.mocap.rate_hz, dt_s, "sensors.mocap.rate_hz")),
-      attitude_delay_steps_(spec.enabled ? static_cast<int>(std::lround(spec.attitude.delay_s / dt_s)) : 0),
-      mocap_delay_steps_(spec.enabled ? static_cast<int>(std::lround(spec.mocap.latency_s / dt_s)) : 0),
+      attitude_delay_steps_(
+          spec.enabled ? static_cast<int>(std::lround(spec.attitude.delay_s / dt_s)) : 0),
+      mocap_delay_steps_(spec.enabled ? static_cast<int>(std::lround(spec.mocap.latency_s / dt_s))
+                                      : 0),
       gyro_rng_(seed, 1),
       accel_rng_(seed, 2),
       att_rng_(seed, 3),
@@ -53,7 +55,8 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
   // Entry `delay` steps back, or the oldest one held before the buffer has filled.
   auto past = [&](int delay) -> const Sample& {
     const std::int64_t back = std::min<std::int64_t>(delay, history_count_ - 1);
-    return history_[static_cast<size_t>((history_count_ - 1 - back) % static_cast<std::int64_t>(n))];
+    return history_[static_cast<size_t>((history_count_ - 1 - back) %
+                                        static_cast<std::int64_t>(n))];
   };
 
   if (step % imu_every_ == 0) {

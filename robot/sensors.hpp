@@ -19,11 +19,11 @@ namespace zerog {
 // rad/s/√Hz, REFERENCES.md); lab motion capture at 200 Hz with a few ms latency.
 struct ImuSpec {
   double rate_hz{1000.0};
-  double gyro_noise_rad_s_rt_hz{2.9e-4};   // white noise density
-  double gyro_bias_rad_s{2e-3};            // turn-on bias, 1σ per axis, drawn once
+  double gyro_noise_rad_s_rt_hz{2.9e-4};     // white noise density
+  double gyro_bias_rad_s{2e-3};              // turn-on bias, 1σ per axis, drawn once
   double gyro_bias_walk_rad_s2_rt_hz{4e-5};  // bias random walk
   double accel_noise_m_s2_rt_hz{2e-3};
-  double accel_bias_m_s2{2e-2};            // turn-on bias, 1σ per axis
+  double accel_bias_m_s2{2e-2};  // turn-on bias, 1σ per axis
 };
 struct AttitudeEstimateSpec {
   double delay_s{0.01};    // filter lag of the onboard estimate
@@ -32,12 +32,12 @@ struct AttitudeEstimateSpec {
 struct MocapSpec {
   double rate_hz{200.0};
   double latency_s{0.005};
-  double noise_m{1e-4};              // 1σ per axis (sub-millimetre lab systems)
-  double velocity_cutoff_hz{8.0};    // low-pass on the differenced velocity
+  double noise_m{1e-4};            // 1σ per axis (sub-millimetre lab systems)
+  double velocity_cutoff_hz{8.0};  // low-pass on the differenced velocity
 };
 struct EncoderSpec {
-  double resolution_deg{0.022};      // 14-bit magnetic encoder
-  double velocity_cutoff_hz{50.0};   // low-pass on the differenced rate
+  double resolution_deg{0.022};     // 14-bit magnetic encoder
+  double velocity_cutoff_hz{50.0};  // low-pass on the differenced rate
 };
 struct SensorsSpec {
   bool enabled{true};
@@ -84,12 +84,12 @@ void Visit(A& a, SensorsSpec& s) {
 
 // What the flight controller sees.
 struct Measurements {
-  Vec3 gyro_B{Vec3::Zero()};       // rad/s
-  Vec3 accel_B{Vec3::Zero()};      // specific force, m/s²
-  Euler attitude;                  // estimate
-  Vec3 p_W{Vec3::Zero()};          // mocap position, m
-  Vec3 v_W{Vec3::Zero()};          // velocity from mocap, m/s
-  std::array<double, 2> servo_rad{};    // encoders
+  Vec3 gyro_B{Vec3::Zero()};          // rad/s
+  Vec3 accel_B{Vec3::Zero()};         // specific force, m/s²
+  Euler attitude;                     // estimate
+  Vec3 p_W{Vec3::Zero()};             // mocap position, m
+  Vec3 v_W{Vec3::Zero()};             // velocity from mocap, m/s
+  std::array<double, 2> servo_rad{};  // encoders
   std::array<double, 2> servo_rate_rad_s{};
 };
 

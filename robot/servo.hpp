@@ -17,11 +17,11 @@ struct ServoSpec {
   double no_load_speed_rad_s{7.0};  // 5–10 rad/s (DESIGN §3)
   double angle_min_deg{-120.0};     // range of the commanded angle
   double angle_max_deg{120.0};
-  bool continuous{false};           // continuous rotation: no range; must be declared
-  double kp_Nm_rad{1.2};            // position loop of the servo itself
+  bool continuous{false};  // continuous rotation: no range; must be declared
+  double kp_Nm_rad{1.2};   // position loop of the servo itself
   double ki_Nm_rad_s{0.0};
   double kd_Nm_s_rad{0.08};
-  double integral_limit_Nm{0.05};   // anti-windup clamp on the integral term
+  double integral_limit_Nm{0.05};  // anti-windup clamp on the integral term
 };
 
 template <class A>

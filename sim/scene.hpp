@@ -17,7 +17,7 @@
 namespace zerog {
 
 struct PhysicsSpec {
-  double dt_s{0.001};          // fixed step; ≥ 1 kHz by default
+  double dt_s{0.001};  // fixed step; ≥ 1 kHz by default
   double gravity_m_s2{9.81};
   double floor_friction{0.8};
 };
@@ -104,7 +104,8 @@ void Visit(A& a, SceneSpec& s) {
   a.Section("metrics", s.metrics);
   a.List("script", s.script);
   bool sorted = true;
-  for (std::size_t i = 1; i < s.script.size(); ++i) sorted &= s.script[i - 1].t_s <= s.script[i].t_s;
+  for (std::size_t i = 1; i < s.script.size(); ++i)
+    sorted &= s.script[i - 1].t_s <= s.script[i].t_s;
   a.Require(sorted, "script", "entries must be in order of t_s");
 }
 

@@ -76,7 +76,8 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")) {
   wall_start_ = std::chrono::steady_clock::now();
   drone_ = std::make_unique<DroneBody>(scene.drone, world_->bullet());
-  sensors_ = std::make_unique<Sensors>(scene.sensors, scene.seed, dt_s_, scene.physics.gravity_m_s2);
+  sensors_ =
+      std::make_unique<Sensors>(scene.sensors, scene.seed, dt_s_, scene.physics.gravity_m_s2);
   controller_ = std::make_unique<FlightController>(scene.control, scene.drone, rotors_, dt_s_,
                                                    scene.physics.gravity_m_s2);
   // Motors armed at idle (δ = 0 gives Ω_m, eq. 10).
@@ -111,7 +112,8 @@ void Trial::Event(Json e) {
 
 void Trial::Flag(bool now, bool& was, const char* what) {
   if (now != was) {
-    Event({{"t_s", time_s()}, {"type", now ? "saturation_start" : "saturation_end"}, {"what", what}});
+    Event(
+        {{"t_s", time_s()}, {"type", now ? "saturation_start" : "saturation_end"}, {"what", what}});
     was = now;
   }
 }
@@ -133,8 +135,9 @@ void Trial::CloseOpenLoopSegment() {
   if (n >= 10) {
     // Steady thrust: mean over the last fifth of the segment.
     const std::size_t from = n - n / 5;
-    const double mean = std::accumulate(seg.thrust.begin() + static_cast<long>(from),
-                                        seg.thrust.end(), 0.0) / static_cast<double>(n - from);
+    const double mean =
+        std::accumulate(seg.thrust.begin() + static_cast<long>(from), seg.thrust.end(), 0.0) /
+        static_cast<double>(n - from);
     steady_thrust_.push_back(mean);
     steady_throttle_.push_back(seg.throttle);
     // Rise time: first sample at 63.2 % of the way from the speed at the step to the final one.
@@ -280,9 +283,13 @@ void Trial::CheckDivergence(const DroneState& s) {
                       std::isfinite(s.beta_rate_rad_s);
   if (!finite) return fail("fuselage", "state is NaN or Inf");
   // Runaway: speeds no lab flight reaches (the vehicle's own limits are far below these).
-  if (s.v_W.norm() > 100.0) return fail("fuselage", "speed " + std::to_string(s.v_W.norm()) + " m/s exceeds 100 m/s");
-  if (s.w_W.norm() > 500.0) return fail("fuselage", "angular speed " + std::to_string(s.w_W.norm()) + " rad/s exceeds 500 rad/s");
-  if (std::abs(s.alpha_rate_rad_s) > 500.0) return fail("inner ring", "joint rate exceeds 500 rad/s");
+  if (s.v_W.norm() > 100.0)
+    return fail("fuselage", "speed " + std::to_string(s.v_W.norm()) + " m/s exceeds 100 m/s");
+  if (s.w_W.norm() > 500.0)
+    return fail("fuselage",
+                "angular speed " + std::to_string(s.w_W.norm()) + " rad/s exceeds 500 rad/s");
+  if (std::abs(s.alpha_rate_rad_s) > 500.0)
+    return fail("inner ring", "joint rate exceeds 500 rad/s");
   if (std::abs(s.beta_rate_rad_s) > 500.0) return fail("cage", "joint rate exceeds 500 rad/s");
 }
 
@@ -341,7 +348,8 @@ void Trial::UpdateMetrics(const DroneState& s) {
       if (tr.open && std::abs(e.roll_rad - refs_.roll_rad) > band * tr.size) tr.last_outside_s = t;
     }
     for (auto& tr : pitch_steps_) {
-      if (tr.open && std::abs(e.pitch_rad - refs_.pitch_rad) > band * tr.size) tr.last_outside_s = t;
+      if (tr.open && std::abs(e.pitch_rad - refs_.pitch_rad) > band * tr.size)
+        tr.last_outside_s = t;
     }
   }
 }
@@ -356,28 +364,112 @@ void Trial::Log(const DroneState& s) {
   const bool open = refs_.mode == FlightMode::kOpenLoop;
   const double nan = std::nan("");
   // Attitude references do not exist in open-loop mode: logged as NaN there.
-  const double row[] = {
-      time_s(), s.p_W.x(), s.p_W.y(), s.p_W.z(), refs_.p_W.x(), refs_.p_W.y(), refs_.p_W.z(),
-      s.v_W.x(), s.v_W.y(), s.v_W.z(), RadToDeg(e.roll_rad), RadToDeg(e.pitch_rad),
-      RadToDeg(e.yaw_rad), open ? nan : RadToDeg(u.attitude_ref.roll_rad),
-      open ? nan : RadToDeg(u.attitude_ref.pitch_rad), open ? nan : RadToDeg(u.attitude_ref.yaw_rad),
-      s.w_B.x(), s.w_B.y(), s.w_B.z(), RadToDeg(s.alpha_rad), RadToDeg(s.beta_rad),
-      RadToDeg(refs_.servo_rad[0]), RadToDeg(refs_.servo_rad[1]), servo_torque_[0],
-      servo_torque_[1], total_thrust_N(), open ? nan : u.thrust_N, omega_[0], omega_[1],
-      omega_[2], omega_[3], u.throttle[0], u.throttle[1], u.throttle[2], u.throttle[3],
-      u.feedforward_B.x(), u.feedforward_B.y(), u.feedforward_B.z(), s.p_W.x(), s.p_W.y(),
-      s.p_W.z(), q.w(), q.x(), q.y(), q.z(), s.v_W.x(), s.v_W.y(), s.v_W.z(), wc.x(), wc.y(),
-      wc.z(), static_cast<double>(!open && u.mix.saturated()), mode};
-  static const std::vector<std::string> kColumns = {
-      "t_s", "x_m", "y_m", "z_m", "x_ref_m", "y_ref_m", "z_ref_m", "vx_m_s", "vy_m_s", "vz_m_s",
-      "roll_deg", "pitch_deg", "yaw_deg", "roll_ref_deg", "pitch_ref_deg", "yaw_ref_deg",
-      "p_rad_s", "q_rad_s", "r_rad_s", "servo1_deg", "servo2_deg", "servo1_ref_deg",
-      "servo2_ref_deg", "servo1_torque_Nm", "servo2_torque_Nm", "thrust_N", "thrust_ref_N",
-      "omega1_rad_s", "omega2_rad_s", "omega3_rad_s", "omega4_rad_s", "throttle1", "throttle2",
-      "throttle3", "throttle4", "ff_x_Nm", "ff_y_Nm", "ff_z_Nm", "cage_x_m", "cage_y_m",
-      "cage_z_m", "cage_qw", "cage_qx", "cage_qy", "cage_qz", "cage_vx_m_s", "cage_vy_m_s",
-      "cage_vz_m_s", "cage_wx_rad_s", "cage_wy_rad_s", "cage_wz_rad_s", "motor_saturated",
-      "mode"};
+  const double row[] = {time_s(),
+                        s.p_W.x(),
+                        s.p_W.y(),
+                        s.p_W.z(),
+                        refs_.p_W.x(),
+                        refs_.p_W.y(),
+                        refs_.p_W.z(),
+                        s.v_W.x(),
+                        s.v_W.y(),
+                        s.v_W.z(),
+                        RadToDeg(e.roll_rad),
+                        RadToDeg(e.pitch_rad),
+                        RadToDeg(e.yaw_rad),
+                        open ? nan : RadToDeg(u.attitude_ref.roll_rad),
+                        open ? nan : RadToDeg(u.attitude_ref.pitch_rad),
+                        open ? nan : RadToDeg(u.attitude_ref.yaw_rad),
+                        s.w_B.x(),
+                        s.w_B.y(),
+                        s.w_B.z(),
+                        RadToDeg(s.alpha_rad),
+                        RadToDeg(s.beta_rad),
+                        RadToDeg(refs_.servo_rad[0]),
+                        RadToDeg(refs_.servo_rad[1]),
+                        servo_torque_[0],
+                        servo_torque_[1],
+                        total_thrust_N(),
+                        open ? nan : u.thrust_N,
+                        omega_[0],
+                        omega_[1],
+                        omega_[2],
+                        omega_[3],
+                        u.throttle[0],
+                        u.throttle[1],
+                        u.throttle[2],
+                        u.throttle[3],
+                        u.feedforward_B.x(),
+                        u.feedforward_B.y(),
+                        u.feedforward_B.z(),
+                        s.p_W.x(),
+                        s.p_W.y(),
+                        s.p_W.z(),
+                        q.w(),
+                        q.x(),
+                        q.y(),
+                        q.z(),
+                        s.v_W.x(),
+                        s.v_W.y(),
+                        s.v_W.z(),
+                        wc.x(),
+                        wc.y(),
+                        wc.z(),
+                        static_cast<double>(!open && u.mix.saturated()),
+                        mode};
+  static const std::vector<std::string> kColumns = {"t_s",
+                                                    "x_m",
+                                                    "y_m",
+                                                    "z_m",
+                                                    "x_ref_m",
+                                                    "y_ref_m",
+                                                    "z_ref_m",
+                                                    "vx_m_s",
+                                                    "vy_m_s",
+                                                    "vz_m_s",
+                                                    "roll_deg",
+                                                    "pitch_deg",
+                                                    "yaw_deg",
+                                                    "roll_ref_deg",
+                                                    "pitch_ref_deg",
+                                                    "yaw_ref_deg",
+                                                    "p_rad_s",
+                                                    "q_rad_s",
+                                                    "r_rad_s",
+                                                    "servo1_deg",
+                                                    "servo2_deg",
+                                                    "servo1_ref_deg",
+                                                    "servo2_ref_deg",
+                                                    "servo1_torque_Nm",
+                                                    "servo2_torque_Nm",
+                                                    "thrust_N",
+                                                    "thrust_ref_N",
+                                                    "omega1_rad_s",
+                                                    "omega2_rad_s",
+                                                    "omega3_rad_s",
+                                                    "omega4_rad_s",
+                                                    "throttle1",
+                                                    "throttle2",
+                                                    "throttle3",
+                                                    "throttle4",
+                                                    "ff_x_Nm",
+                                                    "ff_y_Nm",
+                                                    "ff_z_Nm",
+                                                    "cage_x_m",
+                                                    "cage_y_m",
+                                                    "cage_z_m",
+                                                    "cage_qw",
+                                                    "cage_qx",
+                                                    "cage_qy",
+                                                    "cage_qz",
+                                                    "cage_vx_m_s",
+                                                    "cage_vy_m_s",
+                                                    "cage_vz_m_s",
+                                                    "cage_wx_rad_s",
+                                                    "cage_wy_rad_s",
+                                                    "cage_wz_rad_s",
+                                                    "motor_saturated",
+                                                    "mode"};
   static_assert(sizeof(row) / sizeof(row[0]) == 53);
   if (!writer_) return;
   if (step_ == 0) writer_->WriteHeader(kColumns);
@@ -437,13 +529,15 @@ Json Trial::Summary() const {
   tr["pitch_settle_s"] = MeanOrNull(pitch_settle_);
   tr["roll_settle_each_s"] = List(roll_settle_);
   tr["pitch_settle_each_s"] = List(pitch_settle_);
-  tr["pos_err_rms_m"] =
-      pos_samples_ ? Json(std::sqrt(pos_err_sq_sum_ / static_cast<double>(pos_samples_))) : Json(nullptr);
+  tr["pos_err_rms_m"] = pos_samples_
+                            ? Json(std::sqrt(pos_err_sq_sum_ / static_cast<double>(pos_samples_)))
+                            : Json(nullptr);
   tr["pos_settle_s"] = MeanOrNull(pos_settle_);
   tr["pos_settle_each_s"] = List(pos_settle_);
-  tr["pos_steady_err_m"] = pos_steady_err_.empty()
-                               ? Json(nullptr)
-                               : Json(*std::max_element(pos_steady_err_.begin(), pos_steady_err_.end()));
+  tr["pos_steady_err_m"] =
+      pos_steady_err_.empty()
+          ? Json(nullptr)
+          : Json(*std::max_element(pos_steady_err_.begin(), pos_steady_err_.end()));
   j["tracking"] = tr;
 
   Json th;
@@ -455,8 +549,11 @@ Json Trial::Summary() const {
   j["thrust"] = th;
 
   j["cage"] = {{"pos_err_rms_m", nullptr}, {"att_err_rms_deg", nullptr}};
-  j["contact"] = {{"count", nullptr},   {"peak_force_N", nullptr}, {"impulse_Ns", nullptr},
-                  {"rebounds", nullptr}, {"first_s", nullptr}};
+  j["contact"] = {{"count", nullptr},
+                  {"peak_force_N", nullptr},
+                  {"impulse_Ns", nullptr},
+                  {"rebounds", nullptr},
+                  {"first_s", nullptr}};
   j["capture"] = {{"captured", nullptr},
                   {"time_s", nullptr},
                   {"residual_lin_vel_m_s", nullptr},

@@ -3,6 +3,8 @@
 // writer that echoes the effective settings, defaults included.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -14,8 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "robot/settings.hpp"
 #include "sim/scene_error.hpp"
 
@@ -23,7 +23,7 @@ namespace zerog {
 
 // Where the text of a document came from, for messages.
 struct YamlSource {
-  std::string file;                               // shown as "file:line"
+  std::string file;                              // shown as "file:line"
   std::map<std::string, std::string> overrides;  // dotted key → "--set key=value"
 };
 
@@ -108,12 +108,14 @@ class YamlReader {
   }
   std::string Path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   static std::string Show(const YAML::Node& n);
-  [[noreturn]] void Fail(const YAML::Node& n, const std::string& path, const std::string& why) const;
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& path,
+                         const std::string& why) const;
 
   void Convert(const YAML::Node& n, const std::string& path, double& v, const Check& c) const;
   void Convert(const YAML::Node& n, const std::string& path, bool& v, const Check& c) const;
   void Convert(const YAML::Node& n, const std::string& path, std::string& v, const Check& c) const;
-  void Convert(const YAML::Node& n, const std::string& path, std::uint64_t& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, std::uint64_t& v,
+               const Check& c) const;
   void Convert(const YAML::Node& n, const std::string& path, int& v, const Check& c) const;
   template <std::size_t N>
   void Convert(const YAML::Node& n, const std::string& path, std::array<double, N>& v,
@@ -121,13 +123,15 @@ class YamlReader {
     if (!n.IsSequence() || n.size() != N) {
       Fail(n, path, Show(n) + " must be a list of " + std::to_string(N) + " numbers");
     }
-    for (std::size_t i = 0; i < N; ++i) Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
+    for (std::size_t i = 0; i < N; ++i)
+      Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
   }
   void Convert(const YAML::Node& n, const std::string& path, std::vector<double>& v,
                const Check& c) const {
     if (!n.IsSequence()) Fail(n, path, Show(n) + " must be a list of numbers");
     v.assign(n.size(), 0.0);
-    for (std::size_t i = 0; i < n.size(); ++i) Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
   }
   template <class T>
   void Convert(const YAML::Node& n, const std::string& path, std::optional<T>& v,
@@ -152,7 +156,8 @@ class YamlReader {
         }
       }
     }
-    for (const auto& [name, e] : names) choices += (choices.empty() ? "" : ", ") + std::string(name);
+    for (const auto& [name, e] : names)
+      choices += (choices.empty() ? "" : ", ") + std::string(name);
     Fail(n, path, Show(n) + " is not one of: " + choices);
   }
 
@@ -171,8 +176,12 @@ class YamlWriter {
   void Field(const char* key, const double& v, Check = {}) {
     out_ << YAML::Key << key << YAML::Value << Num(v);
   }
-  void Field(const char* key, const bool& v, Check = {}) { out_ << YAML::Key << key << YAML::Value << v; }
-  void Field(const char* key, const int& v, Check = {}) { out_ << YAML::Key << key << YAML::Value << v; }
+  void Field(const char* key, const bool& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << v;
+  }
+  void Field(const char* key, const int& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << v;
+  }
   void Field(const char* key, const std::uint64_t& v, Check = {}) {
     out_ << YAML::Key << key << YAML::Value << v;
   }

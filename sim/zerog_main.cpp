@@ -2,12 +2,11 @@
 //   zerog run SCENE --out DIR [--seed N] [--set KEY=VALUE]...
 //   zerog check SCENE [--set KEY=VALUE]...
 // Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"

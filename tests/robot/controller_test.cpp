@@ -52,7 +52,8 @@ TEST_F(ControllerTest, EquationFourteenInvertsTheLinearisedDynamics) {
   const double s = std::sin(0.7), co = std::cos(0.7);
   Eigen::Matrix2d A;
   A << s, co, -co, s;
-  const Eigen::Vector2d acc = 9.81 * A * Eigen::Vector2d(u.tilt_demand_rad[0], u.tilt_demand_rad[1]);
+  const Eigen::Vector2d acc =
+      9.81 * A * Eigen::Vector2d(u.tilt_demand_rad[0], u.tilt_demand_rad[1]);
   EXPECT_NEAR(acc.x(), control.position.kp_xy_1_s2 * 0.05, 1e-12);
   EXPECT_NEAR(acc.y(), control.position.kp_xy_1_s2 * -0.03, 1e-12);
 }

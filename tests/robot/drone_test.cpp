@@ -33,8 +33,8 @@ TEST(Drone, TotalMassAndInertiaAreThePapers) {
   EXPECT_NEAR(mass, 0.898, 0.898 * test::kRoundOff);
   // All frames coincide at zero servo angles and every COM is at the origin, so the vehicle's
   // inertia is the plain sum of the three diagonal inertias.
-  const Vec3 J = FromBt(mb->getBaseInertia()) + FromBt(mb->getLinkInertia(0)) +
-                 FromBt(mb->getLinkInertia(1));
+  const Vec3 J =
+      FromBt(mb->getBaseInertia()) + FromBt(mb->getLinkInertia(0)) + FromBt(mb->getLinkInertia(1));
   EXPECT_NEAR(J.x(), 3.65e-3, 1e-15);
   EXPECT_NEAR(J.y(), 5.08e-3, 1e-15);
   EXPECT_NEAR(J.z(), 6.61e-3, 1e-15);
@@ -58,7 +58,8 @@ TEST(Drone, ComStaysAtCageCentreAndKinematicsMatchBullet) {
     mb->setJointPos(1, b);
     const Vec3 base = FromBt(mb->getBasePos());
     Vec3 com = mb->getBaseMass() * base;
-    for (int l = 0; l < 2; ++l) com += mb->getLinkMass(l) * FromBt(mb->localPosToWorld(l, btVector3(0, 0, 0)));
+    for (int l = 0; l < 2; ++l)
+      com += mb->getLinkMass(l) * FromBt(mb->localPosToWorld(l, btVector3(0, 0, 0)));
     com /= 0.898;
     EXPECT_LT((com - base).norm(), 1e-12);
     // R_WC = R_WB Ry(α) Rx(β), against Bullet's own link frame.
@@ -105,8 +106,8 @@ TEST(Drone, ThrustAndTorqueSigns) {
   // In the z-up frame (x forward, y left) positive roll lifts the left side and positive pitch
   // lowers the nose: more thrust on the left rotors (2, 3) rolls positive, more on the rear
   // rotors (3, 4) pitches positive.
-  for (const auto& [left_or_front, axis] : {std::pair{std::array{0, 1, 1, 0}, 0},
-                                            std::pair{std::array{0, 0, 1, 1}, 1}}) {
+  for (const auto& [left_or_front, axis] :
+       {std::pair{std::array{0, 1, 1, 0}, 0}, std::pair{std::array{0, 0, 1, 1}, 1}}) {
     DroneFixture f;
     for (int k = 0; k < 50; ++k) {
       for (int i = 0; i < 4; ++i) {

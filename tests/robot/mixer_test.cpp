@@ -38,9 +38,9 @@ TEST_F(MixerTest, YawIsGivenUpBeforeRollPitch) {
   EXPECT_TRUE(out.yaw_limited);
   EXPECT_FALSE(out.roll_pitch_limited);
   const Eigen::Vector4d u = Produced(out);
-  EXPECT_NEAR(u[1], 0.2, 1e-9);      // roll kept
-  EXPECT_NEAR(u[0], 9.0, 1e-9);      // thrust kept
-  EXPECT_GT(u[3], 0.0);              // some yaw, same sign
+  EXPECT_NEAR(u[1], 0.2, 1e-9);  // roll kept
+  EXPECT_NEAR(u[0], 9.0, 1e-9);  // thrust kept
+  EXPECT_GT(u[3], 0.0);          // some yaw, same sign
   EXPECT_LT(u[3], 5.0);
 }
 

@@ -25,7 +25,7 @@ TEST_F(RotorsTest, ThrottleMapDerivedFromStatedThrusts) {
 TEST_F(RotorsTest, HoverEquilibrium) {
   const double weight = 0.898 * 9.81;
   const double omega = std::sqrt(weight / 4.0 / spec.k_thrust_N_s2);
-  EXPECT_NEAR(omega, 1966.0, 1.0);                 // DESIGN §3: Ω ≈ 1966 rad/s
+  EXPECT_NEAR(omega, 1966.0, 1.0);                      // DESIGN §3: Ω ≈ 1966 rad/s
   EXPECT_NEAR(rotors.ThrottleFor(omega), 0.49, 0.005);  // δ ≈ 0.49
 }
 

@@ -59,7 +59,8 @@ TEST(Scene, SetOverridesAndNamesTheCommandLine) {
   EXPECT_DOUBLE_EQ(s.drone.airframe.inertia_kg_m2[2], 7e-3);
   EXPECT_EQ(ErrorOf("duration_s: 1\n", {"drone.airframe.mass_kg=-1"}),
             "--set drone.airframe.mass_kg=-1: drone.airframe.mass_kg: '-1' must be > 0");
-  EXPECT_EQ(ErrorOf("duration_s: 1\n", {"drone.wings=2"}), "--set drone.wings=2: drone.wings: unknown key");
+  EXPECT_EQ(ErrorOf("duration_s: 1\n", {"drone.wings=2"}),
+            "--set drone.wings=2: drone.wings: unknown key");
   EXPECT_EQ(ErrorOf("duration_s: 1\n", {"duration_s"}), "--set duration_s: expected KEY=VALUE");
   // List entries are reachable by index.
   const SceneSpec t = LoadSceneFromString("script:\n  - {t_s: 1}\n", "s.yaml", {"script.0.t_s=2"});

@@ -110,11 +110,30 @@ TEST(Trial, OutputsFollowTheContract) {
   std::set<std::string> columns;
   std::stringstream hs(header);
   for (std::string c; std::getline(hs, c, ',');) columns.insert(c);
-  for (const char* col :
-       {"t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "roll_ref_deg",
-        "pitch_ref_deg", "yaw_ref_deg", "servo1_deg", "servo2_deg", "servo1_ref_deg",
-        "servo2_ref_deg", "thrust_N", "omega1_rad_s", "omega4_rad_s", "throttle1", "throttle4",
-        "cage_x_m", "cage_qw", "cage_qz", "cage_vx_m_s", "cage_wz_rad_s"}) {
+  for (const char* col : {"t_s",
+                          "x_m",
+                          "y_m",
+                          "z_m",
+                          "roll_deg",
+                          "pitch_deg",
+                          "yaw_deg",
+                          "roll_ref_deg",
+                          "pitch_ref_deg",
+                          "yaw_ref_deg",
+                          "servo1_deg",
+                          "servo2_deg",
+                          "servo1_ref_deg",
+                          "servo2_ref_deg",
+                          "thrust_N",
+                          "omega1_rad_s",
+                          "omega4_rad_s",
+                          "throttle1",
+                          "throttle4",
+                          "cage_x_m",
+                          "cage_qw",
+                          "cage_qz",
+                          "cage_vx_m_s",
+                          "cage_wz_rad_s"}) {
     EXPECT_TRUE(columns.count(col)) << col;
   }
   int rows = 0;
