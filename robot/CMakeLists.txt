@@ -1,4 +1,6 @@
 add_library(zerog_robot
+  allocator.cpp
+  free_body.cpp
   controller.cpp
   drone.cpp
   mixer.cpp

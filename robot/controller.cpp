@@ -17,7 +17,7 @@ FlightController::FlightController(const ControlSpec& spec, const DroneSpec& dro
       rate_every_(StepsPerSample(spec.rates.rate_hz, dt_s, "control.rates.rate_hz")),
       dt_rate_s_(rate_every_ * dt_s),
       dt_attitude_s_(attitude_every_ * dt_s),
-      servo_model_{Servo(drone.servo, 0.0), Servo(drone.servo, 0.0)},
+      servo_model_{Servo(drone.servo1, 0.0), Servo(drone.servo2, 0.0)},
       rotors_(rotors) {
   lead_state_rad_s_.fill(rotors.omega_idle_rad_s());
 }
@@ -74,7 +74,7 @@ void FlightController::PositionLoop(const References& ref, const Measurements& m
 }
 
 void FlightController::AttitudeLoop(const References& ref, const Measurements& m) {
-  if (ref.mode == FlightMode::kPosition) {
+  if (ref.mode == FlightMode::kPosition || ref.mode == FlightMode::kEmulate) {
     const double k = 1.0 - std::exp(-2.0 * kPi * spec_.position.tilt_filter_hz * dt_attitude_s_);
     out_.attitude_ref.roll_rad += k * (out_.tilt_demand_rad[0] - out_.attitude_ref.roll_rad);
     out_.attitude_ref.pitch_rad += k * (out_.tilt_demand_rad[1] - out_.attitude_ref.pitch_rad);

@@ -23,10 +23,13 @@
 
 namespace zerog {
 
-enum class FlightMode { kOpenLoop, kPosition, kAttitude };
+// kEmulate: the position loop tracks the virtual free body (position, velocity, acceleration)
+// and the yaw and servo commands come from the attitude allocator (robot/allocator.hpp).
+enum class FlightMode { kOpenLoop, kPosition, kAttitude, kEmulate };
 inline const EnumNames<FlightMode> kFlightModeNames = {{"open_loop", FlightMode::kOpenLoop},
                                                        {"position", FlightMode::kPosition},
-                                                       {"attitude", FlightMode::kAttitude}};
+                                                       {"attitude", FlightMode::kAttitude},
+                                                       {"emulate", FlightMode::kEmulate}};
 
 // How the servo reaction is estimated for the feedforward.
 enum class FeedforwardModel {
@@ -64,7 +67,7 @@ struct RateGainsSpec {
   std::array<double, 3> ki_Nm_rad{0.292, 0.4064, 0.5288};        // K_I
   std::array<double, 3> kd_Nm_s2_rad{0.0146, 0.02032, 0.02644};  // K_D
   double integral_limit_Nm{0.1};                                 // anti-windup clamp
-  double derivative_cutoff_hz{30.0};                             // low-pass on the derivative term
+  double derivative_cutoff_hz{15.0};                             // low-pass on the derivative term
   // Derivative of the error, ė_ω as eq. (19) writes it, or of the measured rate only (−ω̇),
   // which gives the same disturbance rejection without a kick on each reference step.
   bool derivative_on_measurement{false};

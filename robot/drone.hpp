@@ -46,7 +46,8 @@ struct AirframeSpec {
 struct DroneSpec {
   AirframeSpec airframe;
   RotorSpec rotor;
-  ServoSpec servo;
+  ServoSpec servo1;  // inner ring about the fuselage y axis
+  ServoSpec servo2;  // outer ring + cage about the inner ring x axis
   bool fixed_base{false};  // clamped to the world (thrust stand)
   // Initial cage centre; unset: resting on the floor, cage touching it.
   std::optional<std::array<double, 3>> initial_position_m;
@@ -91,7 +92,8 @@ template <class A>
 void Visit(A& a, DroneSpec& s) {
   a.Section("airframe", s.airframe);
   a.Section("rotor", s.rotor);
-  a.Section("servo", s.servo);
+  a.Section("servo1", s.servo1);
+  a.Section("servo2", s.servo2);
   a.Field("fixed_base", s.fixed_base);
   a.Field("initial_position_m", s.initial_position_m);
   a.Field("initial_yaw_deg", s.initial_yaw_deg, Check::Range(-360, 360));

@@ -42,6 +42,8 @@ Sensors::Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, doubl
   if (spec.enabled) {
     for (int i = 0; i < 3; ++i) gyro_bias_[i] = spec.imu.gyro_bias_rad_s * gyro_rng_.Normal();
     for (int i = 0; i < 3; ++i) accel_bias_[i] = spec.imu.accel_bias_m_s2 * accel_rng_.Normal();
+    const double s = DegToRad(spec.attitude.noise_deg);
+    for (int i = 0; i < 3; ++i) attitude_error_rad_[i] = s * att_rng_.Normal();
   }
   history_.resize(static_cast<size_t>(std::max(attitude_delay_steps_, mocap_delay_steps_) + 1));
 }
@@ -77,10 +79,14 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
 
     Euler att = past(attitude_delay_steps_).attitude;
     if (on) {
+      // x ← a x + √(1 − a²) σ w keeps the stationary deviation at σ for any sample rate.
       const double s = DegToRad(spec_.attitude.noise_deg);
-      att.roll_rad += s * att_rng_.Normal();
-      att.pitch_rad += s * att_rng_.Normal();
-      att.yaw_rad = WrapAngle(att.yaw_rad + s * att_rng_.Normal());
+      const double a = std::exp(-dt_imu / spec_.attitude.noise_correlation_s);
+      const double b = std::sqrt(1.0 - a * a) * s;
+      for (int i = 0; i < 3; ++i) attitude_error_rad_[i] = a * attitude_error_rad_[i] + b * att_rng_.Normal();
+      att.roll_rad += attitude_error_rad_[0];
+      att.pitch_rad += attitude_error_rad_[1];
+      att.yaw_rad = WrapAngle(att.yaw_rad + attitude_error_rad_[2]);
     }
     m_.attitude = att;
 

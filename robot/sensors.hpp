@@ -27,7 +27,10 @@ struct ImuSpec {
 };
 struct AttitudeEstimateSpec {
   double delay_s{0.01};    // filter lag of the onboard estimate
-  double noise_deg{0.05};  // white noise, 1σ per angle
+  // Estimate error per angle: a first-order Gauss–Markov process (what a filter's output error
+  // looks like: correlated, not white at the sample rate) of this stationary 1σ ...
+  double noise_deg{0.05};
+  double noise_correlation_s{0.05};  // ... and this correlation time
 };
 struct MocapSpec {
   double rate_hz{200.0};
@@ -60,6 +63,7 @@ template <class A>
 void Visit(A& a, AttitudeEstimateSpec& s) {
   a.Field("delay_s", s.delay_s, Check::Range(0, 1));
   a.Field("noise_deg", s.noise_deg, Check::NonNegative());
+  a.Field("noise_correlation_s", s.noise_correlation_s, Check::Positive());
 }
 template <class A>
 void Visit(A& a, MocapSpec& s) {
@@ -117,6 +121,7 @@ class Sensors {
   int attitude_delay_steps_, mocap_delay_steps_;
   Rng gyro_rng_, accel_rng_, att_rng_, mocap_rng_;
   Vec3 gyro_bias_, accel_bias_;
+  Vec3 attitude_error_rad_{Vec3::Zero()};  // Gauss–Markov state (roll, pitch, yaw)
   std::vector<Sample> history_;  // ring buffer of past truth, one entry per physics step
   std::int64_t history_count_{0};
   bool have_mocap_{false};

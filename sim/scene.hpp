@@ -10,6 +10,7 @@
 
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
+#include "robot/free_body.hpp"
 #include "robot/sensors.hpp"
 #include "robot/settings.hpp"
 #include "sim/scene_error.hpp"
@@ -20,6 +21,11 @@ struct PhysicsSpec {
   double dt_s{0.001};  // fixed step; ≥ 1 kHz by default
   double gravity_m_s2{9.81};
   double floor_friction{0.8};
+};
+struct EmulationSpec {
+  // Below this angle between the cage x axis and the plane normal to the vehicle's yaw axis
+  // (the gimbal-lock neighbourhood of the allocator) the yaw is held and the violation logged.
+  double lock_threshold_deg{5.0};
 };
 struct LogSpec {
   double rate_hz{100.0};  // rows of timeseries.csv per second
@@ -55,6 +61,8 @@ struct SceneSpec {
   DroneSpec drone;
   SensorsSpec sensors;
   ControlSpec control;
+  TargetSpec target;        // the virtual free body, released by a script entry `mode: emulate`
+  EmulationSpec emulation;
   LogSpec log;
   MetricsSpec metrics;
   std::vector<ScriptEntry> script;
@@ -65,6 +73,10 @@ void Visit(A& a, PhysicsSpec& s) {
   a.Field("dt_s", s.dt_s, Check{0.0, 0.01, true, false});
   a.Field("gravity_m_s2", s.gravity_m_s2, Check::NonNegative());
   a.Field("floor_friction", s.floor_friction, Check::NonNegative());
+}
+template <class A>
+void Visit(A& a, EmulationSpec& s) {
+  a.Field("lock_threshold_deg", s.lock_threshold_deg, Check{0.0, 45.0, true, false});
 }
 template <class A>
 void Visit(A& a, LogSpec& s) {
@@ -100,6 +112,8 @@ void Visit(A& a, SceneSpec& s) {
   a.Section("drone", s.drone);
   a.Section("sensors", s.sensors);
   a.Section("control", s.control);
+  a.Section("target", s.target);
+  a.Section("emulation", s.emulation);
   a.Section("log", s.log);
   a.Section("metrics", s.metrics);
   a.List("script", s.script);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace zerog {
@@ -72,8 +73,10 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)),
       world_(std::make_unique<World>(scene.physics)),
       rotors_(scene.drone.rotor, scene.drone.airframe.arm_length_m),
-      servos_{Servo(scene.drone.servo, 0.0), Servo(scene.drone.servo, 0.0)},
-      log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")) {
+      servos_{Servo(scene.drone.servo1, 0.0), Servo(scene.drone.servo2, 0.0)},
+      log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")),
+      allocator_(scene.drone.servo1, scene.drone.servo2,
+                 DegToRad(scene.emulation.lock_threshold_deg)) {
   wall_start_ = std::chrono::steady_clock::now();
   drone_ = std::make_unique<DroneBody>(scene.drone, world_->bullet());
   sensors_ =
@@ -178,6 +181,18 @@ void Trial::ApplyScript() {
       }
       if (refs_.mode == FlightMode::kOpenLoop) CloseOpenLoopSegment();
       if (*e.mode == FlightMode::kAttitude) refs_.thrust_N.reset();
+      if (*e.mode == FlightMode::kEmulate) {
+        // Release: the virtual body starts from the target's initial state; the allocator
+        // starts from the commands in force, so the first solution is the nearby branch.
+        virtual_ = FreeBody::FromSpec(scene_.target);
+        alloc_ = {};
+        alloc_.yaw_rad = refs_.yaw_rad;
+        alloc_.alpha_rad = refs_.servo_rad[0];
+        alloc_.beta_rad = refs_.servo_rad[1];
+        prev_servo_ref_ = refs_.servo_rad;
+        prev_yaw_ref_ = refs_.yaw_rad;
+        ev["release"] = true;
+      }
       refs_.mode = *e.mode;
       for (const auto& [name, m] : kFlightModeNames) {
         if (m == refs_.mode) ev["mode"] = name;
@@ -234,8 +249,19 @@ bool Trial::Step() {
 
   // 1–2. Script and references.
   ApplyScript();
-  for (int j = 0; j < 2; ++j) refs_.servo_rad[j] = servo_moves_[j].At(t);
-  position_move_.At(t, refs_.p_W, refs_.v_W, refs_.a_W);
+  if (refs_.mode == FlightMode::kEmulate && virtual_) {
+    const FreeBodyState& vb = virtual_->state();
+    refs_.p_W = vb.p_W;
+    refs_.v_W = vb.v_W;
+    refs_.a_W = virtual_->a_W();
+    const Euler& tilt = sensors_->measured().attitude;
+    alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), tilt.roll_rad, tilt.pitch_rad, alloc_);
+    refs_.yaw_rad = alloc_.yaw_rad;
+    refs_.servo_rad = {alloc_.alpha_rad, alloc_.beta_rad};
+  } else {
+    for (int j = 0; j < 2; ++j) refs_.servo_rad[j] = servo_moves_[j].At(t);
+    position_move_.At(t, refs_.p_W, refs_.v_W, refs_.a_W);
+  }
 
   // 3. Control.
   const ControlOutput& u = controller_->Tick(step_, refs_, sensors_->measured());
@@ -254,6 +280,7 @@ bool Trial::Step() {
   // 5. Physics.
   world_->Step();
   ++step_;
+  if (refs_.mode == FlightMode::kEmulate && virtual_) virtual_->Step(dt_s_);
 
   // 6. After the step.
   const DroneState s1 = drone_->State();
@@ -266,6 +293,7 @@ bool Trial::Step() {
   prev_v_W_ = s1.v_W;
   sensors_->Update(step_, s1, accel_W);
   UpdateMetrics(s1);
+  if (refs_.mode == FlightMode::kEmulate && virtual_) UpdateEmulation(s1);
   if (step_ % log_every_ == 0) Log(s1);
   return step_ < total_steps_;
 }
@@ -354,126 +382,125 @@ void Trial::UpdateMetrics(const DroneState& s) {
   }
 }
 
+void Trial::Envelope(const char* what, bool now, double value, double limit, const char* unit) {
+  Violation* v = nullptr;
+  for (auto& x : violations_) {
+    if (x.what == what) v = &x;
+  }
+  if (!now && (!v || !v->active)) return;
+  if (!v) {
+    violations_.push_back({what, unit, time_s(), 0.0, 0.0, limit, false});
+    v = &violations_.back();
+  }
+  if (now) {
+    if (!v->active) {
+      Event({{"t_s", time_s()}, {"type", "envelope_start"}, {"what", what}, {"value", value},
+             {"limit", limit}, {"unit", unit}});
+    }
+    v->active = true;
+    v->duration_s += dt_s_;
+    v->worst = std::max(v->worst, value);
+  } else {
+    v->active = false;
+    Event({{"t_s", time_s()}, {"type", "envelope_end"}, {"what", what}});
+  }
+}
+
+void Trial::UpdateEmulation(const DroneState& s) {
+  const FreeBodyState& vb = virtual_->state();
+  const double pos_err = (s.p_W - vb.p_W).norm();
+  const double att_err =
+      Eigen::AngleAxisd(s.R_WC().transpose() * vb.q_WC.toRotationMatrix()).angle();
+  if (time_s() >= scene_.metrics.from_s) {
+    cage_pos_sq_sum_ += pos_err * pos_err;
+    cage_att_sq_sum_ += att_err * att_err;
+    ++cage_samples_;
+  }
+
+  // What the reference asks of the vehicle, against what it has.
+  const double lock_deg = scene_.emulation.lock_threshold_deg;
+  Envelope("gimbal lock", alloc_.near_lock, RadToDeg(alloc_.residual_rad), lock_deg, "deg");
+  Envelope("servo range", !alloc_.within_limits, RadToDeg(alloc_.residual_rad), 0.0, "deg");
+  Envelope("unreachable under tilt", alloc_.unreachable, RadToDeg(alloc_.residual_rad), 0.0, "deg");
+  const ServoSpec* servo[2] = {&scene_.drone.servo1, &scene_.drone.servo2};
+  const char* rate_name[2] = {"servo1 rate", "servo2 rate"};
+  for (int j = 0; j < 2; ++j) {
+    const double rate = std::abs(refs_.servo_rad[j] - prev_servo_ref_[j]) / dt_s_;
+    Envelope(rate_name[j], rate > servo[j]->no_load_speed_rad_s, rate, servo[j]->no_load_speed_rad_s,
+             "rad/s");
+  }
+  const double yaw_rate = RadToDeg(std::abs(WrapAngle(refs_.yaw_rad - prev_yaw_ref_))) / dt_s_;
+  const double max_yaw = scene_.control.attitude.max_rate_deg_s;
+  Envelope("yaw rate", yaw_rate > max_yaw, yaw_rate, max_yaw, "deg/s");
+  // Rotor saturation counts once it lasts: a few milliseconds of clipping on a noise peak is
+  // not a reference the vehicle cannot follow.
+  rotor_sat_run_s_ = controller_->output().mix.saturated() ? rotor_sat_run_s_ + dt_s_ : 0.0;
+  const double sustained_s = 0.05;
+  Envelope("rotor saturation", rotor_sat_run_s_ > sustained_s, rotor_sat_run_s_, sustained_s, "s");
+  prev_servo_ref_ = refs_.servo_rad;
+  prev_yaw_ref_ = refs_.yaw_rad;
+}
+
 void Trial::Log(const DroneState& s) {
   const Euler e = EulerFromRotation(s.R_WB);
   const ControlOutput& u = controller_->output();
   const Quat q = ContinuousQuat(s.R_WC(), prev_q_log_);
   prev_q_log_ = q;
+  cage_log_.push_back({time_s(), s.p_W, q});
+  if (!writer_) return;
+
   const Vec3 wc = s.w_cage_W();
-  const double mode = static_cast<double>(refs_.mode);
   const bool open = refs_.mode == FlightMode::kOpenLoop;
   const double nan = std::nan("");
-  // Attitude references do not exist in open-loop mode: logged as NaN there.
-  const double row[] = {time_s(),
-                        s.p_W.x(),
-                        s.p_W.y(),
-                        s.p_W.z(),
-                        refs_.p_W.x(),
-                        refs_.p_W.y(),
-                        refs_.p_W.z(),
-                        s.v_W.x(),
-                        s.v_W.y(),
-                        s.v_W.z(),
-                        RadToDeg(e.roll_rad),
-                        RadToDeg(e.pitch_rad),
-                        RadToDeg(e.yaw_rad),
-                        open ? nan : RadToDeg(u.attitude_ref.roll_rad),
-                        open ? nan : RadToDeg(u.attitude_ref.pitch_rad),
-                        open ? nan : RadToDeg(u.attitude_ref.yaw_rad),
-                        s.w_B.x(),
-                        s.w_B.y(),
-                        s.w_B.z(),
-                        RadToDeg(s.alpha_rad),
-                        RadToDeg(s.beta_rad),
-                        RadToDeg(refs_.servo_rad[0]),
-                        RadToDeg(refs_.servo_rad[1]),
-                        servo_torque_[0],
-                        servo_torque_[1],
-                        total_thrust_N(),
-                        open ? nan : u.thrust_N,
-                        omega_[0],
-                        omega_[1],
-                        omega_[2],
-                        omega_[3],
-                        u.throttle[0],
-                        u.throttle[1],
-                        u.throttle[2],
-                        u.throttle[3],
-                        u.feedforward_B.x(),
-                        u.feedforward_B.y(),
-                        u.feedforward_B.z(),
-                        s.p_W.x(),
-                        s.p_W.y(),
-                        s.p_W.z(),
-                        q.w(),
-                        q.x(),
-                        q.y(),
-                        q.z(),
-                        s.v_W.x(),
-                        s.v_W.y(),
-                        s.v_W.z(),
-                        wc.x(),
-                        wc.y(),
-                        wc.z(),
-                        static_cast<double>(!open && u.mix.saturated()),
-                        mode};
-  static const std::vector<std::string> kColumns = {"t_s",
-                                                    "x_m",
-                                                    "y_m",
-                                                    "z_m",
-                                                    "x_ref_m",
-                                                    "y_ref_m",
-                                                    "z_ref_m",
-                                                    "vx_m_s",
-                                                    "vy_m_s",
-                                                    "vz_m_s",
-                                                    "roll_deg",
-                                                    "pitch_deg",
-                                                    "yaw_deg",
-                                                    "roll_ref_deg",
-                                                    "pitch_ref_deg",
-                                                    "yaw_ref_deg",
-                                                    "p_rad_s",
-                                                    "q_rad_s",
-                                                    "r_rad_s",
-                                                    "servo1_deg",
-                                                    "servo2_deg",
-                                                    "servo1_ref_deg",
-                                                    "servo2_ref_deg",
-                                                    "servo1_torque_Nm",
-                                                    "servo2_torque_Nm",
-                                                    "thrust_N",
-                                                    "thrust_ref_N",
-                                                    "omega1_rad_s",
-                                                    "omega2_rad_s",
-                                                    "omega3_rad_s",
-                                                    "omega4_rad_s",
-                                                    "throttle1",
-                                                    "throttle2",
-                                                    "throttle3",
-                                                    "throttle4",
-                                                    "ff_x_Nm",
-                                                    "ff_y_Nm",
-                                                    "ff_z_Nm",
-                                                    "cage_x_m",
-                                                    "cage_y_m",
-                                                    "cage_z_m",
-                                                    "cage_qw",
-                                                    "cage_qx",
-                                                    "cage_qy",
-                                                    "cage_qz",
-                                                    "cage_vx_m_s",
-                                                    "cage_vy_m_s",
-                                                    "cage_vz_m_s",
-                                                    "cage_wx_rad_s",
-                                                    "cage_wy_rad_s",
-                                                    "cage_wz_rad_s",
-                                                    "motor_saturated",
-                                                    "mode"};
-  static_assert(sizeof(row) / sizeof(row[0]) == 53);
-  if (!writer_) return;
-  if (step_ == 0) writer_->WriteHeader(kColumns);
-  writer_->WriteRow(row, sizeof(row) / sizeof(row[0]));
+  Vec3 ref_p = Vec3::Constant(nan);
+  Quat ref_q(nan, nan, nan, nan);
+  if (virtual_) {
+    ref_p = virtual_->state().p_W;
+    ref_q = virtual_->state().q_WC;
+    if (ref_q.coeffs().dot(q.coeffs()) < 0.0) ref_q.coeffs() *= -1.0;  // same sign as the cage
+  }
+  // Names and values side by side; the header is the names of the first row. References that
+  // do not exist (attitude in open-loop mode, the virtual body before release) are NaN.
+  std::size_t n = 0;
+  auto col = [&](const char* name, double value) {
+    if (log_names_.size() <= n) log_names_.emplace_back(name);
+    log_row_[n++] = value;
+  };
+  col("t_s", time_s());
+  col("x_m", s.p_W.x()); col("y_m", s.p_W.y()); col("z_m", s.p_W.z());
+  col("x_ref_m", refs_.p_W.x()); col("y_ref_m", refs_.p_W.y()); col("z_ref_m", refs_.p_W.z());
+  col("vx_m_s", s.v_W.x()); col("vy_m_s", s.v_W.y()); col("vz_m_s", s.v_W.z());
+  col("roll_deg", RadToDeg(e.roll_rad)); col("pitch_deg", RadToDeg(e.pitch_rad));
+  col("yaw_deg", RadToDeg(e.yaw_rad));
+  col("roll_ref_deg", open ? nan : RadToDeg(u.attitude_ref.roll_rad));
+  col("pitch_ref_deg", open ? nan : RadToDeg(u.attitude_ref.pitch_rad));
+  col("yaw_ref_deg", open ? nan : RadToDeg(u.attitude_ref.yaw_rad));
+  col("p_rad_s", s.w_B.x()); col("q_rad_s", s.w_B.y()); col("r_rad_s", s.w_B.z());
+  col("servo1_deg", RadToDeg(s.alpha_rad)); col("servo2_deg", RadToDeg(s.beta_rad));
+  col("servo1_ref_deg", RadToDeg(refs_.servo_rad[0]));
+  col("servo2_ref_deg", RadToDeg(refs_.servo_rad[1]));
+  col("servo1_torque_Nm", servo_torque_[0]); col("servo2_torque_Nm", servo_torque_[1]);
+  col("thrust_N", total_thrust_N()); col("thrust_ref_N", open ? nan : u.thrust_N);
+  col("omega1_rad_s", omega_[0]); col("omega2_rad_s", omega_[1]);
+  col("omega3_rad_s", omega_[2]); col("omega4_rad_s", omega_[3]);
+  col("throttle1", u.throttle[0]); col("throttle2", u.throttle[1]);
+  col("throttle3", u.throttle[2]); col("throttle4", u.throttle[3]);
+  col("ff_x_Nm", u.feedforward_B.x()); col("ff_y_Nm", u.feedforward_B.y());
+  col("ff_z_Nm", u.feedforward_B.z());
+  col("cage_x_m", s.p_W.x()); col("cage_y_m", s.p_W.y()); col("cage_z_m", s.p_W.z());
+  col("cage_qw", q.w()); col("cage_qx", q.x()); col("cage_qy", q.y()); col("cage_qz", q.z());
+  col("cage_vx_m_s", s.v_W.x()); col("cage_vy_m_s", s.v_W.y()); col("cage_vz_m_s", s.v_W.z());
+  col("cage_wx_rad_s", wc.x()); col("cage_wy_rad_s", wc.y()); col("cage_wz_rad_s", wc.z());
+  col("cage_ref_x_m", ref_p.x()); col("cage_ref_y_m", ref_p.y()); col("cage_ref_z_m", ref_p.z());
+  col("cage_ref_qw", ref_q.w()); col("cage_ref_qx", ref_q.x());
+  col("cage_ref_qy", ref_q.y()); col("cage_ref_qz", ref_q.z());
+  col("motor_saturated", static_cast<double>(!open && u.mix.saturated()));
+  col("mode", static_cast<double>(refs_.mode));
+  if (!header_written_) {
+    writer_->WriteHeader(log_names_);
+    header_written_ = true;
+  }
+  writer_->WriteRow(log_row_.data(), n);
 }
 
 Json Trial::Run() {
@@ -490,6 +517,13 @@ Json Trial::Run() {
   CloseTrackers(roll_steps_, roll_settle_);
   CloseTrackers(pitch_steps_, pitch_settle_);
   CloseOpenLoopSegment();
+  if (!diverged_ && !violations_.empty()) {
+    const Violation& v = violations_.front();
+    std::ostringstream os;
+    os << "envelope: " << v.what << " from t = " << v.first_s << " s (worst " << v.worst << " "
+       << v.unit << ", limit " << v.limit << " " << v.unit << ")";
+    status_ = os.str();
+  }
   Json summary = Summary();
   if (writer_) {
     Event({{"t_s", time_s()}, {"type", "end"}, {"status", status_}});
@@ -548,7 +582,13 @@ Json Trial::Summary() const {
   th["rise_63_s"] = rise_63_.empty() ? Json(nullptr) : rise;
   j["thrust"] = th;
 
-  j["cage"] = {{"pos_err_rms_m", nullptr}, {"att_err_rms_deg", nullptr}};
+  if (cage_samples_ > 0) {
+    const double n = static_cast<double>(cage_samples_);
+    j["cage"] = {{"pos_err_rms_m", std::sqrt(cage_pos_sq_sum_ / n)},
+                 {"att_err_rms_deg", RadToDeg(std::sqrt(cage_att_sq_sum_ / n))}};
+  } else {
+    j["cage"] = {{"pos_err_rms_m", nullptr}, {"att_err_rms_deg", nullptr}};
+  }
   j["contact"] = {{"count", nullptr},
                   {"peak_force_N", nullptr},
                   {"impulse_Ns", nullptr},
@@ -561,7 +601,16 @@ Json Trial::Summary() const {
   j["saturation"] = {{"motor_s", static_cast<double>(motor_sat_steps_) * dt_s_},
                      {"motor_airborne_s", static_cast<double>(motor_sat_airborne_steps_) * dt_s_},
                      {"servo_s", static_cast<double>(servo_sat_steps_) * dt_s_}};
-  j["envelope"] = {{"ok", nullptr}, {"violations", nullptr}};
+  if (virtual_) {
+    Json v = Json::array();
+    for (const auto& x : violations_) {
+      v.push_back({{"what", x.what}, {"first_s", x.first_s}, {"duration_s", x.duration_s},
+                   {"worst", x.worst}, {"limit", x.limit}, {"unit", x.unit}});
+    }
+    j["envelope"] = {{"ok", violations_.empty()}, {"violations", v}};
+  } else {
+    j["envelope"] = {{"ok", nullptr}, {"violations", nullptr}};
+  }
   j["fidelity"] = nullptr;
   return j;
 }

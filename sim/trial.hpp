@@ -7,7 +7,10 @@
 //   4. actuators   rotor thrust and drag torque from the current Ω at the rotor positions;
 //                  servo torques from the servos' PID on their joints; Ω advanced by eq. (10)
 //   5. physics     one Bullet step
-//   6. after       t += dt; sensors sample the new state; divergence guard; metrics; log row
+//   6. after       t += dt; the virtual free body advances (emulate mode); sensors sample the
+//                  new state; divergence guard; envelope checks and metrics; log row
+// In emulate mode step 2 takes position, velocity and acceleration from the virtual free body
+// and the yaw and servo commands from the attitude allocator, on the measured tilt.
 #pragma once
 
 #include <array>
@@ -19,8 +22,10 @@
 #include <string>
 #include <vector>
 
+#include "robot/allocator.hpp"
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
+#include "robot/free_body.hpp"
 #include "robot/rotors.hpp"
 #include "robot/sensors.hpp"
 #include "robot/servo.hpp"
@@ -57,6 +62,17 @@ class Trial {
   DroneBody& drone() { return *drone_; }
   const RotorSet& rotors() const { return rotors_; }
   const Measurements& measured() const { return sensors_->measured(); }
+  // The virtual free body, once released by a script entry `mode: emulate`.
+  const std::optional<FreeBody>& virtual_body() const { return virtual_; }
+  const Allocation& allocation() const { return alloc_; }
+
+  // Cage pose at every log tick, for comparisons between trials (fidelity).
+  struct CageSample {
+    double t_s;
+    Vec3 p_W;
+    Quat q_WC;
+  };
+  const std::vector<CageSample>& cage_log() const { return cage_log_; }
 
  private:
   struct ServoMove {
@@ -87,6 +103,9 @@ class Trial {
   void CloseOpenLoopSegment();
   void Log(const DroneState& s);
   void Flag(bool now, bool& was, const char* what);
+  // Records that the reference left what the vehicle can follow (or came back).
+  void Envelope(const char* what, bool now, double value, double limit, const char* unit);
+  void UpdateEmulation(const DroneState& s);
 
   SceneSpec scene_;
   double dt_s_;
@@ -107,6 +126,24 @@ class Trial {
   PositionMove position_move_;
   std::array<double, 4> omega_{};
   std::array<double, 2> servo_torque_{};
+  std::optional<FreeBody> virtual_;
+  AttitudeAllocator allocator_;
+  Allocation alloc_;
+  std::array<double, 2> prev_servo_ref_{};
+  double rotor_sat_run_s_{0.0};  // length of the current run of saturated steps
+  double prev_yaw_ref_{0.0};
+  struct Violation {
+    std::string what, unit;
+    double first_s{0.0}, duration_s{0.0}, worst{0.0}, limit{0.0};
+    bool active{false};
+  };
+  std::vector<Violation> violations_;
+  double cage_pos_sq_sum_{0.0}, cage_att_sq_sum_{0.0};
+  std::int64_t cage_samples_{0};
+  std::vector<CageSample> cage_log_;
+  std::vector<std::string> log_names_;
+  std::array<double, 64> log_row_{};
+  bool header_written_{false};
   Vec3 prev_v_W_{Vec3::Zero()};
   Quat prev_q_log_{Quat::Identity()};
 

@@ -12,6 +12,8 @@ function(zerog_test_executable name)
 endfunction()
 
 zerog_test_executable(robot_tests
+  robot/allocator_test.cpp
+  robot/free_body_test.cpp
   robot/controller_test.cpp
   robot/drone_test.cpp
   robot/mixer_test.cpp

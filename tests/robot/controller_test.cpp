@@ -64,9 +64,9 @@ TEST_F(ControllerTest, FeedforwardIsTheServoTorqueAboutTheJointAxes) {
   auto on = Make();
   const ControlOutput& u = on.Tick(0, ref, m);
   // The servo model's first torque: K_P (setpoint − angle) with the setpoint slewed one step.
-  const double sp = drone.servo.no_load_speed_rad_s * 0.001;
-  const double expected = drone.servo.kp_Nm_rad * sp + drone.servo.kd_Nm_s_rad * sp / 0.001;
-  EXPECT_NEAR(u.feedforward_B.y(), std::min(expected, drone.servo.stall_torque_Nm), 1e-12);
+  const double sp = drone.servo1.no_load_speed_rad_s * 0.001;
+  const double expected = drone.servo1.kp_Nm_rad * sp + drone.servo1.kd_Nm_s_rad * sp / 0.001;
+  EXPECT_NEAR(u.feedforward_B.y(), std::min(expected, drone.servo1.stall_torque_Nm), 1e-12);
   EXPECT_NEAR(u.feedforward_B.x(), 0.0, 1e-15);
   control.servo_feedforward = false;
   auto off = Make();

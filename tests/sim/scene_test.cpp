@@ -31,7 +31,7 @@ TEST(Scene, ErrorsNameFileLineKeyAndValue) {
   EXPECT_EQ(ErrorOf("control:\n  feedforward_model: magic\n"),
             "s.yaml:2: control.feedforward_model: 'magic' is not one of: paper, lag_compensated");
   EXPECT_EQ(ErrorOf("script:\n  - {t_s: 1, mode: hover}\n"),
-            "s.yaml:2: script.0.mode: 'hover' is not one of: open_loop, position, attitude");
+            "s.yaml:2: script.0.mode: 'hover' is not one of: open_loop, position, attitude, emulate");
 }
 
 TEST(Scene, NonPhysicalInertiaIsRejected) {
