@@ -26,7 +26,7 @@ struct Allocation {
   double beta_rad{0.0};      // servo 2
   bool within_limits{true};  // both servo angles inside their ranges
   bool near_lock{false};     // gimbal-lock neighbourhood: yaw held
-  bool unreachable{false};   // |m_z b_z| > √(P² + Q²): with this tilt no yaw gives the cage x axis
+  bool unreachable{false};  // |m_z b_z| > √(P² + Q²): with this tilt no yaw gives the cage x axis
   double residual_rad{0.0};  // angle between the allocated and the requested cage orientation
 };
 

@@ -17,6 +17,7 @@ FlightController::FlightController(const ControlSpec& spec, const DroneSpec& dro
       rate_every_(StepsPerSample(spec.rates.rate_hz, dt_s, "control.rates.rate_hz")),
       dt_rate_s_(rate_every_ * dt_s),
       dt_attitude_s_(attitude_every_ * dt_s),
+      dt_s_(dt_s),
       servo_model_{Servo(drone.servo1, 0.0), Servo(drone.servo2, 0.0)},
       rotors_(rotors) {
   lead_state_rad_s_.fill(rotors.omega_idle_rad_s());
@@ -48,7 +49,11 @@ void FlightController::PositionLoop(const References& ref, const Measurements& m
   if (ref.mode == FlightMode::kAttitude && ref.thrust_N) {
     out_.thrust_N = *ref.thrust_N;
   } else {
-    const double a_z = ref.a_W.z() + g.kd_z_1_s * e_v.z() + g.kp_z_1_s2 * e_p.z();
+    z_integral_m_s2_ =
+        std::clamp(z_integral_m_s2_ + g.ki_z_1_s3 * e_p.z() * position_every_ * dt_s_,
+                   -g.max_integral_m_s2, g.max_integral_m_s2);
+    const double a_z =
+        ref.a_W.z() + g.kd_z_1_s * e_v.z() + g.kp_z_1_s2 * e_p.z() + z_integral_m_s2_;
     out_.thrust_N = std::max(0.0, mass_kg_ * (gravity_ + a_z));
   }
 

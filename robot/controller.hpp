@@ -49,6 +49,11 @@ struct PositionGainsSpec {
   double kd_xy_1_s{2.2};   // K_D of eq. (14)
   double kp_z_1_s2{3.0};   // K_P of eq. (15)
   double kd_z_1_s{3.0};    // K_D of eq. (15)
+  // Not in the paper (0 = its PD): integral on the altitude error. Rotor-speed noise costs
+  // mean thrust (K_T⟨Ω²⟩ > K_T⟨Ω⟩² only helps the sensed side), which a PD leaves as a few
+  // millimetres of steady sag; the integral removes it. Clamped at ±max_integral_m_s2.
+  double ki_z_1_s3{0.0};
+  double max_integral_m_s2{2.0};
   double max_tilt_deg{20.0};
   // Low-pass, run at the attitude rate, on the roll/pitch demand the position loop holds for
   // a whole position period: without it each 100 Hz update is a small attitude step that the
@@ -97,6 +102,8 @@ void Visit(A& a, PositionGainsSpec& s) {
   a.Field("kd_xy_1_s", s.kd_xy_1_s, Check::NonNegative());
   a.Field("kp_z_1_s2", s.kp_z_1_s2, Check::NonNegative());
   a.Field("kd_z_1_s", s.kd_z_1_s, Check::NonNegative());
+  a.Field("ki_z_1_s3", s.ki_z_1_s3, Check::NonNegative());
+  a.Field("max_integral_m_s2", s.max_integral_m_s2, Check::NonNegative());
   a.Field("max_tilt_deg", s.max_tilt_deg, Check{0.0, 80.0, true, false});
   a.Field("tilt_filter_hz", s.tilt_filter_hz, Check::Positive());
 }
@@ -170,8 +177,10 @@ class FlightController {
   int position_every_, attitude_every_, rate_every_;
   double dt_rate_s_;
   double dt_attitude_s_;
+  double dt_s_;
   std::array<Servo, 2> servo_model_;  // the servos' own PID, as the feedforward estimate
   Vec3 integral_Nm_{Vec3::Zero()};
+  double z_integral_m_s2_{0.0};
   Vec3 prev_error_{Vec3::Zero()};
   Vec3 derivative_{Vec3::Zero()};
   Vec3 prev_feedforward_B_{Vec3::Zero()};

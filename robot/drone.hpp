@@ -46,8 +46,8 @@ struct AirframeSpec {
 struct DroneSpec {
   AirframeSpec airframe;
   RotorSpec rotor;
-  ServoSpec servo1;  // inner ring about the fuselage y axis
-  ServoSpec servo2;  // outer ring + cage about the inner ring x axis
+  ServoSpec servo1;        // inner ring about the fuselage y axis
+  ServoSpec servo2;        // outer ring + cage about the inner ring x axis
   bool fixed_base{false};  // clamped to the world (thrust stand)
   // Initial cage centre; unset: resting on the floor, cage touching it.
   std::optional<std::array<double, 3>> initial_position_m;

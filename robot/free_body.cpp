@@ -24,8 +24,8 @@ FreeBody FreeBody::FromSpec(const TargetSpec& s) {
   FreeBodyState x;
   x.p_W = Vec3(s.position_m[0], s.position_m[1], s.position_m[2]);
   x.v_W = Vec3(s.velocity_m_s[0], s.velocity_m_s[1], s.velocity_m_s[2]);
-  x.q_WC = Quat(RotationFromEuler({DegToRad(s.attitude_deg[0]), DegToRad(s.attitude_deg[1]),
-                                   DegToRad(s.attitude_deg[2])}));
+  x.q_WC = Quat(RotationFromEuler(
+      {DegToRad(s.attitude_deg[0]), DegToRad(s.attitude_deg[1]), DegToRad(s.attitude_deg[2])}));
   x.w_C = Vec3(DegToRad(s.angular_velocity_deg_s[0]), DegToRad(s.angular_velocity_deg_s[1]),
                DegToRad(s.angular_velocity_deg_s[2]));
   return FreeBody(s.mass_kg, Vec3(s.inertia_kg_m2[0], s.inertia_kg_m2[1], s.inertia_kg_m2[2]), x);
@@ -47,8 +47,10 @@ void FreeBody::Step(double dt, const Vec3& force_W, const Vec3& torque_C) {
   };
   const Eigen::Vector4d q0 = Coeffs(x_.q_WC);
   const Derivative k1 = f(x_.v_W, q0, x_.w_C);
-  const Derivative k2 = f(x_.v_W + 0.5 * dt * k1.dv, q0 + 0.5 * dt * k1.dq, x_.w_C + 0.5 * dt * k1.dw);
-  const Derivative k3 = f(x_.v_W + 0.5 * dt * k2.dv, q0 + 0.5 * dt * k2.dq, x_.w_C + 0.5 * dt * k2.dw);
+  const Derivative k2 =
+      f(x_.v_W + 0.5 * dt * k1.dv, q0 + 0.5 * dt * k1.dq, x_.w_C + 0.5 * dt * k1.dw);
+  const Derivative k3 =
+      f(x_.v_W + 0.5 * dt * k2.dv, q0 + 0.5 * dt * k2.dq, x_.w_C + 0.5 * dt * k2.dw);
   const Derivative k4 = f(x_.v_W + dt * k3.dv, q0 + dt * k3.dq, x_.w_C + dt * k3.dw);
   x_.p_W += dt / 6.0 * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
   x_.v_W += dt / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);

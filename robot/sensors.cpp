@@ -83,7 +83,8 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
       const double s = DegToRad(spec_.attitude.noise_deg);
       const double a = std::exp(-dt_imu / spec_.attitude.noise_correlation_s);
       const double b = std::sqrt(1.0 - a * a) * s;
-      for (int i = 0; i < 3; ++i) attitude_error_rad_[i] = a * attitude_error_rad_[i] + b * att_rng_.Normal();
+      for (int i = 0; i < 3; ++i)
+        attitude_error_rad_[i] = a * attitude_error_rad_[i] + b * att_rng_.Normal();
       att.roll_rad += attitude_error_rad_[0];
       att.pitch_rad += attitude_error_rad_[1];
       att.yaw_rad = WrapAngle(att.yaw_rad + attitude_error_rad_[2]);

@@ -26,7 +26,7 @@ struct ImuSpec {
   double accel_bias_m_s2{2e-2};  // turn-on bias, 1σ per axis
 };
 struct AttitudeEstimateSpec {
-  double delay_s{0.01};    // filter lag of the onboard estimate
+  double delay_s{0.01};  // filter lag of the onboard estimate
   // Estimate error per angle: a first-order Gauss–Markov process (what a filter's output error
   // looks like: correlated, not white at the sample rate) of this stationary 1σ ...
   double noise_deg{0.05};
@@ -122,7 +122,7 @@ class Sensors {
   Rng gyro_rng_, accel_rng_, att_rng_, mocap_rng_;
   Vec3 gyro_bias_, accel_bias_;
   Vec3 attitude_error_rad_{Vec3::Zero()};  // Gauss–Markov state (roll, pitch, yaw)
-  std::vector<Sample> history_;  // ring buffer of past truth, one entry per physics step
+  std::vector<Sample> history_;            // ring buffer of past truth, one entry per physics step
   std::int64_t history_count_{0};
   bool have_mocap_{false};
   Vec3 last_mocap_p_{Vec3::Zero()};

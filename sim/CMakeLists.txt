@@ -1,4 +1,6 @@
 add_library(zerog_sim
+  ideal.cpp
+  run.cpp
   run_writer.cpp
   scene.cpp
   trial.cpp

@@ -57,6 +57,11 @@ void RunWriter::WriteEvent(const Json& event) {
   std::fflush(events_);
 }
 
+void RunWriter::WriteJson(const std::filesystem::path& path, const Json& j) {
+  std::filesystem::create_directories(path.parent_path());
+  WriteText(path, j.dump(2) + "\n");
+}
+
 void RunWriter::WriteSummary(const Json& summary) {
   std::fflush(csv_);
   WriteText(dir_ / "summary.json", summary.dump(2) + "\n");

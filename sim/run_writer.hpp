@@ -25,6 +25,8 @@ class RunWriter {
   void WriteEvent(const Json& event);
   void WriteSummary(const Json& summary);
   const std::filesystem::path& dir() const { return dir_; }
+  // A JSON file on its own (creating its folder).
+  static void WriteJson(const std::filesystem::path& path, const Json& j);
 
  private:
   std::filesystem::path dir_;

@@ -61,7 +61,7 @@ struct SceneSpec {
   DroneSpec drone;
   SensorsSpec sensors;
   ControlSpec control;
-  TargetSpec target;        // the virtual free body, released by a script entry `mode: emulate`
+  TargetSpec target;  // the virtual free body, released by a script entry `mode: emulate`
   EmulationSpec emulation;
   LogSpec log;
   MetricsSpec metrics;

@@ -394,8 +394,12 @@ void Trial::Envelope(const char* what, bool now, double value, double limit, con
   }
   if (now) {
     if (!v->active) {
-      Event({{"t_s", time_s()}, {"type", "envelope_start"}, {"what", what}, {"value", value},
-             {"limit", limit}, {"unit", unit}});
+      Event({{"t_s", time_s()},
+             {"type", "envelope_start"},
+             {"what", what},
+             {"value", value},
+             {"limit", limit},
+             {"unit", unit}});
     }
     v->active = true;
     v->duration_s += dt_s_;
@@ -426,8 +430,8 @@ void Trial::UpdateEmulation(const DroneState& s) {
   const char* rate_name[2] = {"servo1 rate", "servo2 rate"};
   for (int j = 0; j < 2; ++j) {
     const double rate = std::abs(refs_.servo_rad[j] - prev_servo_ref_[j]) / dt_s_;
-    Envelope(rate_name[j], rate > servo[j]->no_load_speed_rad_s, rate, servo[j]->no_load_speed_rad_s,
-             "rad/s");
+    Envelope(rate_name[j], rate > servo[j]->no_load_speed_rad_s, rate,
+             servo[j]->no_load_speed_rad_s, "rad/s");
   }
   const double yaw_rate = RadToDeg(std::abs(WrapAngle(refs_.yaw_rad - prev_yaw_ref_))) / dt_s_;
   const double max_yaw = scene_.control.attitude.max_rate_deg_s;
@@ -467,33 +471,63 @@ void Trial::Log(const DroneState& s) {
     log_row_[n++] = value;
   };
   col("t_s", time_s());
-  col("x_m", s.p_W.x()); col("y_m", s.p_W.y()); col("z_m", s.p_W.z());
-  col("x_ref_m", refs_.p_W.x()); col("y_ref_m", refs_.p_W.y()); col("z_ref_m", refs_.p_W.z());
-  col("vx_m_s", s.v_W.x()); col("vy_m_s", s.v_W.y()); col("vz_m_s", s.v_W.z());
-  col("roll_deg", RadToDeg(e.roll_rad)); col("pitch_deg", RadToDeg(e.pitch_rad));
+  col("x_m", s.p_W.x());
+  col("y_m", s.p_W.y());
+  col("z_m", s.p_W.z());
+  col("x_ref_m", refs_.p_W.x());
+  col("y_ref_m", refs_.p_W.y());
+  col("z_ref_m", refs_.p_W.z());
+  col("vx_m_s", s.v_W.x());
+  col("vy_m_s", s.v_W.y());
+  col("vz_m_s", s.v_W.z());
+  col("roll_deg", RadToDeg(e.roll_rad));
+  col("pitch_deg", RadToDeg(e.pitch_rad));
   col("yaw_deg", RadToDeg(e.yaw_rad));
   col("roll_ref_deg", open ? nan : RadToDeg(u.attitude_ref.roll_rad));
   col("pitch_ref_deg", open ? nan : RadToDeg(u.attitude_ref.pitch_rad));
   col("yaw_ref_deg", open ? nan : RadToDeg(u.attitude_ref.yaw_rad));
-  col("p_rad_s", s.w_B.x()); col("q_rad_s", s.w_B.y()); col("r_rad_s", s.w_B.z());
-  col("servo1_deg", RadToDeg(s.alpha_rad)); col("servo2_deg", RadToDeg(s.beta_rad));
+  col("p_rad_s", s.w_B.x());
+  col("q_rad_s", s.w_B.y());
+  col("r_rad_s", s.w_B.z());
+  col("servo1_deg", RadToDeg(s.alpha_rad));
+  col("servo2_deg", RadToDeg(s.beta_rad));
   col("servo1_ref_deg", RadToDeg(refs_.servo_rad[0]));
   col("servo2_ref_deg", RadToDeg(refs_.servo_rad[1]));
-  col("servo1_torque_Nm", servo_torque_[0]); col("servo2_torque_Nm", servo_torque_[1]);
-  col("thrust_N", total_thrust_N()); col("thrust_ref_N", open ? nan : u.thrust_N);
-  col("omega1_rad_s", omega_[0]); col("omega2_rad_s", omega_[1]);
-  col("omega3_rad_s", omega_[2]); col("omega4_rad_s", omega_[3]);
-  col("throttle1", u.throttle[0]); col("throttle2", u.throttle[1]);
-  col("throttle3", u.throttle[2]); col("throttle4", u.throttle[3]);
-  col("ff_x_Nm", u.feedforward_B.x()); col("ff_y_Nm", u.feedforward_B.y());
+  col("servo1_torque_Nm", servo_torque_[0]);
+  col("servo2_torque_Nm", servo_torque_[1]);
+  col("thrust_N", total_thrust_N());
+  col("thrust_ref_N", open ? nan : u.thrust_N);
+  col("omega1_rad_s", omega_[0]);
+  col("omega2_rad_s", omega_[1]);
+  col("omega3_rad_s", omega_[2]);
+  col("omega4_rad_s", omega_[3]);
+  col("throttle1", u.throttle[0]);
+  col("throttle2", u.throttle[1]);
+  col("throttle3", u.throttle[2]);
+  col("throttle4", u.throttle[3]);
+  col("ff_x_Nm", u.feedforward_B.x());
+  col("ff_y_Nm", u.feedforward_B.y());
   col("ff_z_Nm", u.feedforward_B.z());
-  col("cage_x_m", s.p_W.x()); col("cage_y_m", s.p_W.y()); col("cage_z_m", s.p_W.z());
-  col("cage_qw", q.w()); col("cage_qx", q.x()); col("cage_qy", q.y()); col("cage_qz", q.z());
-  col("cage_vx_m_s", s.v_W.x()); col("cage_vy_m_s", s.v_W.y()); col("cage_vz_m_s", s.v_W.z());
-  col("cage_wx_rad_s", wc.x()); col("cage_wy_rad_s", wc.y()); col("cage_wz_rad_s", wc.z());
-  col("cage_ref_x_m", ref_p.x()); col("cage_ref_y_m", ref_p.y()); col("cage_ref_z_m", ref_p.z());
-  col("cage_ref_qw", ref_q.w()); col("cage_ref_qx", ref_q.x());
-  col("cage_ref_qy", ref_q.y()); col("cage_ref_qz", ref_q.z());
+  col("cage_x_m", s.p_W.x());
+  col("cage_y_m", s.p_W.y());
+  col("cage_z_m", s.p_W.z());
+  col("cage_qw", q.w());
+  col("cage_qx", q.x());
+  col("cage_qy", q.y());
+  col("cage_qz", q.z());
+  col("cage_vx_m_s", s.v_W.x());
+  col("cage_vy_m_s", s.v_W.y());
+  col("cage_vz_m_s", s.v_W.z());
+  col("cage_wx_rad_s", wc.x());
+  col("cage_wy_rad_s", wc.y());
+  col("cage_wz_rad_s", wc.z());
+  col("cage_ref_x_m", ref_p.x());
+  col("cage_ref_y_m", ref_p.y());
+  col("cage_ref_z_m", ref_p.z());
+  col("cage_ref_qw", ref_q.w());
+  col("cage_ref_qx", ref_q.x());
+  col("cage_ref_qy", ref_q.y());
+  col("cage_ref_qz", ref_q.z());
   col("motor_saturated", static_cast<double>(!open && u.mix.saturated()));
   col("mode", static_cast<double>(refs_.mode));
   if (!header_written_) {
@@ -604,8 +638,12 @@ Json Trial::Summary() const {
   if (virtual_) {
     Json v = Json::array();
     for (const auto& x : violations_) {
-      v.push_back({{"what", x.what}, {"first_s", x.first_s}, {"duration_s", x.duration_s},
-                   {"worst", x.worst}, {"limit", x.limit}, {"unit", x.unit}});
+      v.push_back({{"what", x.what},
+                   {"first_s", x.first_s},
+                   {"duration_s", x.duration_s},
+                   {"worst", x.worst},
+                   {"limit", x.limit},
+                   {"unit", x.unit}});
     }
     j["envelope"] = {{"ok", violations_.empty()}, {"violations", v}};
   } else {

@@ -84,7 +84,8 @@ TEST(Allocator, GimbalLockIsReportedNotHidden) {
   const Allocation a = alloc.Solve(M, DegToRad(3), DegToRad(-2), prev);
   EXPECT_TRUE(a.near_lock);
   EXPECT_DOUBLE_EQ(a.yaw_rad, 0.3);  // yaw held
-  const Mat3 got = AttitudeAllocator::CageFrom(a.yaw_rad, DegToRad(3), DegToRad(-2), a.alpha_rad, a.beta_rad);
+  const Mat3 got =
+      AttitudeAllocator::CageFrom(a.yaw_rad, DegToRad(3), DegToRad(-2), a.alpha_rad, a.beta_rad);
   EXPECT_NEAR(a.residual_rad, Eigen::AngleAxisd(got.transpose() * M).angle(), 1e-12);
 }
 

@@ -30,8 +30,9 @@ TEST(Scene, ErrorsNameFileLineKeyAndValue) {
             "s.yaml:3: drone.airframe.inertia_kg_m2: '[1, 2]' must be a list of 3 numbers");
   EXPECT_EQ(ErrorOf("control:\n  feedforward_model: magic\n"),
             "s.yaml:2: control.feedforward_model: 'magic' is not one of: paper, lag_compensated");
-  EXPECT_EQ(ErrorOf("script:\n  - {t_s: 1, mode: hover}\n"),
-            "s.yaml:2: script.0.mode: 'hover' is not one of: open_loop, position, attitude, emulate");
+  EXPECT_EQ(
+      ErrorOf("script:\n  - {t_s: 1, mode: hover}\n"),
+      "s.yaml:2: script.0.mode: 'hover' is not one of: open_loop, position, attitude, emulate");
 }
 
 TEST(Scene, NonPhysicalInertiaIsRejected) {

@@ -1,0 +1,169 @@
+#include "sim/ideal.hpp"
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/ConstraintSolver/btSequentialImpulseConstraintSolver.h>
+#include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+
+#include <cmath>
+
+#include "robot/bullet_eigen.hpp"
+
+namespace zerog {
+
+IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesystem::path>& out)
+    : scene_(scene),
+      dt_s_(scene.physics.dt_s),
+      total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)) {
+  wall_start_ = std::chrono::steady_clock::now();
+  for (const ScriptEntry& e : scene.script) {
+    if (e.mode == FlightMode::kEmulate) {
+      release_s_ = e.t_s;
+      break;
+    }
+  }
+  const TargetSpec& t = scene.target;
+  inertia_kg_m2_ = Vec3(t.inertia_kg_m2[0], t.inertia_kg_m2[1], t.inertia_kg_m2[2]);
+
+  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                     solver_.get(), config_.get());
+  world_->setGravity(btVector3(0, 0, 0));
+
+  shape_ = std::make_unique<btSphereShape>(scene.drone.airframe.cage_radius_m);
+  const FreeBody initial = FreeBody::FromSpec(t);
+  btTransform tr;
+  tr.setOrigin(ToBt(initial.state().p_W));
+  tr.setRotation(ToBt(initial.state().q_WC));
+  btRigidBody::btRigidBodyConstructionInfo info(t.mass_kg, nullptr, shape_.get(),
+                                                ToBt(inertia_kg_m2_));
+  info.m_startWorldTransform = tr;
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  info.m_linearSleepingThreshold = 0.0;
+  info.m_angularSleepingThreshold = 0.0;
+  body_ = std::make_unique<btRigidBody>(info);
+  body_->setFlags(body_->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+  body_->setActivationState(DISABLE_DEACTIVATION);
+  world_->addRigidBody(body_.get());
+
+  if (out) {
+    writer_ = std::make_unique<RunWriter>(*out);
+    writer_->WriteSceneEcho(SceneToYaml(scene_));
+    writer_->WriteHeader({"t_s", "cage_x_m", "cage_y_m", "cage_z_m", "cage_qw", "cage_qx",
+                          "cage_qy", "cage_qz", "cage_vx_m_s", "cage_vy_m_s", "cage_vz_m_s",
+                          "cage_wx_rad_s", "cage_wy_rad_s", "cage_wz_rad_s"});
+  }
+  Log();
+}
+
+IdealTrial::~IdealTrial() { world_->removeRigidBody(body_.get()); }
+
+FreeBodyState IdealTrial::state() const {
+  FreeBodyState x;
+  const btTransform& tr = body_->getCenterOfMassTransform();
+  x.p_W = FromBt(tr.getOrigin());
+  x.q_WC = FromBt(tr.getRotation()).normalized();
+  x.v_W = FromBt(body_->getLinearVelocity());
+  x.w_C = x.q_WC.conjugate() * FromBt(body_->getAngularVelocity());
+  return x;
+}
+
+Vec3 IdealTrial::AngularMomentum_W() const {
+  const FreeBodyState x = state();
+  return x.q_WC * inertia_kg_m2_.cwiseProduct(x.w_C);
+}
+
+double IdealTrial::KineticEnergy_J() const {
+  const FreeBodyState x = state();
+  return 0.5 * scene_.target.mass_kg * x.v_W.squaredNorm() +
+         0.5 * x.w_C.dot(inertia_kg_m2_.cwiseProduct(x.w_C));
+}
+
+bool IdealTrial::Step() {
+  if (step_ >= total_steps_) return false;
+  if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
+    const FreeBody initial = FreeBody::FromSpec(scene_.target);
+    body_->setLinearVelocity(ToBt(initial.state().v_W));
+    body_->setAngularVelocity(ToBt(initial.w_W()));
+    released_ = true;
+    H0_W_ = AngularMomentum_W();
+    T0_J_ = KineticEnergy_J();
+    if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "release"}});
+  }
+  if (released_) world_->stepSimulation(dt_s_, 1, dt_s_);
+  ++step_;
+  if (released_) {
+    const double h = H0_W_.norm();
+    if (h > 0) max_h_drift_ = std::max(max_h_drift_, (AngularMomentum_W() - H0_W_).norm() / h);
+    if (T0_J_ > 0) max_t_drift_ = std::max(max_t_drift_, std::abs(KineticEnergy_J() / T0_J_ - 1));
+  }
+  if (step_ % StepsPerSample(scene_.log.rate_hz, dt_s_, "log.rate_hz") == 0) Log();
+  return step_ < total_steps_;
+}
+
+void IdealTrial::Log() {
+  const FreeBodyState x = state();
+  Quat q = x.q_WC;
+  if (!cage_log_.empty() && q.coeffs().dot(cage_log_.back().q_WC.coeffs()) < 0) q.coeffs() *= -1;
+  cage_log_.push_back({time_s(), x.p_W, q});
+  if (!writer_) return;
+  const Vec3 w = q * x.w_C;
+  const double row[] = {time_s(), x.p_W.x(), x.p_W.y(), x.p_W.z(), q.w(), q.x(), q.y(),
+                        q.z(),    x.v_W.x(), x.v_W.y(), x.v_W.z(), w.x(), w.y(), w.z()};
+  writer_->WriteRow(row, sizeof(row) / sizeof(row[0]));
+}
+
+Json IdealTrial::Run() {
+  while (Step()) {
+  }
+  Json j;
+  j["status"] = "ok";
+  j["mode"] = "ideal";
+  j["scene"] = scene_.name;
+  j["seed"] = scene_.seed;
+  j["sim_time_s"] = time_s();
+  j["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  j["steps"] = step_;
+  j["release_s"] = release_s_;
+  // How well Bullet's integrator keeps the invariants of torque-free motion.
+  j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
+                {"kinetic_energy_drift_rel", max_t_drift_}};
+  if (writer_) {
+    writer_->WriteEvent({{"t_s", time_s()}, {"type", "end"}, {"status", "ok"}});
+    writer_->WriteSummary(j);
+  }
+  return j;
+}
+
+PoseComparison CompareCageLogs(const std::vector<Trial::CageSample>& a,
+                               const std::vector<Trial::CageSample>& b, double from_s,
+                               double to_s) {
+  PoseComparison c;
+  double sp = 0.0, sa = 0.0;
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (a[i].t_s < from_s - 1e-9 || a[i].t_s >= to_s) continue;
+    const double dp = (a[i].p_W - b[i].p_W).norm();
+    const double da = RadToDeg(a[i].q_WC.angularDistance(b[i].q_WC));
+    sp += dp * dp;
+    sa += da * da;
+    c.pos_err_max_m = std::max(c.pos_err_max_m, dp);
+    c.att_err_max_deg = std::max(c.att_err_max_deg, da);
+    ++c.samples;
+  }
+  if (c.samples > 0) {
+    c.pos_err_rms_m = std::sqrt(sp / c.samples);
+    c.att_err_rms_deg = std::sqrt(sa / c.samples);
+  }
+  return c;
+}
+
+}  // namespace zerog

@@ -1,0 +1,81 @@
+// The ideal reference (DESIGN §4): the same scene with the cage as one free rigid body of the
+// target's mass and inertia in a zero-g Bullet world: what the emulation imitates. The body
+// rests at the target's initial pose until the release (the first script entry `mode:
+// emulate`; t = 0 when there is none), then moves from the target's initial velocities.
+// Bullet's btRigidBody integrates the gyroscopic term only with
+// BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY set, which is set here.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "robot/free_body.hpp"
+#include "sim/run_writer.hpp"
+#include "sim/scene.hpp"
+#include "sim/trial.hpp"
+
+class btDefaultCollisionConfiguration;
+class btCollisionDispatcher;
+class btBroadphaseInterface;
+class btSequentialImpulseConstraintSolver;
+class btDiscreteDynamicsWorld;
+class btCollisionShape;
+class btRigidBody;
+
+namespace zerog {
+
+class IdealTrial {
+ public:
+  explicit IdealTrial(const SceneSpec& scene,
+                      const std::optional<std::filesystem::path>& out_dir = std::nullopt);
+  ~IdealTrial();
+
+  bool Step();
+  Json Run();
+
+  double time_s() const { return static_cast<double>(step_) * dt_s_; }
+  double release_s() const { return release_s_; }
+  FreeBodyState state() const;
+  Vec3 AngularMomentum_W() const;
+  double KineticEnergy_J() const;
+  const std::vector<Trial::CageSample>& cage_log() const { return cage_log_; }
+
+ private:
+  void Log();
+
+  SceneSpec scene_;
+  double dt_s_;
+  std::int64_t total_steps_, step_{0};
+  double release_s_{0.0};
+  bool released_{false};
+  Vec3 inertia_kg_m2_;
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::unique_ptr<btCollisionShape> shape_;
+  std::unique_ptr<btRigidBody> body_;
+  std::unique_ptr<RunWriter> writer_;
+  std::vector<Trial::CageSample> cage_log_;
+  Vec3 H0_W_{Vec3::Zero()};
+  double T0_J_{0.0};
+  double max_h_drift_{0.0}, max_t_drift_{0.0};
+  std::chrono::steady_clock::time_point wall_start_;
+};
+
+// Cage pose error between two logs sampled at the same instants, over [from_s, to_s).
+struct PoseComparison {
+  double pos_err_rms_m{0.0};
+  double att_err_rms_deg{0.0};
+  double pos_err_max_m{0.0};
+  double att_err_max_deg{0.0};
+  int samples{0};
+};
+PoseComparison CompareCageLogs(const std::vector<Trial::CageSample>& a,
+                               const std::vector<Trial::CageSample>& b, double from_s, double to_s);
+
+}  // namespace zerog
