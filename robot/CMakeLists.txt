@@ -1,6 +1,7 @@
 add_library(zerog_robot
   allocator.cpp
   free_body.cpp
+  ft_sensor.cpp
   controller.cpp
   drone.cpp
   mixer.cpp

@@ -159,6 +159,11 @@ void DroneBody::AddServoTorques(double tau1_Nm, double tau2_Nm) {
   mb_->addJointTorque(1, tau2_Nm);
 }
 
+void DroneBody::AddCageWrench_W(const Vec3& f, const Vec3& tau) {
+  mb_->addLinkForce(1, ToBt(f));
+  mb_->addLinkTorque(1, ToBt(tau));
+}
+
 Vec3 DroneBody::BaseAngularMomentum_W() const {
   const DroneState s = State();
   return s.R_WB * split_.base_inertia_kg_m2.asDiagonal() * s.w_B;

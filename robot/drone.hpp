@@ -126,6 +126,8 @@ class DroneBody {
   void AddForceAtPoint_B(const Vec3& f_B, const Vec3& point_B);  // at a point of the fuselage
   void AddTorque_B(const Vec3& tau_B);
   void AddServoTorques(double tau1_Nm, double tau2_Nm);
+  // An external wrench on the cage (world frame; torque about the cage centre).
+  void AddCageWrench_W(const Vec3& force_W, const Vec3& torque_W);
 
   // Total angular momentum of the three bodies about the common COM, world frame, N·m·s.
   Vec3 AngularMomentum_W() const;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot/drone.hpp"
+#include "robot/ft_sensor.hpp"
 #include "robot/random.hpp"
 #include "robot/rotation.hpp"
 #include "robot/settings.hpp"
@@ -48,6 +49,7 @@ struct SensorsSpec {
   AttitudeEstimateSpec attitude;
   MocapSpec mocap;
   EncoderSpec encoder;
+  ForceTorqueSpec force_torque;
 };
 
 template <class A>
@@ -84,6 +86,7 @@ void Visit(A& a, SensorsSpec& s) {
   a.Section("attitude", s.attitude);
   a.Section("mocap", s.mocap);
   a.Section("encoder", s.encoder);
+  a.Section("force_torque", s.force_torque);
 }
 
 // What the flight controller sees.

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libbullet-dev        # Bullet 3.24; the project links its double-precision (-float64) build
   libeigen3-dev        # linear algebra, quaternions
+  libfcl-dev           # contact queries: broadphase, narrowphase, distances
   libyaml-cpp-dev      # scene files, with line numbers for error messages
   libcli11-dev         # command line
   nlohmann-json3-dev   # summary.json, events.jsonl

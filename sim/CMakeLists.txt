@@ -1,5 +1,8 @@
 add_library(zerog_sim
+  cage_contacts.cpp
+  contact.cpp
   ideal.cpp
+  probe.cpp
   run.cpp
   run_writer.cpp
   scene.cpp
@@ -7,7 +10,7 @@ add_library(zerog_sim
   world.cpp
   yaml_archive.cpp)
 add_library(zerog::sim ALIAS zerog_sim)
-target_link_libraries(zerog_sim PUBLIC zerog::robot yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(zerog_sim PUBLIC zerog::robot yaml-cpp nlohmann_json::nlohmann_json fcl)
 zerog_warnings(zerog_sim)
 
 add_executable(zerog zerog_main.cpp)

@@ -17,7 +17,8 @@ namespace zerog {
 IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesystem::path>& out)
     : scene_(scene),
       dt_s_(scene.physics.dt_s),
-      total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)) {
+      total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)),
+      contacts_(scene) {
   wall_start_ = std::chrono::steady_clock::now();
   for (const ScriptEntry& e : scene.script) {
     if (e.mode == FlightMode::kEmulate) {
@@ -58,7 +59,8 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
     writer_->WriteSceneEcho(SceneToYaml(scene_));
     writer_->WriteHeader({"t_s", "cage_x_m", "cage_y_m", "cage_z_m", "cage_qw", "cage_qx",
                           "cage_qy", "cage_qz", "cage_vx_m_s", "cage_vy_m_s", "cage_vz_m_s",
-                          "cage_wx_rad_s", "cage_wy_rad_s", "cage_wz_rad_s"});
+                          "cage_wx_rad_s", "cage_wy_rad_s", "cage_wz_rad_s", "fc_x_N", "fc_y_N",
+                          "fc_z_N", "tc_x_Nm", "tc_y_Nm", "tc_z_Nm", "energy_real_J"});
   }
   Log();
 }
@@ -97,9 +99,26 @@ bool IdealTrial::Step() {
     T0_J_ = KineticEnergy_J();
     if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "release"}});
   }
-  if (released_) world_->stepSimulation(dt_s_, 1, dt_s_);
+  if (released_) {
+    const FreeBodyState x = state();
+    contacts_.Compute(time_s(), x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C);
+    if (contacts_.in_contact()) {
+      body_->applyCentralForce(ToBt(contacts_.force_W()));
+      body_->applyTorque(ToBt(contacts_.torque_W()));
+      energy_J_ +=
+          (contacts_.force_W().dot(x.v_W) + contacts_.torque_W().dot(x.q_WC * x.w_C)) * dt_s_;
+    }
+    world_->stepSimulation(dt_s_, 1, dt_s_);
+  }
   ++step_;
   if (released_) {
+    std::vector<Json> events;
+    contacts_.Account(time_s(), dt_s_, events);
+    for (auto& e : events) {
+      if (writer_) writer_->WriteEvent(e);
+    }
+  }
+  if (released_ && contacts_.episodes().empty()) {
     const double h = H0_W_.norm();
     if (h > 0) max_h_drift_ = std::max(max_h_drift_, (AngularMomentum_W() - H0_W_).norm() / h);
     if (T0_J_ > 0) max_t_drift_ = std::max(max_t_drift_, std::abs(KineticEnergy_J() / T0_J_ - 1));
@@ -112,11 +131,14 @@ void IdealTrial::Log() {
   const FreeBodyState x = state();
   Quat q = x.q_WC;
   if (!cage_log_.empty() && q.coeffs().dot(cage_log_.back().q_WC.coeffs()) < 0) q.coeffs() *= -1;
-  cage_log_.push_back({time_s(), x.p_W, q});
-  if (!writer_) return;
   const Vec3 w = q * x.w_C;
-  const double row[] = {time_s(), x.p_W.x(), x.p_W.y(), x.p_W.z(), q.w(), q.x(), q.y(),
-                        q.z(),    x.v_W.x(), x.v_W.y(), x.v_W.z(), w.x(), w.y(), w.z()};
+  cage_log_.push_back({time_s(), x.p_W, q, x.v_W, w});
+  if (!writer_) return;
+  const Vec3& f = contacts_.force_W();
+  const Vec3& tq = contacts_.torque_W();
+  const double row[] = {time_s(), x.p_W.x(), x.p_W.y(), x.p_W.z(), q.w(), q.x(), q.y(), q.z(),
+                        x.v_W.x(), x.v_W.y(), x.v_W.z(), w.x(), w.y(), w.z(), f.x(), f.y(),
+                        f.z(), tq.x(), tq.y(), tq.z(), energy_J_};
   writer_->WriteRow(row, sizeof(row) / sizeof(row[0]));
 }
 
@@ -134,8 +156,11 @@ Json IdealTrial::Run() {
   j["steps"] = step_;
   j["release_s"] = release_s_;
   // How well Bullet's integrator keeps the invariants of torque-free motion.
+  // Drifts are those of torque-free motion, counted until the first contact.
   j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
                 {"kinetic_energy_drift_rel", max_t_drift_}};
+  j["contact"] = contacts_.Summary();
+  if (contacts_.has_probe()) j["contact"]["energy_real_J"] = energy_J_;
   if (writer_) {
     writer_->WriteEvent({{"t_s", time_s()}, {"type", "end"}, {"status", "ok"}});
     writer_->WriteSummary(j);

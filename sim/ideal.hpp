@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "robot/free_body.hpp"
+#include "sim/cage_contacts.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
@@ -42,6 +43,7 @@ class IdealTrial {
   Vec3 AngularMomentum_W() const;
   double KineticEnergy_J() const;
   const std::vector<Trial::CageSample>& cage_log() const { return cage_log_; }
+  const CageContacts& contacts() const { return contacts_; }
 
  private:
   void Log();
@@ -51,6 +53,8 @@ class IdealTrial {
   std::int64_t total_steps_, step_{0};
   double release_s_{0.0};
   bool released_{false};
+  CageContacts contacts_;
+  double energy_J_{0.0};  // work of the contact on the body
   Vec3 inertia_kg_m2_;
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;

@@ -8,6 +8,63 @@
 namespace zerog {
 
 namespace {
+// Cage velocity change across the contacts of a run: mean velocity over a window before the
+// first contact and over one after the last, from the logged cage states.
+struct ContactOutcome {
+  bool valid{false};
+  Vec3 dv_W{Vec3::Zero()}, dw_W{Vec3::Zero()};
+  Vec3 impulse_Ns{Vec3::Zero()};
+  double restitution{0.0};
+  int episodes{0};
+};
+
+ContactOutcome Outcome(const std::vector<Trial::CageSample>& log, const CageContacts& contacts,
+                       const SceneSpec& scene) {
+  ContactOutcome o;
+  const auto& ep = contacts.episodes();
+  o.episodes = static_cast<int>(ep.size());
+  if (ep.empty() || ep.back().end_s < 0) return o;
+  const double t0 = ep.front().start_s, t1 = ep.back().end_s;
+  auto mean = [&](double a, double b, Vec3& v, Vec3& w) {
+    v.setZero();
+    w.setZero();
+    int n = 0;
+    for (const auto& s : log) {
+      if (s.t_s >= a && s.t_s <= b) {
+        v += s.v_W;
+        w += s.w_W;
+        ++n;
+      }
+    }
+    if (n) {
+      v /= n;
+      w /= n;
+    }
+    return n > 0;
+  };
+  // Windows: 0.3–0.05 s before the first contact, 0.2–0.5 s after the last: clear of the
+  // contact itself, long enough to average the emulated cage's tracking noise.
+  Vec3 v0, w0, v1, w1;
+  if (!mean(t0 - 0.3, t0 - 0.05, v0, w0) || !mean(t1 + 0.2, t1 + 0.5, v1, w1)) return o;
+  o.valid = true;
+  o.dv_W = v1 - v0;
+  o.dw_W = w1 - w0;
+  for (const auto& e : ep) o.impulse_Ns += e.impulse_Ns;
+  // Restitution along the probe's line: relative normal speed after over before.
+  Probe probe(scene.probe);
+  Vec3 pp, vp0, vp1;
+  probe.At(t0, pp, vp0);
+  probe.At(t1, pp, vp1);
+  const Vec3& d = probe.direction();
+  const double before = (v0 - vp0).dot(d), after = (v1 - vp1).dot(d);
+  o.restitution = std::abs(before) > 1e-9 ? -after / before : 0.0;
+  return o;
+}
+
+Json RelErr(const Vec3& a, const Vec3& b, double floor) {
+  return b.norm() > floor ? Json((a - b).norm() / b.norm()) : Json(nullptr);
+}
+
 std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::path>& dir,
                                          const char* name) {
   if (!dir) return std::nullopt;
@@ -37,10 +94,17 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   IdealTrial ideal(scene, Sub(out_dir, "ideal"));
   const Json ideal_summary = ideal.Run();
 
-  // Before contact (there is none yet: the whole run after the release), from metrics.from_s.
+  // Before contact: from metrics.from_s (after the release) to the first contact of either run.
   const double from = std::max(scene.metrics.from_s, ideal.release_s());
-  const PoseComparison c =
-      CompareCageLogs(trial.cage_log(), ideal.cage_log(), from, scene.duration_s + 1.0);
+  double to = scene.duration_s + 1.0;
+  for (const CageContacts* cc : {&trial.contacts(), &ideal.contacts()}) {
+    if (!cc->episodes().empty()) to = std::min(to, cc->episodes().front().start_s);
+  }
+  const PoseComparison c = CompareCageLogs(trial.cage_log(), ideal.cage_log(), from, to);
+  const ContactOutcome oe = Outcome(trial.cage_log(), trial.contacts(), scene);
+  const ContactOutcome oi = Outcome(ideal.cage_log(), ideal.contacts(), scene);
+  const bool after = oe.valid && oi.valid;
+  auto num = [](bool ok, double v) { return ok ? Json(v) : Json(nullptr); };
   Json j;
   j["status"] = trial.status();
   j["mode"] = "both";
@@ -50,18 +114,33 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   j["wall_time_s"] =
       emulated["wall_time_s"].get<double>() + ideal_summary["wall_time_s"].get<double>();
   j["steps"] = trial.steps();
-  j["fidelity"] = {
-      {"window_s", {from, trial.time_s()}},
-      {"samples", c.samples},
-      {"pre_contact_pos_err_rms_m", c.samples ? Json(c.pos_err_rms_m) : Json(nullptr)},
-      {"pre_contact_att_err_rms_deg", c.samples ? Json(c.att_err_rms_deg) : Json(nullptr)},
-      {"pre_contact_pos_err_max_m", c.samples ? Json(c.pos_err_max_m) : Json(nullptr)},
-      {"pre_contact_att_err_max_deg", c.samples ? Json(c.att_err_max_deg) : Json(nullptr)},
-      {"delta_v_err_rel", nullptr},
-      {"delta_w_err_rel", nullptr},
-      {"impulse_err_rel", nullptr},
-      {"energy_injected_J", nullptr},
-      {"outcomes_agree", nullptr}};
+  Json f;
+  f["window_s"] = {from, std::min(to, trial.time_s())};
+  f["samples"] = c.samples;
+  f["pre_contact_pos_err_rms_m"] = num(c.samples > 0, c.pos_err_rms_m);
+  f["pre_contact_att_err_rms_deg"] = num(c.samples > 0, c.att_err_rms_deg);
+  f["pre_contact_pos_err_max_m"] = num(c.samples > 0, c.pos_err_max_m);
+  f["pre_contact_att_err_max_deg"] = num(c.samples > 0, c.att_err_max_deg);
+  f["delta_v_emulated_m_s"] = num(after, oe.dv_W.norm());
+  f["delta_v_ideal_m_s"] = num(after, oi.dv_W.norm());
+  f["delta_v_err_rel"] = after ? RelErr(oe.dv_W, oi.dv_W, 1e-6) : Json(nullptr);
+  f["delta_w_emulated_deg_s"] = num(after, RadToDeg(oe.dw_W.norm()));
+  f["delta_w_ideal_deg_s"] = num(after, RadToDeg(oi.dw_W.norm()));
+  // Relative only where the ideal body spins up measurably (> 0.1°/s).
+  f["delta_w_err_rel"] = after ? RelErr(oe.dw_W, oi.dw_W, DegToRad(0.1)) : Json(nullptr);
+  f["impulse_emulated_Ns"] = num(after, oe.impulse_Ns.norm());
+  f["impulse_ideal_Ns"] = num(after, oi.impulse_Ns.norm());
+  f["impulse_err_rel"] = after ? RelErr(oe.impulse_Ns, oi.impulse_Ns, 1e-9) : Json(nullptr);
+  f["restitution_emulated"] = num(after, oe.restitution);
+  f["restitution_ideal"] = num(after, oi.restitution);
+  f["energy_injected_J"] =
+      emulated["contact"].contains("energy_injected_J") ? emulated["contact"]["energy_injected_J"]
+                                                        : Json(nullptr);
+  f["contacts_emulated"] = oe.episodes;
+  f["contacts_ideal"] = oi.episodes;
+  f["outcomes_agree"] =
+      (oe.episodes || oi.episodes) ? Json(oe.episodes == oi.episodes) : Json(nullptr);
+  j["fidelity"] = f;
   j["emulated"] = emulated;
   j["ideal"] = ideal_summary;
   if (out_dir) {

@@ -13,6 +13,8 @@
 #include "robot/free_body.hpp"
 #include "robot/sensors.hpp"
 #include "robot/settings.hpp"
+#include "sim/contact.hpp"
+#include "sim/probe.hpp"
 #include "sim/scene_error.hpp"
 
 namespace zerog {
@@ -23,6 +25,11 @@ struct PhysicsSpec {
   double floor_friction{0.8};
 };
 struct EmulationSpec {
+  // Time-domain passivity control on the admittance loop: when the observer sees the virtual
+  // body gaining energy the contact did not deliver, a damping force on the virtual body takes
+  // it out again (up to max_passivity_damping_Ns_m).
+  bool passivity_control{false};
+  double max_passivity_damping_Ns_m{50.0};
   // Below this angle between the cage x axis and the plane normal to the vehicle's yaw axis
   // (the gimbal-lock neighbourhood of the allocator) the yaw is held and the violation logged.
   double lock_threshold_deg{5.0};
@@ -63,6 +70,8 @@ struct SceneSpec {
   ControlSpec control;
   TargetSpec target;  // the virtual free body, released by a script entry `mode: emulate`
   EmulationSpec emulation;
+  ContactSpec contact;
+  ProbeSpec probe;
   LogSpec log;
   MetricsSpec metrics;
   std::vector<ScriptEntry> script;
@@ -76,6 +85,8 @@ void Visit(A& a, PhysicsSpec& s) {
 }
 template <class A>
 void Visit(A& a, EmulationSpec& s) {
+  a.Field("passivity_control", s.passivity_control);
+  a.Field("max_passivity_damping_Ns_m", s.max_passivity_damping_Ns_m, Check::NonNegative());
   a.Field("lock_threshold_deg", s.lock_threshold_deg, Check{0.0, 45.0, true, false});
 }
 template <class A>
@@ -114,6 +125,8 @@ void Visit(A& a, SceneSpec& s) {
   a.Section("control", s.control);
   a.Section("target", s.target);
   a.Section("emulation", s.emulation);
+  a.Section("contact", s.contact);
+  a.Section("probe", s.probe);
   a.Section("log", s.log);
   a.Section("metrics", s.metrics);
   a.List("script", s.script);

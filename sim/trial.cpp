@@ -76,7 +76,9 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       servos_{Servo(scene.drone.servo1, 0.0), Servo(scene.drone.servo2, 0.0)},
       log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")),
       allocator_(scene.drone.servo1, scene.drone.servo2,
-                 DegToRad(scene.emulation.lock_threshold_deg)) {
+                 DegToRad(scene.emulation.lock_threshold_deg)),
+      contacts_(scene),
+      ft_(scene.sensors.force_torque, scene.sensors.enabled, scene.seed, scene.physics.dt_s) {
   wall_start_ = std::chrono::steady_clock::now();
   drone_ = std::make_unique<DroneBody>(scene.drone, world_->bullet());
   sensors_ =
@@ -253,7 +255,10 @@ bool Trial::Step() {
     const FreeBodyState& vb = virtual_->state();
     refs_.p_W = vb.p_W;
     refs_.v_W = vb.v_W;
-    refs_.a_W = virtual_->a_W();
+    // The contact already pushes the real vehicle (it is a free-flying mass, not a stiff
+    // robot): the rotors must supply only what the contact does not, m_v a_v − F = (m − m_v)/m_v F
+    // per unit vehicle mass. Feeding a_v whole would count the contact twice.
+    refs_.a_W = virtual_->a_W() - virtual_->state().q_WC * ft_.force_C() / drone_->total_mass_kg();
     const Euler& tilt = sensors_->measured().attitude;
     alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), tilt.roll_rad, tilt.pitch_rad, alloc_);
     refs_.yaw_rad = alloc_.yaw_rad;
@@ -266,8 +271,13 @@ bool Trial::Step() {
   // 3. Control.
   const ControlOutput& u = controller_->Tick(step_, refs_, sensors_->measured());
 
-  // 4. Actuators.
+  // 4. Actuators, and the contact wrench at the current state.
   const DroneState s = drone_->State();
+  const Mat3 R_WC = s.R_WC();
+  contacts_.Compute(t, s.p_W, Quat(R_WC), s.v_W, s.w_cage_W());
+  applied_force_W_ = contacts_.force_W();
+  applied_torque_W_ = contacts_.torque_W();
+  if (contacts_.in_contact()) drone_->AddCageWrench_W(applied_force_W_, applied_torque_W_);
   for (int i = 0; i < 4; ++i) {
     drone_->AddForceAtPoint_B(Vec3(0, 0, rotors_.Thrust(omega_[i])), rotors_.position_B(i));
     drone_->AddTorque_B(Vec3(0, 0, -rotors_.spin(i) * rotors_.DragTorque(omega_[i])));
@@ -280,7 +290,14 @@ bool Trial::Step() {
   // 5. Physics.
   world_->Step();
   ++step_;
-  if (refs_.mode == FlightMode::kEmulate && virtual_) virtual_->Step(dt_s_);
+  energy_real_J_ += (applied_force_W_.dot(s.v_W) + applied_torque_W_.dot(s.w_cage_W())) * dt_s_;
+  ft_.Update(step_, R_WC.transpose() * applied_force_W_, R_WC.transpose() * applied_torque_W_);
+  {
+    std::vector<Json> events;
+    contacts_.Account(time_s(), dt_s_, events);
+    for (auto& e : events) Event(std::move(e));
+  }
+  if (refs_.mode == FlightMode::kEmulate && virtual_) AdmittanceStep();
 
   // 6. After the step.
   const DroneState s1 = drone_->State();
@@ -410,6 +427,32 @@ void Trial::Envelope(const char* what, bool now, double value, double limit, con
   }
 }
 
+void Trial::AdmittanceStep() {
+  const FreeBodyState& vb = virtual_->state();
+  // The sensor frame is the real cage's; the virtual body's stands in for it (the two agree to
+  // the tracking error, cage.att_err_rms_deg).
+  const Vec3 F_W = vb.q_WC * ft_.force_C();
+  const Vec3 tau_C = ft_.torque_C();
+  const double into_virtual = (F_W.dot(vb.v_W) + tau_C.dot(vb.w_C)) * dt_s_;
+  energy_virtual_J_ += into_virtual;
+  // Passivity observer: energy the virtual body received beyond the work the contact did on the
+  // real cage (energy_real_J_, from the contact model: the testbed knows the true wrench, a lab
+  // rig would estimate it at the sensor port). Delay and filtering of the sensed force make it
+  // positive over an impact: the emulator then creates energy.
+  observer_J_ = energy_virtual_J_ - energy_real_J_ - dissipated_J_;
+  created_J_ = std::max(created_J_, energy_virtual_J_ - energy_real_J_);
+  Vec3 F_pc = Vec3::Zero();
+  const double v2 = vb.v_W.squaredNorm();
+  if (scene_.emulation.passivity_control && observer_J_ > 0.0 && v2 > 1e-12) {
+    const double alpha =
+        std::min(scene_.emulation.max_passivity_damping_Ns_m, observer_J_ / (v2 * dt_s_));
+    F_pc = -alpha * vb.v_W;
+    observer_J_ -= alpha * v2 * dt_s_;
+    dissipated_J_ += alpha * v2 * dt_s_;
+  }
+  virtual_->Step(dt_s_, F_W + F_pc, tau_C);
+}
+
 void Trial::UpdateEmulation(const DroneState& s) {
   const FreeBodyState& vb = virtual_->state();
   const double pos_err = (s.p_W - vb.p_W).norm();
@@ -450,7 +493,7 @@ void Trial::Log(const DroneState& s) {
   const ControlOutput& u = controller_->output();
   const Quat q = ContinuousQuat(s.R_WC(), prev_q_log_);
   prev_q_log_ = q;
-  cage_log_.push_back({time_s(), s.p_W, q});
+  cage_log_.push_back({time_s(), s.p_W, q, s.v_W, s.w_cage_W()});
   if (!writer_) return;
 
   const Vec3 wc = s.w_cage_W();
@@ -528,6 +571,18 @@ void Trial::Log(const DroneState& s) {
   col("cage_ref_qx", ref_q.x());
   col("cage_ref_qy", ref_q.y());
   col("cage_ref_qz", ref_q.z());
+  col("fc_x_N", applied_force_W_.x()); col("fc_y_N", applied_force_W_.y());
+  col("fc_z_N", applied_force_W_.z());
+  col("tc_x_Nm", applied_torque_W_.x()); col("tc_y_Nm", applied_torque_W_.y());
+  col("tc_z_Nm", applied_torque_W_.z());
+  col("ft_fx_N", ft_.force_C().x()); col("ft_fy_N", ft_.force_C().y());
+  col("ft_fz_N", ft_.force_C().z());
+  col("ft_tx_Nm", ft_.torque_C().x()); col("ft_ty_Nm", ft_.torque_C().y());
+  col("ft_tz_Nm", ft_.torque_C().z());
+  const Vec3 pp = contacts_.has_probe() ? contacts_.probe_p_W() : Vec3::Constant(nan);
+  col("probe_x_m", pp.x()); col("probe_y_m", pp.y()); col("probe_z_m", pp.z());
+  col("energy_real_J", energy_real_J_); col("energy_virtual_J", energy_virtual_J_);
+  col("passivity_observer_J", observer_J_);
   col("motor_saturated", static_cast<double>(!open && u.mix.saturated()));
   col("mode", static_cast<double>(refs_.mode));
   if (!header_written_) {
@@ -623,11 +678,19 @@ Json Trial::Summary() const {
   } else {
     j["cage"] = {{"pos_err_rms_m", nullptr}, {"att_err_rms_deg", nullptr}};
   }
-  j["contact"] = {{"count", nullptr},
-                  {"peak_force_N", nullptr},
-                  {"impulse_Ns", nullptr},
-                  {"rebounds", nullptr},
-                  {"first_s", nullptr}};
+  j["contact"] = contacts_.Summary();
+  if (contacts_.has_probe()) {
+    j["contact"]["energy_real_J"] = energy_real_J_;
+    j["contact"]["energy_virtual_J"] = virtual_ ? Json(energy_virtual_J_) : Json(nullptr);
+    j["contact"]["energy_injected_J"] =
+        virtual_ ? Json(energy_virtual_J_ - energy_real_J_ - dissipated_J_) : Json(nullptr);
+  }
+  j["passivity"] = virtual_ && contacts_.has_probe()
+                       ? Json{{"control", scene_.emulation.passivity_control},
+                              {"created_J", created_J_},
+                              {"dissipated_J", dissipated_J_},
+                              {"observer_J", observer_J_}}
+                       : Json(nullptr);
   j["capture"] = {{"captured", nullptr},
                   {"time_s", nullptr},
                   {"residual_lin_vel_m_s", nullptr},

@@ -29,6 +29,8 @@
 #include "robot/rotors.hpp"
 #include "robot/sensors.hpp"
 #include "robot/servo.hpp"
+#include "robot/ft_sensor.hpp"
+#include "sim/cage_contacts.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
@@ -71,7 +73,10 @@ class Trial {
     double t_s;
     Vec3 p_W;
     Quat q_WC;
+    Vec3 v_W;
+    Vec3 w_W;
   };
+  const CageContacts& contacts() const { return contacts_; }
   const std::vector<CageSample>& cage_log() const { return cage_log_; }
 
  private:
@@ -106,6 +111,8 @@ class Trial {
   // Records that the reference left what the vehicle can follow (or came back).
   void Envelope(const char* what, bool now, double value, double limit, const char* unit);
   void UpdateEmulation(const DroneState& s);
+  // The sensed wrench drives the virtual body over one step; passivity observer and controller.
+  void AdmittanceStep();
 
   SceneSpec scene_;
   double dt_s_;
@@ -141,8 +148,15 @@ class Trial {
   double cage_pos_sq_sum_{0.0}, cage_att_sq_sum_{0.0};
   std::int64_t cage_samples_{0};
   std::vector<CageSample> cage_log_;
+  CageContacts contacts_;
+  ForceTorqueSensor ft_;
+  Vec3 applied_force_W_{Vec3::Zero()}, applied_torque_W_{Vec3::Zero()};
+  // Energy the contact puts into the real cage and into the virtual body (sensed wrench), the
+  // passivity observer (energy the admittance loop created) and what the controller removed.
+  double energy_real_J_{0.0}, energy_virtual_J_{0.0};
+  double observer_J_{0.0}, dissipated_J_{0.0}, created_J_{0.0};
   std::vector<std::string> log_names_;
-  std::array<double, 64> log_row_{};
+  std::array<double, 96> log_row_{};
   bool header_written_{false};
   Vec3 prev_v_W_{Vec3::Zero()};
   Quat prev_q_log_{Quat::Identity()};

@@ -1,0 +1,51 @@
+#include "robot/ft_sensor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "robot/sensors.hpp"
+
+namespace zerog {
+
+ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled,
+                                     std::uint64_t seed, double dt_s)
+    : spec_(spec),
+      enabled_(enabled),
+      dt_s_(dt_s),
+      every_(StepsPerSample(spec.rate_hz, dt_s, "sensors.force_torque.rate_hz")),
+      delay_steps_(enabled ? static_cast<int>(std::lround(spec.delay_s / dt_s)) : 0),
+      rng_(seed, 5) {
+  if (enabled) {
+    for (int i = 0; i < 3; ++i) bias_f_[i] = spec.bias_N * rng_.Normal();
+    for (int i = 0; i < 3; ++i) bias_t_[i] = spec.bias_Nm * rng_.Normal();
+  }
+  hist_f_.assign(static_cast<std::size_t>(delay_steps_ + 1), Vec3::Zero());
+  hist_t_.assign(static_cast<std::size_t>(delay_steps_ + 1), Vec3::Zero());
+}
+
+void ForceTorqueSensor::Update(std::int64_t step, const Vec3& f, const Vec3& t) {
+  const auto n = static_cast<std::int64_t>(hist_f_.size());
+  hist_f_[static_cast<std::size_t>(count_ % n)] = f;
+  hist_t_[static_cast<std::size_t>(count_ % n)] = t;
+  ++count_;
+  if (step % every_ != 0) return;
+  if (!enabled_) {
+    force_ = f;
+    torque_ = t;
+    return;
+  }
+  const std::int64_t back = std::min<std::int64_t>(delay_steps_, count_ - 1);
+  const auto idx = static_cast<std::size_t>((count_ - 1 - back) % n);
+  Vec3 fm = hist_f_[idx] + bias_f_, tm = hist_t_[idx] + bias_t_;
+  for (int i = 0; i < 3; ++i) {
+    fm[i] += spec_.noise_N * rng_.Normal();
+    tm[i] += spec_.noise_Nm * rng_.Normal();
+  }
+  const double k = 1.0 - std::exp(-2.0 * kPi * spec_.filter_hz * every_ * dt_s_);
+  filt_f_ += k * (fm - filt_f_);
+  filt_t_ += k * (tm - filt_t_);
+  force_ = filt_f_.norm() < spec_.deadband_N ? Vec3::Zero() : filt_f_;
+  torque_ = filt_t_.norm() < spec_.deadband_Nm ? Vec3::Zero() : filt_t_;
+}
+
+}  // namespace zerog

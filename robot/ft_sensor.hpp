@@ -1,0 +1,64 @@
+// Six-axis force/torque sensor between outer ring and cage. It reports the contact wrench on
+// the cage in the cage frame, about the cage centre: delayed, biased (what is left after the
+// tare before release), noisy, low-passed, sampled at its rate, with a deadband below which it
+// reports zero — the usual guard of admittance zero-g simulators against integrating noise and
+// residual bias into drift. The cage's own inertial wrench is taken as compensated (the sensor
+// sees the external wrench only). With sensors disabled it is exact and undelayed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "robot/random.hpp"
+#include "robot/rotation.hpp"
+#include "robot/settings.hpp"
+
+namespace zerog {
+
+struct ForceTorqueSpec {
+  double rate_hz{1000.0};
+  double delay_s{0.001};
+  double noise_N{0.02};        // 1σ per axis
+  double noise_Nm{1e-3};
+  double bias_N{0.01};         // residual after tare, 1σ per axis, drawn once
+  double bias_Nm{5e-4};
+  double filter_hz{200.0};     // first-order low-pass on the output
+  double deadband_N{0.15};     // |F| below this reads as zero
+  double deadband_Nm{0.006};   // |τ| below this reads as zero
+};
+
+template <class A>
+void Visit(A& a, ForceTorqueSpec& s) {
+  a.Field("rate_hz", s.rate_hz, Check::Positive());
+  a.Field("delay_s", s.delay_s, Check::Range(0, 1));
+  a.Field("noise_N", s.noise_N, Check::NonNegative());
+  a.Field("noise_Nm", s.noise_Nm, Check::NonNegative());
+  a.Field("bias_N", s.bias_N, Check::NonNegative());
+  a.Field("bias_Nm", s.bias_Nm, Check::NonNegative());
+  a.Field("filter_hz", s.filter_hz, Check::Positive());
+  a.Field("deadband_N", s.deadband_N, Check::NonNegative());
+  a.Field("deadband_Nm", s.deadband_Nm, Check::NonNegative());
+}
+
+class ForceTorqueSensor {
+ public:
+  ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, std::uint64_t seed, double dt_s);
+  // Once per physics step with the true wrench on the cage (cage frame).
+  void Update(std::int64_t step, const Vec3& force_C, const Vec3& torque_C);
+  const Vec3& force_C() const { return force_; }
+  const Vec3& torque_C() const { return torque_; }
+
+ private:
+  ForceTorqueSpec spec_;
+  bool enabled_;
+  double dt_s_;
+  int every_, delay_steps_;
+  Rng rng_;
+  Vec3 bias_f_{Vec3::Zero()}, bias_t_{Vec3::Zero()};
+  Vec3 filt_f_{Vec3::Zero()}, filt_t_{Vec3::Zero()};
+  std::vector<Vec3> hist_f_, hist_t_;
+  std::int64_t count_{0};
+  Vec3 force_{Vec3::Zero()}, torque_{Vec3::Zero()};
+};
+
+}  // namespace zerog

@@ -1,0 +1,161 @@
+#include "sim/contact.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace zerog {
+
+struct ContactWorld::Shape {
+  int body;
+  Eigen::Isometry3d X_body_shape;
+  std::unique_ptr<fcl::CollisionObject<double>> object;
+};
+
+ContactWorld::ContactWorld()
+    : manager_(std::make_unique<fcl::DynamicAABBTreeCollisionManager<double>>()) {}
+ContactWorld::~ContactWorld() = default;
+
+int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
+  shape->body = body;
+  shape->object->setUserData(shape.get());
+  manager_->registerObject(shape->object.get());
+  shapes_.push_back(std::move(shape));
+  dirty_ = true;
+  return static_cast<int>(shapes_.size()) - 1;
+}
+
+namespace {
+Eigen::Isometry3d Pose(const Vec3& p, const Quat& q) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q.normalized().toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+}  // namespace
+
+int ContactWorld::AddSphere(int body, double r, const Vec3& p) {
+  auto s = std::make_unique<Shape>();
+  s->X_body_shape = Pose(p, Quat::Identity());
+  s->object = std::make_unique<fcl::CollisionObject<double>>(std::make_shared<fcl::Sphere<double>>(r));
+  return Add(body, std::move(s));
+}
+
+int ContactWorld::AddBox(int body, const Vec3& half, const Vec3& p, const Quat& q) {
+  auto s = std::make_unique<Shape>();
+  s->X_body_shape = Pose(p, q);
+  s->object = std::make_unique<fcl::CollisionObject<double>>(
+      std::make_shared<fcl::Box<double>>(2 * half.x(), 2 * half.y(), 2 * half.z()));
+  return Add(body, std::move(s));
+}
+
+int ContactWorld::AddCapsule(int body, double r, double length, const Vec3& p, const Quat& q) {
+  auto s = std::make_unique<Shape>();
+  s->X_body_shape = Pose(p, q);
+  s->object = std::make_unique<fcl::CollisionObject<double>>(
+      std::make_shared<fcl::Capsule<double>>(r, length));
+  return Add(body, std::move(s));
+}
+
+void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
+  const Eigen::Isometry3d X_W_body = Pose(p_W, q_W);
+  for (auto& s : shapes_) {
+    if (s->body != body) continue;
+    s->object->setTransform(X_W_body * s->X_body_shape);
+    s->object->computeAABB();  // before the manager's update (FCL requires it)
+  }
+  dirty_ = true;
+}
+
+const std::vector<ContactPoint>& ContactWorld::Collide() {
+  if (dirty_) {
+    manager_->setup();
+    manager_->update();
+    dirty_ = false;
+  }
+  contacts_.clear();
+  struct Data {
+    std::vector<ContactPoint>* out;
+  } data{&contacts_};
+  auto callback = [](fcl::CollisionObject<double>* o1, fcl::CollisionObject<double>* o2,
+                     void* raw) -> bool {
+    auto* d = static_cast<Data*>(raw);
+    const auto* s1 = static_cast<const Shape*>(o1->getUserData());
+    const auto* s2 = static_cast<const Shape*>(o2->getUserData());
+    if (s1->body == s2->body) return false;
+    fcl::CollisionRequest<double> request(4, true);
+    fcl::CollisionResult<double> result;
+    fcl::collide(o1, o2, request, result);
+    for (std::size_t i = 0; i < result.numContacts(); ++i) {
+      const fcl::Contact<double>& c = result.getContact(i);
+      // The normal points from c.o1 to c.o2, and the broadphase may hand the pair over in
+      // either order: orient by geometry, not by argument position.
+      const bool swapped = c.o1 != o1->collisionGeometry().get();
+      ContactPoint p;
+      p.body_a = swapped ? s2->body : s1->body;
+      p.body_b = swapped ? s1->body : s2->body;
+      p.normal_W = c.normal.normalized();
+      p.point_W = c.pos;
+      p.depth_m = c.penetration_depth;
+      // Canonical order (smaller body id first) so results do not depend on the tree.
+      if (p.body_a > p.body_b) {
+        std::swap(p.body_a, p.body_b);
+        p.normal_W = -p.normal_W;
+      }
+      d->out->push_back(p);
+    }
+    return false;
+  };
+  manager_->collide(&data, callback);
+  std::sort(contacts_.begin(), contacts_.end(), [](const ContactPoint& x, const ContactPoint& y) {
+    if (x.body_a != y.body_a) return x.body_a < y.body_a;
+    if (x.body_b != y.body_b) return x.body_b < y.body_b;
+    return std::lexicographical_compare(x.point_W.data(), x.point_W.data() + 3, y.point_W.data(),
+                                        y.point_W.data() + 3);
+  });
+  return contacts_;
+}
+
+double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& sa : shapes_) {
+    if (sa->body != body_a) continue;
+    for (const auto& sb : shapes_) {
+      if (sb->body != body_b) continue;
+      fcl::DistanceRequest<double> request(true, true);
+      fcl::DistanceResult<double> result;
+      fcl::distance(sa->object.get(), sb->object.get(), request, result);
+      if (result.min_distance < best) {
+        best = result.min_distance;
+        if (pa) *pa = result.nearest_points[0];
+        if (pb) *pb = result.nearest_points[1];
+      }
+    }
+  }
+  return best;
+}
+
+ContactForce ContactLaw(const ContactSpec& k, const ContactPoint& c, const Vec3& v_a,
+                        const Vec3& v_b) {
+  ContactForce f;
+  const Vec3 v_rel = v_b - v_a;            // of b relative to a
+  const double depth_rate = -v_rel.dot(c.normal_W);  // b moving into a deepens the contact
+  const double ramp = std::min(1.0, c.depth_m / k.damping_ramp_m);
+  f.normal_N = std::max(0.0, k.stiffness_N_m * c.depth_m + k.damping_Ns_m * ramp * depth_rate);
+  const Vec3 v_t = v_rel - v_rel.dot(c.normal_W) * c.normal_W;
+  const double speed_t = v_t.norm();
+  Vec3 friction = Vec3::Zero();
+  if (speed_t > 0.0) {
+    friction = -k.friction * f.normal_N * std::tanh(speed_t / k.friction_slip_m_s) * v_t / speed_t;
+  }
+  f.force_on_b_W = f.normal_N * c.normal_W + friction;
+  return f;
+}
+
+}  // namespace zerog
