@@ -7,8 +7,8 @@
 
 namespace zerog {
 
-ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled,
-                                     std::uint64_t seed, double dt_s)
+ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, std::uint64_t seed,
+                                     double dt_s)
     : spec_(spec),
       enabled_(enabled),
       dt_s_(dt_s),

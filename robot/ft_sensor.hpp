@@ -18,13 +18,13 @@ namespace zerog {
 struct ForceTorqueSpec {
   double rate_hz{1000.0};
   double delay_s{0.001};
-  double noise_N{0.02};        // 1σ per axis
+  double noise_N{0.02};  // 1σ per axis
   double noise_Nm{1e-3};
-  double bias_N{0.01};         // residual after tare, 1σ per axis, drawn once
+  double bias_N{0.01};  // residual after tare, 1σ per axis, drawn once
   double bias_Nm{5e-4};
-  double filter_hz{200.0};     // first-order low-pass on the output
-  double deadband_N{0.15};     // |F| below this reads as zero
-  double deadband_Nm{0.006};   // |τ| below this reads as zero
+  double filter_hz{200.0};    // first-order low-pass on the output
+  double deadband_N{0.15};    // |F| below this reads as zero
+  double deadband_Nm{0.006};  // |τ| below this reads as zero
 };
 
 template <class A>

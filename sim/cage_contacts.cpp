@@ -58,8 +58,11 @@ void CageContacts::Account(double t, double dt, std::vector<Json>& events) {
 Json CageContacts::Summary() const {
   Json j;
   if (!probe_) {
-    return {{"count", nullptr},   {"peak_force_N", nullptr}, {"impulse_Ns", nullptr},
-            {"rebounds", nullptr}, {"first_s", nullptr}};
+    return {{"count", nullptr},
+            {"peak_force_N", nullptr},
+            {"impulse_Ns", nullptr},
+            {"rebounds", nullptr},
+            {"first_s", nullptr}};
   }
   double peak = 0.0;
   Vec3 impulse = Vec3::Zero();

@@ -43,7 +43,8 @@ Eigen::Isometry3d Pose(const Vec3& p, const Quat& q) {
 int ContactWorld::AddSphere(int body, double r, const Vec3& p) {
   auto s = std::make_unique<Shape>();
   s->X_body_shape = Pose(p, Quat::Identity());
-  s->object = std::make_unique<fcl::CollisionObject<double>>(std::make_shared<fcl::Sphere<double>>(r));
+  s->object =
+      std::make_unique<fcl::CollisionObject<double>>(std::make_shared<fcl::Sphere<double>>(r));
   return Add(body, std::move(s));
 }
 
@@ -144,7 +145,7 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
 ContactForce ContactLaw(const ContactSpec& k, const ContactPoint& c, const Vec3& v_a,
                         const Vec3& v_b) {
   ContactForce f;
-  const Vec3 v_rel = v_b - v_a;            // of b relative to a
+  const Vec3 v_rel = v_b - v_a;                      // of b relative to a
   const double depth_rate = -v_rel.dot(c.normal_W);  // b moving into a deepens the contact
   const double ramp = std::min(1.0, c.depth_m / k.damping_ramp_m);
   f.normal_N = std::max(0.0, k.stiffness_N_m * c.depth_m + k.damping_Ns_m * ramp * depth_rate);

@@ -30,11 +30,11 @@ class DynamicAABBTreeCollisionManager;
 namespace zerog {
 
 struct ContactSpec {
-  double stiffness_N_m{1e4};      // k
-  double damping_Ns_m{20.0};      // c
-  double friction{0.3};           // μ
-  double damping_ramp_m{1e-3};    // δ_ramp
-  double friction_slip_m_s{1e-3}; // v_slip
+  double stiffness_N_m{1e4};       // k
+  double damping_Ns_m{20.0};       // c
+  double friction{0.3};            // μ
+  double damping_ramp_m{1e-3};     // δ_ramp
+  double friction_slip_m_s{1e-3};  // v_slip
 };
 
 template <class A>

@@ -57,10 +57,12 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   if (out) {
     writer_ = std::make_unique<RunWriter>(*out);
     writer_->WriteSceneEcho(SceneToYaml(scene_));
-    writer_->WriteHeader({"t_s", "cage_x_m", "cage_y_m", "cage_z_m", "cage_qw", "cage_qx",
-                          "cage_qy", "cage_qz", "cage_vx_m_s", "cage_vy_m_s", "cage_vz_m_s",
-                          "cage_wx_rad_s", "cage_wy_rad_s", "cage_wz_rad_s", "fc_x_N", "fc_y_N",
-                          "fc_z_N", "tc_x_Nm", "tc_y_Nm", "tc_z_Nm", "energy_real_J"});
+    writer_->WriteHeader({"t_s",           "cage_x_m",      "cage_y_m",    "cage_z_m",
+                          "cage_qw",       "cage_qx",       "cage_qy",     "cage_qz",
+                          "cage_vx_m_s",   "cage_vy_m_s",   "cage_vz_m_s", "cage_wx_rad_s",
+                          "cage_wy_rad_s", "cage_wz_rad_s", "fc_x_N",      "fc_y_N",
+                          "fc_z_N",        "tc_x_Nm",       "tc_y_Nm",     "tc_z_Nm",
+                          "energy_real_J"});
   }
   Log();
 }
@@ -136,9 +138,9 @@ void IdealTrial::Log() {
   if (!writer_) return;
   const Vec3& f = contacts_.force_W();
   const Vec3& tq = contacts_.torque_W();
-  const double row[] = {time_s(), x.p_W.x(), x.p_W.y(), x.p_W.z(), q.w(), q.x(), q.y(), q.z(),
-                        x.v_W.x(), x.v_W.y(), x.v_W.z(), w.x(), w.y(), w.z(), f.x(), f.y(),
-                        f.z(), tq.x(), tq.y(), tq.z(), energy_J_};
+  const double row[] = {time_s(), x.p_W.x(), x.p_W.y(), x.p_W.z(), q.w(),  q.x(),  q.y(),
+                        q.z(),    x.v_W.x(), x.v_W.y(), x.v_W.z(), w.x(),  w.y(),  w.z(),
+                        f.x(),    f.y(),     f.z(),     tq.x(),    tq.y(), tq.z(), energy_J_};
   writer_->WriteRow(row, sizeof(row) / sizeof(row[0]));
 }
 

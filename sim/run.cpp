@@ -133,9 +133,9 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   f["impulse_err_rel"] = after ? RelErr(oe.impulse_Ns, oi.impulse_Ns, 1e-9) : Json(nullptr);
   f["restitution_emulated"] = num(after, oe.restitution);
   f["restitution_ideal"] = num(after, oi.restitution);
-  f["energy_injected_J"] =
-      emulated["contact"].contains("energy_injected_J") ? emulated["contact"]["energy_injected_J"]
-                                                        : Json(nullptr);
+  f["energy_injected_J"] = emulated["contact"].contains("energy_injected_J")
+                               ? emulated["contact"]["energy_injected_J"]
+                               : Json(nullptr);
   f["contacts_emulated"] = oe.episodes;
   f["contacts_ideal"] = oi.episodes;
   f["outcomes_agree"] =

@@ -1,0 +1,151 @@
+#include "sim/contact.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/run.hpp"
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+TEST(Contact, SphereSphereGivesDepthNormalAndPoint) {
+  ContactWorld w;
+  w.AddSphere(0, 0.18);
+  w.AddSphere(1, 0.03);
+  w.SetBodyPose(0, Vec3(0, 0, 1), Quat::Identity());
+  w.SetBodyPose(1, Vec3(0.20, 0, 1), Quat::Identity());  // 1 cm overlap along +x
+  const auto& c = w.Collide();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].body_a, 0);
+  EXPECT_EQ(c[0].body_b, 1);
+  EXPECT_NEAR(c[0].depth_m, 0.01, 1e-9);
+  EXPECT_LT((c[0].normal_W - Vec3::UnitX()).norm(), 1e-9);  // from the cage into the probe
+  EXPECT_NEAR(c[0].point_W.x(), 0.175, 0.006);              // inside the overlap lens
+  // Apart: no contact, and the distance query gives the gap.
+  w.SetBodyPose(1, Vec3(0.25, 0, 1), Quat::Identity());
+  EXPECT_TRUE(w.Collide().empty());
+  EXPECT_NEAR(w.Distance(0, 1), 0.04, 1e-9);
+}
+
+TEST(Contact, NormalIsOrientedByBodyWhateverTheInsertionOrder) {
+  ContactWorld w;
+  w.AddSphere(1, 0.03);  // probe registered first
+  w.AddSphere(0, 0.18);
+  w.SetBodyPose(0, Vec3::Zero(), Quat::Identity());
+  w.SetBodyPose(1, Vec3(0, 0.2, 0), Quat::Identity());
+  const auto& c = w.Collide();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].body_a, 0);
+  EXPECT_GT(c[0].normal_W.y(), 0.999);
+}
+
+TEST(Contact, SphereOnBox) {
+  ContactWorld w;
+  w.AddBox(0, Vec3(0.1, 0.1, 0.1));
+  w.AddSphere(1, 0.1);
+  w.SetBodyPose(0, Vec3::Zero(), Quat::Identity());
+  w.SetBodyPose(1, Vec3(0, 0, 0.15), Quat::Identity());
+  const auto& c = w.Collide();
+  ASSERT_FALSE(c.empty());
+  // GJK/EPA through libccd: converged to well under a millimetre.
+  EXPECT_NEAR(c[0].depth_m, 0.05, 1e-4);
+  EXPECT_GT(c[0].normal_W.z(), 0.999);
+}
+
+TEST(ContactLaw, SpringDampingAndFriction) {
+  ContactSpec k;
+  k.stiffness_N_m = 1e4;
+  k.damping_Ns_m = 10;
+  k.friction = 0.5;
+  ContactPoint c;
+  c.normal_W = Vec3::UnitX();
+  c.depth_m = 0.002;  // beyond the damping ramp
+  // At rest: the spring alone.
+  EXPECT_NEAR(ContactLaw(k, c, Vec3::Zero(), Vec3::Zero()).normal_N, 20.0, 1e-12);
+  // b approaching a at 0.1 m/s: spring plus damping.
+  EXPECT_NEAR(ContactLaw(k, c, Vec3::Zero(), Vec3(-0.1, 0, 0)).normal_N, 21.0, 1e-12);
+  // Separating fast: the damping would pull; the law never does.
+  EXPECT_EQ(ContactLaw(k, c, Vec3::Zero(), Vec3(5.0, 0, 0)).normal_N, 0.0);
+  // Sliding along +y: friction on b along −y, at most μ F_n.
+  const ContactForce f = ContactLaw(k, c, Vec3::Zero(), Vec3(0, 0.5, 0));
+  EXPECT_LT(f.force_on_b_W.y(), 0.0);
+  EXPECT_NEAR(std::abs(f.force_on_b_W.y()), 0.5 * 20.0, 1e-9);  // tanh(500) = 1
+  // At touch-down the force starts from zero: no step in the damping term.
+  c.depth_m = 0.0;
+  EXPECT_EQ(ContactLaw(k, c, Vec3::Zero(), Vec3(-1.0, 0, 0)).normal_N, 0.0);
+}
+
+TEST(ContactLaw, OneDimensionalImpactMatchesTheRestitutionFormula) {
+  // A 0.9 kg body hits a fixed wall at 0.1 m/s. With the damping ramp negligible the law is a
+  // Kelvin–Voigt contact, e = exp(−ζπ/√(1 − ζ²)), ζ = c / (2√(k m)); the force clamp at
+  // F ≥ 0 ends the contact slightly early (a fraction c v / k of the penetration), which raises
+  // e by under 1 % for ζ = 0.033: 2 % bounds integration and clamp together.
+  ContactSpec k;
+  k.stiffness_N_m = 1e3;
+  k.damping_Ns_m = 2.0;
+  k.damping_ramp_m = 1e-9;
+  const double m = 0.9, dt = 1e-6;
+  double x = 0.0, v = -0.1;  // x < 0 is penetration into the wall at 0
+  while (x <= 0.0 || v < 0.0) {
+    ContactPoint c;
+    c.normal_W = Vec3::UnitX();
+    c.depth_m = std::max(0.0, -x);
+    const double f = c.depth_m > 0 ? ContactLaw(k, c, Vec3::Zero(), Vec3(v, 0, 0)).normal_N : 0;
+    v += f / m * dt;
+    x += v * dt;
+    if (x > 0.0 && v > 0.0) break;
+  }
+  const double zeta = 2.0 / (2.0 * std::sqrt(1e3 * m));
+  const double e = std::exp(-zeta * kPi / std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(v / 0.1, e, 0.02 * e);
+}
+
+class ProbeScenes : public ::testing::Test {
+ protected:
+  static Json Both(const std::string& scene, const std::vector<std::string>& sets = {}) {
+    return RunScene(LoadScene(test::ScenePath(scene), sets), RunMode::kBoth).summary;
+  }
+};
+
+TEST_F(ProbeScenes, IdealBodyTakesTheContactImpulse) {
+  const Json s = Both("probe_impact.yaml");
+  const Json& f = s["fidelity"];
+  // Momentum balance of the free body: m Δv = ∫F dt (to the averaging windows' noise, 1 %).
+  EXPECT_NEAR(0.9 * f["delta_v_ideal_m_s"].get<double>(), f["impulse_ideal_Ns"].get<double>(),
+              0.01 * f["impulse_ideal_Ns"].get<double>());
+  // A central strike does not spin the ideal body.
+  EXPECT_LT(f["delta_w_ideal_deg_s"].get<double>(), 1e-6);
+  EXPECT_EQ(f["outcomes_agree"], true);
+}
+
+TEST_F(ProbeScenes, EmulatedImpactIsCloseAndPassivityControlRemovesTheCreatedEnergy) {
+  const std::vector<std::string> stiff = {"contact.stiffness_N_m=1e4"};
+  std::vector<std::string> pc = stiff;
+  pc.push_back("emulation.passivity_control=true");
+  const Json off = Both("probe_impact.yaml", stiff);
+  const Json on = Both("probe_impact.yaml", pc);
+  const Json& a = off["fidelity"];
+  const Json& b = on["fidelity"];
+  // Measured 5 % / 1 % (README); 10 % / 5 % leave room for retuning, not for a broken loop.
+  EXPECT_LT(a["delta_v_err_rel"].get<double>(), 0.10);
+  EXPECT_LT(a["impulse_err_rel"].get<double>(), 0.05);
+  // Without the controller the emulated impact creates energy (restitution above the ideal);
+  // with it the excess is dissipated and the restitution comes back toward the ideal one.
+  EXPECT_GT(a["energy_injected_J"].get<double>(), 0.0);
+  EXPECT_LT(std::abs(b["energy_injected_J"].get<double>()),
+            0.1 * a["energy_injected_J"].get<double>());
+  const double ei = a["restitution_ideal"].get<double>();
+  EXPECT_LT(std::abs(b["restitution_emulated"].get<double>() - ei),
+            std::abs(a["restitution_emulated"].get<double>() - ei));
+}
+
+TEST_F(ProbeScenes, OffCentreStrikeSpinsTheCageUp) {
+  const Json s = Both("probe_offset.yaml");
+  EXPECT_GT(s["fidelity"]["delta_w_ideal_deg_s"].get<double>(), 1.0);
+  EXPECT_GT(s["fidelity"]["delta_w_emulated_deg_s"].get<double>(), 1.0);
+}
+
+}  // namespace
+}  // namespace zerog
