@@ -25,8 +25,8 @@ void PrintHeadline(const zerog::Json& s, const std::string& out) {
               s["status"].get<std::string>().c_str(), sim, wall, wall > 0 ? sim / wall : 0.0,
               static_cast<long long>(s["steps"].get<std::int64_t>()));
   // Every figure the scene produced (nulls are figures that do not apply).
-  for (const char* group :
-       {"tracking", "thrust", "saturation", "cage", "envelope", "fidelity", "ideal"}) {
+  for (const char* group : {"tracking", "thrust", "saturation", "cage", "envelope", "contact",
+                            "passivity", "fidelity", "ideal"}) {
     if (!s.contains(group) || !s[group].is_object()) continue;
     if (both && std::string(group) == "ideal") continue;  // the nested ideal run's summary
     std::string line;
