@@ -1,12 +1,8 @@
 #include "sim/ideal.hpp"
 
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
-#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
-#include <BulletDynamics/ConstraintSolver/btSequentialImpulseConstraintSolver.h>
-#include <BulletDynamics/Dynamics/btDiscreteDynamicsWorld.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <cmath>
 
@@ -29,13 +25,7 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   const TargetSpec& t = scene.target;
   inertia_kg_m2_ = Vec3(t.inertia_kg_m2[0], t.inertia_kg_m2[1], t.inertia_kg_m2[2]);
 
-  config_ = std::make_unique<btDefaultCollisionConfiguration>();
-  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
-  broadphase_ = std::make_unique<btDbvtBroadphase>();
-  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                     solver_.get(), config_.get());
-  world_->setGravity(btVector3(0, 0, 0));
+  world_ = std::make_unique<World>(scene.physics, World::Kind::kSpace);
 
   shape_ = std::make_unique<btSphereShape>(scene.drone.airframe.cage_radius_m);
   const FreeBody initial = FreeBody::FromSpec(t);
@@ -52,7 +42,7 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   body_ = std::make_unique<btRigidBody>(info);
   body_->setFlags(body_->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body_->setActivationState(DISABLE_DEACTIVATION);
-  world_->addRigidBody(body_.get());
+  world_->bullet()->addRigidBody(body_.get());
 
   if (out) {
     writer_ = std::make_unique<RunWriter>(*out);
@@ -67,7 +57,7 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   Log();
 }
 
-IdealTrial::~IdealTrial() { world_->removeRigidBody(body_.get()); }
+IdealTrial::~IdealTrial() { world_->bullet()->removeRigidBody(body_.get()); }
 
 FreeBodyState IdealTrial::state() const {
   FreeBodyState x;
@@ -110,7 +100,7 @@ bool IdealTrial::Step() {
       energy_J_ +=
           (contacts_.force_W().dot(x.v_W) + contacts_.torque_W().dot(x.q_WC * x.w_C)) * dt_s_;
     }
-    world_->stepSimulation(dt_s_, 1, dt_s_);
+    world_->Step();
   }
   ++step_;
   if (released_) {

@@ -17,12 +17,8 @@
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
+#include "sim/world.hpp"
 
-class btDefaultCollisionConfiguration;
-class btCollisionDispatcher;
-class btBroadphaseInterface;
-class btSequentialImpulseConstraintSolver;
-class btDiscreteDynamicsWorld;
 class btCollisionShape;
 class btRigidBody;
 
@@ -56,11 +52,7 @@ class IdealTrial {
   CageContacts contacts_;
   double energy_J_{0.0};  // work of the contact on the body
   Vec3 inertia_kg_m2_;
-  std::unique_ptr<btDefaultCollisionConfiguration> config_;
-  std::unique_ptr<btCollisionDispatcher> dispatcher_;
-  std::unique_ptr<btBroadphaseInterface> broadphase_;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
-  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::unique_ptr<World> world_;
   std::unique_ptr<btCollisionShape> shape_;
   std::unique_ptr<btRigidBody> body_;
   std::unique_ptr<RunWriter> writer_;

@@ -11,14 +11,15 @@
 
 namespace zerog {
 
-World::World(const PhysicsSpec& physics) : dt_s_(physics.dt_s) {
+World::World(const PhysicsSpec& physics, Kind kind) : dt_s_(physics.dt_s) {
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                       solver_.get(), config_.get());
-  world_->setGravity(btVector3(0, 0, -physics.gravity_m_s2));
+  world_->setGravity(btVector3(0, 0, kind == Kind::kLab ? -physics.gravity_m_s2 : 0.0));
+  if (kind == Kind::kSpace) return;
 
   floor_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
   floor_motion_ = std::make_unique<btDefaultMotionState>();
@@ -28,7 +29,9 @@ World::World(const PhysicsSpec& physics) : dt_s_(physics.dt_s) {
   world_->addRigidBody(floor_.get());
 }
 
-World::~World() { world_->removeRigidBody(floor_.get()); }
+World::~World() {
+  if (floor_) world_->removeRigidBody(floor_.get());
+}
 
 void World::Step() { world_->stepSimulation(dt_s_, 1, dt_s_); }
 

@@ -1,4 +1,5 @@
-// The Bullet world of one trial: a Featherstone multibody world in a 1 g lab with a floor.
+// The Bullet world of one trial: a Featherstone multibody world (it holds rigid bodies too),
+// in the lab (gravity, a floor) or in space (no gravity, no floor: the ideal reference).
 // One instance per trial, never shared between threads.
 #pragma once
 
@@ -19,7 +20,8 @@ namespace zerog {
 
 class World {
  public:
-  explicit World(const PhysicsSpec& physics);
+  enum class Kind { kLab, kSpace };
+  explicit World(const PhysicsSpec& physics, Kind kind = Kind::kLab);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
