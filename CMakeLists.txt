@@ -11,6 +11,7 @@ endif()
 option(ZEROG_WERROR "Treat compiler warnings as errors" OFF)
 option(ZEROG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ZEROG_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(ZEROG_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ZerogWarnings)
@@ -31,6 +32,10 @@ add_compile_options(-ffp-contract=off)
 
 add_subdirectory(robot)
 add_subdirectory(sim)
+
+if(ZEROG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(ZEROG_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,7 @@ packages=(
   libcli11-dev         # command line
   nlohmann-json3-dev   # summary.json, events.jsonl
   libgtest-dev         # test suite
+  libbenchmark-dev     # kernel benchmarks (bench/)
 )
 
 missing=()

@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+
+# Kernels: one drone multibody step, one controller tick, the allocator, the virtual body, the
+# contact queries (Google Benchmark).
+add_executable(zerog_kernels_bench kernels_bench.cpp)
+target_link_libraries(zerog_kernels_bench PRIVATE zerog::sim benchmark::benchmark)
+zerog_warnings(zerog_kernels_bench)
+
+# End to end: a whole trial against bare Bullet stepping of the same multibody, same process.
+add_executable(zerog_trial_bench trial_bench.cpp)
+target_link_libraries(zerog_trial_bench PRIVATE zerog::sim)
+target_compile_definitions(zerog_trial_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+zerog_warnings(zerog_trial_bench)

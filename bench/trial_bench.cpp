@@ -1,0 +1,59 @@
+// Whole-trial throughput against its floor, in one process: `build/bench/zerog_trial_bench`.
+// For each scene it runs the trial (physics, sensing, control, contacts, emulation; no files
+// written) and then steps a bare Bullet world holding the same drone multibody, with constant
+// rotor forces, for the same number of steps. Reports steps per second of each and the ratio.
+// Each measurement is the best of three runs (the least disturbed by the other core).
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "robot/drone.hpp"
+#include "sim/scene.hpp"
+#include "sim/trial.hpp"
+#include "sim/world.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double TrialSeconds(const zerog::SceneSpec& scene, std::int64_t* steps) {
+  zerog::Trial trial(scene);
+  const auto t0 = Clock::now();
+  while (trial.Step()) {
+  }
+  *steps = trial.steps();
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double BareBulletSeconds(const zerog::SceneSpec& scene, std::int64_t steps) {
+  zerog::World world(scene.physics);
+  zerog::DroneSpec spec = scene.drone;
+  spec.initial_position_m = std::array<double, 3>{0, 0, 1};
+  zerog::DroneBody drone(spec, world.bullet());
+  const zerog::RotorSet rotors(spec.rotor, spec.airframe.arm_length_m);
+  const double f = spec.airframe.mass_kg * scene.physics.gravity_m_s2 / 4.0;
+  const auto t0 = Clock::now();
+  for (std::int64_t k = 0; k < steps; ++k) {
+    for (int i = 0; i < 4; ++i) drone.AddForceAtPoint_B(zerog::Vec3(0, 0, f), rotors.position_B(i));
+    world.Step();
+  }
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main() {
+  std::printf("%-16s %10s %14s %14s %8s %10s\n", "scene", "steps", "trial steps/s",
+              "bullet steps/s", "ratio", "x realtime");
+  for (const char* name : {"hover", "cage_rotation", "free_drift", "probe_impact"}) {
+    const zerog::SceneSpec scene =
+        zerog::LoadScene(std::string(ZEROG_SOURCE_DIR) + "/scenes/" + name + ".yaml");
+    std::int64_t steps = 0;
+    double trial = 1e300, bare = 1e300;
+    for (int r = 0; r < 3; ++r) trial = std::min(trial, TrialSeconds(scene, &steps));
+    for (int r = 0; r < 3; ++r) bare = std::min(bare, BareBulletSeconds(scene, steps));
+    std::printf("%-16s %10lld %14.0f %14.0f %8.2f %10.0f\n", name, static_cast<long long>(steps),
+                steps / trial, steps / bare, trial / bare, scene.duration_s / trial);
+  }
+  return 0;
+}
