@@ -24,6 +24,7 @@ zerog_test_executable(robot_tests
 
 zerog_test_executable(sim_tests
   sim/contact_test.cpp
+  sim/determinism_test.cpp
   sim/ideal_test.cpp
   sim/scene_test.cpp
   sim/trial_test.cpp)
