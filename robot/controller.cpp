@@ -80,7 +80,7 @@ void FlightController::PositionLoop(const References& ref, const Measurements& m
 
 void FlightController::AttitudeLoop(const References& ref, const Measurements& m) {
   if (ref.mode == FlightMode::kPosition || ref.mode == FlightMode::kEmulate) {
-    const double k = 1.0 - std::exp(-2.0 * kPi * spec_.position.tilt_filter_hz * dt_attitude_s_);
+    const double k = LowPassGain(spec_.position.tilt_filter_hz, dt_attitude_s_);
     out_.attitude_ref.roll_rad += k * (out_.tilt_demand_rad[0] - out_.attitude_ref.roll_rad);
     out_.attitude_ref.pitch_rad += k * (out_.tilt_demand_rad[1] - out_.attitude_ref.pitch_rad);
   }
@@ -96,7 +96,7 @@ void FlightController::AttitudeLoop(const References& ref, const Measurements& m
 void FlightController::RateLoop(const References& ref, const Measurements& m) {
   const RateGainsSpec& g = spec_.rate;
   const double dt = dt_rate_s_;
-  const double lp = 1.0 - std::exp(-2.0 * kPi * g.derivative_cutoff_hz * dt);
+  const double lp = LowPassGain(g.derivative_cutoff_hz, dt);
 
   // Eq. (19): PID on e_ω = ω_d − ω, derivative low-passed, integral clamped and frozen while
   // the mixer saturates (conditional integration).

@@ -41,7 +41,7 @@ void ForceTorqueSensor::Update(std::int64_t step, const Vec3& f, const Vec3& t) 
     fm[i] += spec_.noise_N * rng_.Normal();
     tm[i] += spec_.noise_Nm * rng_.Normal();
   }
-  const double k = 1.0 - std::exp(-2.0 * kPi * spec_.filter_hz * every_ * dt_s_);
+  const double k = LowPassGain(spec_.filter_hz, every_ * dt_s_);
   filt_f_ += k * (fm - filt_f_);
   filt_t_ += k * (tm - filt_t_);
   force_ = filt_f_.norm() < spec_.deadband_N ? Vec3::Zero() : filt_f_;

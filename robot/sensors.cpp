@@ -17,9 +17,9 @@ int StepsPerSample(double rate_hz, double dt_s, const char* what) {
   return static_cast<int>(r);
 }
 
-namespace {
-// First-order low-pass, one sample of period dt at cutoff fc (exact for a held input).
 double LowPassGain(double fc_hz, double dt_s) { return 1.0 - std::exp(-2.0 * kPi * fc_hz * dt_s); }
+
+namespace {
 double Quantize(double v, double step) { return step > 0.0 ? step * std::round(v / step) : v; }
 }  // namespace
 

@@ -104,6 +104,10 @@ struct Measurements {
 // divides the physics rate exactly.
 int StepsPerSample(double rate_hz, double dt_s, const char* what);
 
+// Gain of a first-order low-pass at cutoff fc_hz sampled every dt_s (exact for a held input):
+// y += k (u − y), k = 1 − exp(−2π fc dt).
+double LowPassGain(double fc_hz, double dt_s);
+
 class Sensors {
  public:
   Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, double gravity_m_s2);

@@ -14,6 +14,7 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
     : scene_(scene),
       dt_s_(scene.physics.dt_s),
       total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)),
+      log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")),
       contacts_(scene) {
   wall_start_ = std::chrono::steady_clock::now();
   for (const ScriptEntry& e : scene.script) {
@@ -115,7 +116,7 @@ bool IdealTrial::Step() {
     if (h > 0) max_h_drift_ = std::max(max_h_drift_, (AngularMomentum_W() - H0_W_).norm() / h);
     if (T0_J_ > 0) max_t_drift_ = std::max(max_t_drift_, std::abs(KineticEnergy_J() / T0_J_ - 1));
   }
-  if (step_ % StepsPerSample(scene_.log.rate_hz, dt_s_, "log.rate_hz") == 0) Log();
+  if (step_ % log_every_ == 0) Log();
   return step_ < total_steps_;
 }
 

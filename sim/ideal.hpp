@@ -46,7 +46,9 @@ class IdealTrial {
 
   SceneSpec scene_;
   double dt_s_;
-  std::int64_t total_steps_, step_{0};
+  std::int64_t total_steps_;
+  int log_every_;
+  std::int64_t step_{0};
   double release_s_{0.0};
   bool released_{false};
   CageContacts contacts_;

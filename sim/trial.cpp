@@ -39,15 +39,17 @@ Quat ContinuousQuat(const Mat3& R, const Quat& prev) {
   return q;
 }
 
+// Minimum-jerk blend 10 s³ − 15 s⁴ + 6 s⁵ on s ∈ [0, 1]: zero velocity and acceleration at
+// both ends.
+double MinJerk(double s) { return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)); }
+
 }  // namespace
 
 double Trial::ServoMove::At(double t) const {
   if (duration_s <= 0.0 || t >= t0_s + duration_s) return t >= t0_s ? to_rad : from_rad;
   if (t <= t0_s) return from_rad;
   const double s = (t - t0_s) / duration_s;
-  // Minimum-jerk profile: zero velocity and acceleration at both ends.
-  const double blend = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
-  return from_rad + (to_rad - from_rad) * blend;
+  return from_rad + (to_rad - from_rad) * MinJerk(s);
 }
 
 void Trial::PositionMove::At(double t, Vec3& p, Vec3& v, Vec3& a) const {
@@ -58,7 +60,7 @@ void Trial::PositionMove::At(double t, Vec3& p, Vec3& v, Vec3& a) const {
     return;
   }
   const double T = duration_s, s = (t - t0_s) / T;
-  const double b = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+  const double b = MinJerk(s);
   const double db = 30.0 * s * s * (1.0 - s) * (1.0 - s) / T;
   const double ddb = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T);
   const Vec3 d = to_W - from_W;
@@ -147,7 +149,7 @@ void Trial::CloseOpenLoopSegment() {
     steady_throttle_.push_back(seg.throttle);
     // Rise time: first sample at 63.2 % of the way from the speed at the step to the final one.
     const double w1 = seg.omega1.back();
-    const double w_start = segment_start_omega_;
+    const double w_start = seg.omega1_start_rad_s;
     double rise = std::nan("");
     if (std::abs(w1 - w_start) > 1e-9) {
       for (std::size_t i = 0; i < n; ++i) {
@@ -231,8 +233,7 @@ void Trial::ApplyScript() {
       if (refs_.mode == FlightMode::kOpenLoop) {
         CloseOpenLoopSegment();
         const auto& th = *e.throttle;
-        segment_ = OpenLoopSegment{t, (th[0] + th[1] + th[2] + th[3]) / 4.0, {}, {}};
-        segment_start_omega_ = omega_[0];
+        segment_ = OpenLoopSegment{t, (th[0] + th[1] + th[2] + th[3]) / 4.0, omega_[0], {}, {}};
       }
     }
     const std::optional<double>* servo_cmd[2] = {&e.servo1_deg, &e.servo2_deg};

@@ -57,16 +57,9 @@ class Trial {
   std::int64_t steps() const { return step_; }
   DroneState state() const { return drone_->State(); }
   const ControlOutput& control() const { return controller_->output(); }
-  const References& references() const { return refs_; }
-  const std::array<double, 4>& omega_rad_s() const { return omega_; }
-  const std::array<double, 2>& servo_torque_Nm() const { return servo_torque_; }
   double total_thrust_N() const;
   DroneBody& drone() { return *drone_; }
-  const RotorSet& rotors() const { return rotors_; }
   const Measurements& measured() const { return sensors_->measured(); }
-  // The virtual free body, once released by a script entry `mode: emulate`.
-  const std::optional<FreeBody>& virtual_body() const { return virtual_; }
-  const Allocation& allocation() const { return alloc_; }
 
   // Cage pose at every log tick, for comparisons between trials (fidelity).
   struct CageSample {
@@ -97,6 +90,7 @@ class Trial {
   };
   struct OpenLoopSegment {
     double t0_s, throttle;
+    double omega1_start_rad_s;  // rotor 1 speed at the throttle step
     std::vector<double> omega1, thrust;
   };
 
@@ -180,7 +174,6 @@ class Trial {
   std::array<bool, 2> servo_sat_{};
   std::optional<OpenLoopSegment> segment_;
   std::vector<double> steady_thrust_, steady_throttle_, rise_63_;
-  double segment_start_omega_{0.0};
 };
 
 }  // namespace zerog
