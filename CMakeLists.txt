@@ -22,6 +22,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fcl 0.7 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(orocos_kdl REQUIRED)
 
 if(ZEROG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -31,6 +33,7 @@ endif()
 add_compile_options(-ffp-contract=off)
 
 add_subdirectory(robot)
+add_subdirectory(arm)
 add_subdirectory(sim)
 
 if(ZEROG_BUILD_BENCH)

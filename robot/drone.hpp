@@ -43,8 +43,22 @@ struct AirframeSpec {
   double cage_radius_m{0.180};  // also the collision sphere of the cage
 };
 
+// A grasp fixture bolted to the cage: a handle bar on a stem. Its frame F, given in the cage
+// frame, has x pointing outward (the side a gripper comes from) and z along the bar; the bar's
+// centre is at position_m. The stem runs from the cage sphere to the bar along −x_F. Its mass
+// (tens of grams) is taken as part of the cage's.
+struct FixtureSpec {
+  bool enabled{false};
+  std::array<double, 3> position_m{0.235, 0.0, 0.0};
+  std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};  // roll, pitch, yaw of F in C (ZYX)
+  double radius_m{0.010};
+  double length_m{0.100};
+  double stem_radius_m{0.008};
+};
+
 struct DroneSpec {
   AirframeSpec airframe;
+  FixtureSpec fixture;
   RotorSpec rotor;
   ServoSpec servo1;        // inner ring about the fuselage y axis
   ServoSpec servo2;        // outer ring + cage about the inner ring x axis
@@ -89,8 +103,19 @@ void Visit(A& a, AirframeSpec& s) {
 }
 
 template <class A>
+void Visit(A& a, FixtureSpec& s) {
+  a.Field("enabled", s.enabled);
+  a.Field("position_m", s.position_m, Check::Range(-2, 2));
+  a.Field("attitude_deg", s.attitude_deg, Check::Range(-360, 360));
+  a.Field("radius_m", s.radius_m, Check::Positive());
+  a.Field("length_m", s.length_m, Check::Positive());
+  a.Field("stem_radius_m", s.stem_radius_m, Check::Positive());
+}
+
+template <class A>
 void Visit(A& a, DroneSpec& s) {
   a.Section("airframe", s.airframe);
+  a.Section("fixture", s.fixture);
   a.Section("rotor", s.rotor);
   a.Section("servo1", s.servo1);
   a.Section("servo2", s.servo2);

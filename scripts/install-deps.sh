@@ -10,6 +10,8 @@ packages=(
   libfcl-dev           # contact queries: broadphase, narrowphase, distances
   libyaml-cpp-dev      # scene files, with line numbers for error messages
   libcli11-dev         # command line
+  liburdfdom-dev       # arm descriptions in URDF (the ROS-standard robot format)
+  liborocos-kdl-dev    # arm kinematics: forward kinematics, Jacobians, inverse kinematics
   nlohmann-json3-dev   # summary.json, events.jsonl
   libgtest-dev         # test suite
   libbenchmark-dev     # kernel benchmarks (bench/)

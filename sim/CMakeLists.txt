@@ -1,4 +1,5 @@
 add_library(zerog_sim
+  arm_rig.cpp
   cage_contacts.cpp
   contact.cpp
   ideal.cpp
@@ -10,7 +11,7 @@ add_library(zerog_sim
   world.cpp
   yaml_archive.cpp)
 add_library(zerog::sim ALIAS zerog_sim)
-target_link_libraries(zerog_sim PUBLIC zerog::robot yaml-cpp nlohmann_json::nlohmann_json fcl)
+target_link_libraries(zerog_sim PUBLIC zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json fcl)
 zerog_warnings(zerog_sim)
 
 add_executable(zerog zerog_main.cpp)

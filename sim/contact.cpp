@@ -3,6 +3,7 @@
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -14,6 +15,7 @@ namespace zerog {
 
 struct ContactWorld::Shape {
   int body;
+  int index;
   Eigen::Isometry3d X_body_shape;
   std::unique_ptr<fcl::CollisionObject<double>> object;
 };
@@ -24,6 +26,7 @@ ContactWorld::~ContactWorld() = default;
 
 int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
   shape->body = body;
+  shape->index = static_cast<int>(shapes_.size());
   shape->object->setUserData(shape.get());
   manager_->registerObject(shape->object.get());
   shapes_.push_back(std::move(shape));
@@ -64,6 +67,25 @@ int ContactWorld::AddCapsule(int body, double r, double length, const Vec3& p, c
   return Add(body, std::move(s));
 }
 
+int ContactWorld::AddCylinder(int body, double r, double length, const Vec3& p, const Quat& q) {
+  auto s = std::make_unique<Shape>();
+  s->X_body_shape = Pose(p, q);
+  s->object = std::make_unique<fcl::CollisionObject<double>>(
+      std::make_shared<fcl::Cylinder<double>>(r, length));
+  return Add(body, std::move(s));
+}
+
+void ContactWorld::SetGroup(int body, int group) {
+  if (body >= static_cast<int>(group_.size())) group_.resize(body + 1, -1);
+  group_[body] = group;
+}
+
+int ContactWorld::GroupOf(int body) const {
+  const int g = body < static_cast<int>(group_.size()) ? group_[body] : -1;
+  // Own groups sit below every explicit one so the two never collide by accident.
+  return g >= 0 ? g : -1 - body;
+}
+
 void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
   const Eigen::Isometry3d X_W_body = Pose(p_W, q_W);
   for (auto& s : shapes_) {
@@ -83,13 +105,16 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
   contacts_.clear();
   struct Data {
     std::vector<ContactPoint>* out;
-  } data{&contacts_};
+    const ContactWorld* world;
+  } data{&contacts_, this};
   auto callback = [](fcl::CollisionObject<double>* o1, fcl::CollisionObject<double>* o2,
                      void* raw) -> bool {
     auto* d = static_cast<Data*>(raw);
     const auto* s1 = static_cast<const Shape*>(o1->getUserData());
     const auto* s2 = static_cast<const Shape*>(o2->getUserData());
-    if (s1->body == s2->body) return false;
+    if (s1->body == s2->body || d->world->GroupOf(s1->body) == d->world->GroupOf(s2->body)) {
+      return false;
+    }
     fcl::CollisionRequest<double> request(4, true);
     fcl::CollisionResult<double> result;
     fcl::collide(o1, o2, request, result);
@@ -101,12 +126,15 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
       ContactPoint p;
       p.body_a = swapped ? s2->body : s1->body;
       p.body_b = swapped ? s1->body : s2->body;
+      p.shape_a = swapped ? s2->index : s1->index;
+      p.shape_b = swapped ? s1->index : s2->index;
       p.normal_W = c.normal.normalized();
       p.point_W = c.pos;
       p.depth_m = c.penetration_depth;
       // Canonical order (smaller body id first) so results do not depend on the tree.
       if (p.body_a > p.body_b) {
         std::swap(p.body_a, p.body_b);
+        std::swap(p.shape_a, p.shape_b);
         p.normal_W = -p.normal_W;
       }
       d->out->push_back(p);
@@ -117,6 +145,8 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPoint& x, const ContactPoint& y) {
     if (x.body_a != y.body_a) return x.body_a < y.body_a;
     if (x.body_b != y.body_b) return x.body_b < y.body_b;
+    if (x.shape_a != y.shape_a) return x.shape_a < y.shape_a;
+    if (x.shape_b != y.shape_b) return x.shape_b < y.shape_b;
     return std::lexicographical_compare(x.point_W.data(), x.point_W.data() + 3, y.point_W.data(),
                                         y.point_W.data() + 3);
   });
@@ -140,6 +170,50 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
     }
   }
   return best;
+}
+
+ContactForce FrictionAnchors::Force(const ContactSpec& k, const ContactPoint& c, int rank,
+                                    const Eigen::Isometry3d& X_Wa, const Eigen::Isometry3d& X_Wb,
+                                    const Vec3& v_a, const Vec3& v_b) {
+  ContactSpec normal_only = k;
+  normal_only.friction = 0.0;
+  ContactForce f = ContactLaw(normal_only, c, v_a, v_b);
+  Anchor* anchor = nullptr;
+  for (Anchor& x : anchors_) {
+    if (x.shape_a == c.shape_a && x.shape_b == c.shape_b && x.rank == rank) anchor = &x;
+  }
+  if (f.normal_N <= 0.0 || k.friction <= 0.0) {
+    if (anchor) anchor->seen = false;  // let go: dropped at EndStep unless seen again
+    return f;
+  }
+  if (!anchor) {
+    anchors_.push_back(
+        {c.shape_a, c.shape_b, rank, X_Wa.inverse() * c.point_W, X_Wb.inverse() * c.point_W, true});
+    anchor = &anchors_.back();
+  }
+  anchor->seen = true;
+  const Vec3& n = c.normal_W;
+  const Vec3 sep = X_Wb * anchor->p_b - X_Wa * anchor->p_a;  // of b's anchor from a's
+  const Vec3 s = sep - n.dot(sep) * n;
+  const Vec3 v_rel = v_b - v_a;
+  const Vec3 v_t = v_rel - n.dot(v_rel) * n;
+  Vec3 ft = -k.stiffness_N_m * s - k.damping_Ns_m * v_t;
+  const double cap = k.friction * f.normal_N;
+  if (ft.norm() > cap) {
+    // Sliding: the force is the Coulomb cap, and b's anchor moves so that the spring alone
+    // would give it.
+    ft *= cap / ft.norm();
+    const Vec3 s_new = -ft / k.stiffness_N_m;
+    const Vec3 p_b_W = X_Wa * anchor->p_a + n.dot(sep) * n + s_new;
+    anchor->p_b = X_Wb.inverse() * p_b_W;
+  }
+  f.force_on_b_W += ft;
+  return f;
+}
+
+void FrictionAnchors::EndStep() {
+  std::erase_if(anchors_, [](const Anchor& x) { return !x.seen; });
+  for (Anchor& x : anchors_) x.seen = false;
 }
 
 ContactForce ContactLaw(const ContactSpec& k, const ContactPoint& c, const Vec3& v_a,

@@ -10,7 +10,16 @@
 //   F_n = max(0, k δ + c s(δ) δ̇),  s(δ) = min(1, δ / δ_ramp)
 // the Hunt–Crossley property — damping grows with penetration, so the force is continuous at
 // touch-down and never pulls at separation — with k (N/m) and c (N·s/m) as the scene names them;
-// regularised Coulomb friction F_t = −μ F_n tanh(|v_t| / v_slip) v̂_t.
+// and one of two friction models (contact.friction_model):
+//   anchored     (default) elasto-plastic Coulomb: at touch-down each contact pins an anchor on
+//                both bodies; the tangential force is a spring-damper on the anchors' tangential
+//                separation s, F_t = −k s − c ṡ_t, capped at μ F_n (the anchor slides when it
+//                would exceed the cap). It sticks for real, and it is as stable under explicit
+//                stepping as the normal spring, so a grasp holds without creep or chatter.
+//   regularized  F_t = −μ F_n tanh(|v_t| / v_slip) v̂_t, stateless. Its slope μ F_n / v_slip is
+//                a stiff viscous damper: with a grip of a few newtons and v_slip = 1 mm/s it
+//                makes the explicit step unstable for light bodies (dt μ F_n / (v_slip m) > 2),
+//                so it only suits brief impacts.
 #pragma once
 
 #include <memory>
@@ -29,12 +38,17 @@ class DynamicAABBTreeCollisionManager;
 
 namespace zerog {
 
+enum class FrictionModel { kAnchored, kRegularized };
+inline const EnumNames<FrictionModel> kFrictionModelNames = {
+    {"anchored", FrictionModel::kAnchored}, {"regularized", FrictionModel::kRegularized}};
+
 struct ContactSpec {
   double stiffness_N_m{1e4};       // k
   double damping_Ns_m{20.0};       // c
   double friction{0.3};            // μ
   double damping_ramp_m{1e-3};     // δ_ramp
-  double friction_slip_m_s{1e-3};  // v_slip
+  double friction_slip_m_s{1e-3};  // v_slip (regularized model)
+  FrictionModel friction_model{FrictionModel::kAnchored};
 };
 
 template <class A>
@@ -44,10 +58,12 @@ void Visit(A& a, ContactSpec& s) {
   a.Field("friction", s.friction, Check::NonNegative());
   a.Field("damping_ramp_m", s.damping_ramp_m, Check::Positive());
   a.Field("friction_slip_m_s", s.friction_slip_m_s, Check::Positive());
+  a.Enum("friction_model", s.friction_model, kFrictionModelNames);
 }
 
 struct ContactPoint {
-  int body_a{-1}, body_b{-1};  // body ids as given to ContactWorld::Add*
+  int body_a{-1}, body_b{-1};    // body ids as given to ContactWorld::Add*
+  int shape_a{-1}, shape_b{-1};  // shape indices (Add* return values) of the two bodies
   Vec3 point_W{Vec3::Zero()};
   Vec3 normal_W{Vec3::UnitX()};  // unit, from a into b
   double depth_m{0.0};
@@ -66,6 +82,12 @@ class ContactWorld {
              const Quat& q_body = Quat::Identity());
   int AddCapsule(int body, double radius_m, double length_m, const Vec3& p_body = Vec3::Zero(),
                  const Quat& q_body = Quat::Identity());
+  // Cylinder and capsule axes are the shape's z axis.
+  int AddCylinder(int body, double radius_m, double length_m, const Vec3& p_body = Vec3::Zero(),
+                  const Quat& q_body = Quat::Identity());
+  // Bodies of the same group never touch each other (the links of one arm; a cage and the
+  // fixture bolted to it). By default every body is its own group.
+  void SetGroup(int body, int group);
 
   // Moves every shape of `body` with the body's pose.
   void SetBodyPose(int body, const Vec3& p_W, const Quat& q_W);
@@ -78,6 +100,8 @@ class ContactWorld {
  private:
   struct Shape;
   int Add(int body, std::unique_ptr<Shape> shape);
+  int GroupOf(int body) const;
+  std::vector<int> group_;  // by body id; -1: the body's own
   std::vector<std::unique_ptr<Shape>> shapes_;
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManager<double>> manager_;
   std::vector<ContactPoint> contacts_;
@@ -92,5 +116,30 @@ struct ContactForce {
 };
 ContactForce ContactLaw(const ContactSpec& spec, const ContactPoint& c, const Vec3& v_a_W,
                         const Vec3& v_b_W);
+
+// The anchors of the anchored friction model: one per contact, kept from step to step while the
+// contact lasts. A contact is known by its pair of bodies and its rank among that pair's points.
+class FrictionAnchors {
+ public:
+  // The force on body b at contact c (rank `rank` of its pair), for bodies at poses X_a, X_b
+  // whose material points at the contact move with v_a, v_b. Creates, keeps or slides the
+  // anchor; a contact without normal force lets go of it. `rank` tells apart the points of one
+  // pair of shapes (in the order FCL gives them).
+  ContactForce Force(const ContactSpec& spec, const ContactPoint& c, int rank,
+                     const Eigen::Isometry3d& X_Wa, const Eigen::Isometry3d& X_Wb,
+                     const Vec3& v_a_W, const Vec3& v_b_W);
+  // Drops the anchors of contacts not seen since the last call (separated pairs).
+  void EndStep();
+  std::size_t size() const { return anchors_.size(); }
+
+ private:
+  struct Anchor {
+    int shape_a, shape_b, rank;
+    Vec3 p_a;  // material point on a, in a's frame
+    Vec3 p_b;  // material point on b, in b's frame
+    bool seen;
+  };
+  std::vector<Anchor> anchors_;
+};
 
 }  // namespace zerog

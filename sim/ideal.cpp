@@ -44,21 +44,19 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   body_->setFlags(body_->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body_->setActivationState(DISABLE_DEACTIVATION);
   world_->bullet()->addRigidBody(body_.get());
+  if (contacts_.arm()) contacts_.arm()->AddToBullet(world_->bullet());
 
   if (out) {
     writer_ = std::make_unique<RunWriter>(*out);
     writer_->WriteSceneEcho(SceneToYaml(scene_));
-    writer_->WriteHeader({"t_s",           "cage_x_m",      "cage_y_m",    "cage_z_m",
-                          "cage_qw",       "cage_qx",       "cage_qy",     "cage_qz",
-                          "cage_vx_m_s",   "cage_vy_m_s",   "cage_vz_m_s", "cage_wx_rad_s",
-                          "cage_wy_rad_s", "cage_wz_rad_s", "fc_x_N",      "fc_y_N",
-                          "fc_z_N",        "tc_x_Nm",       "tc_y_Nm",     "tc_z_Nm",
-                          "energy_real_J"});
   }
   Log();
 }
 
-IdealTrial::~IdealTrial() { world_->bullet()->removeRigidBody(body_.get()); }
+IdealTrial::~IdealTrial() {
+  if (contacts_.arm()) contacts_.arm()->RemoveFromBullet();
+  world_->bullet()->removeRigidBody(body_.get());
+}
 
 FreeBodyState IdealTrial::state() const {
   FreeBodyState x;
@@ -82,7 +80,7 @@ double IdealTrial::KineticEnergy_J() const {
 }
 
 bool IdealTrial::Step() {
-  if (step_ >= total_steps_) return false;
+  if (aborted_ || step_ >= total_steps_) return false;
   if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
     const FreeBody initial = FreeBody::FromSpec(scene_.target);
     body_->setLinearVelocity(ToBt(initial.state().v_W));
@@ -92,9 +90,14 @@ bool IdealTrial::Step() {
     T0_J_ = KineticEnergy_J();
     if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "release"}});
   }
-  if (released_) {
+  {
+    // The arm runs on the same clock as in the emulated trial; before the release the body
+    // waits at its initial pose and contact does not move it.
     const FreeBodyState x = state();
     contacts_.Compute(time_s(), x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C);
+  }
+  if (released_) {
+    const FreeBodyState x = state();
     if (contacts_.in_contact()) {
       body_->applyCentralForce(ToBt(contacts_.force_W()));
       body_->applyTorque(ToBt(contacts_.torque_W()));
@@ -104,12 +107,18 @@ bool IdealTrial::Step() {
     world_->Step();
   }
   ++step_;
-  if (released_) {
+  {
     std::vector<Json> events;
     contacts_.Account(time_s(), dt_s_, events);
     for (auto& e : events) {
       if (writer_) writer_->WriteEvent(e);
     }
+  }
+  if (!contacts_.abort_reason().empty()) {
+    aborted_ = true;
+    status_ = "aborted: " + contacts_.abort_reason();
+    Log();
+    return false;
   }
   if (released_ && contacts_.episodes().empty()) {
     const double h = H0_W_.norm();
@@ -129,17 +138,46 @@ void IdealTrial::Log() {
   if (!writer_) return;
   const Vec3& f = contacts_.force_W();
   const Vec3& tq = contacts_.torque_W();
-  const double row[] = {time_s(), x.p_W.x(), x.p_W.y(), x.p_W.z(), q.w(),  q.x(),  q.y(),
-                        q.z(),    x.v_W.x(), x.v_W.y(), x.v_W.z(), w.x(),  w.y(),  w.z(),
-                        f.x(),    f.y(),     f.z(),     tq.x(),    tq.y(), tq.z(), energy_J_};
-  writer_->WriteRow(row, sizeof(row) / sizeof(row[0]));
+  std::size_t n = 0;
+  auto col = [&](const char* name, double value) {
+    if (log_names_.size() <= n) log_names_.emplace_back(name);
+    if (log_row_.size() <= n) log_row_.push_back(0.0);
+    log_row_[n++] = value;
+  };
+  col("t_s", time_s());
+  col("cage_x_m", x.p_W.x());
+  col("cage_y_m", x.p_W.y());
+  col("cage_z_m", x.p_W.z());
+  col("cage_qw", q.w());
+  col("cage_qx", q.x());
+  col("cage_qy", q.y());
+  col("cage_qz", q.z());
+  col("cage_vx_m_s", x.v_W.x());
+  col("cage_vy_m_s", x.v_W.y());
+  col("cage_vz_m_s", x.v_W.z());
+  col("cage_wx_rad_s", w.x());
+  col("cage_wy_rad_s", w.y());
+  col("cage_wz_rad_s", w.z());
+  col("fc_x_N", f.x());
+  col("fc_y_N", f.y());
+  col("fc_z_N", f.z());
+  col("tc_x_Nm", tq.x());
+  col("tc_y_Nm", tq.y());
+  col("tc_z_Nm", tq.z());
+  col("energy_real_J", energy_J_);
+  contacts_.Columns(col);
+  if (!header_written_) {
+    writer_->WriteHeader(log_names_);
+    header_written_ = true;
+  }
+  writer_->WriteRow(log_row_.data(), n);
 }
 
 Json IdealTrial::Run() {
   while (Step()) {
   }
   Json j;
-  j["status"] = "ok";
+  j["status"] = status_;
   j["mode"] = "ideal";
   j["scene"] = scene_.name;
   j["seed"] = scene_.seed;
@@ -153,9 +191,10 @@ Json IdealTrial::Run() {
   j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
                 {"kinetic_energy_drift_rel", max_t_drift_}};
   j["contact"] = contacts_.Summary();
-  if (contacts_.has_probe()) j["contact"]["energy_real_J"] = energy_J_;
+  if ((contacts_.has_probe() || contacts_.has_arm())) j["contact"]["energy_real_J"] = energy_J_;
+  j["capture"] = contacts_.CaptureSummary();
   if (writer_) {
-    writer_->WriteEvent({{"t_s", time_s()}, {"type", "end"}, {"status", "ok"}});
+    writer_->WriteEvent({{"t_s", time_s()}, {"type", "end"}, {"status", status_}});
     writer_->WriteSummary(j);
   }
   return j;

@@ -40,6 +40,7 @@ class IdealTrial {
   double KineticEnergy_J() const;
   const std::vector<Trial::CageSample>& cage_log() const { return cage_log_; }
   const CageContacts& contacts() const { return contacts_; }
+  const std::string& status() const { return status_; }
 
  private:
   void Log();
@@ -59,6 +60,11 @@ class IdealTrial {
   std::unique_ptr<btRigidBody> body_;
   std::unique_ptr<RunWriter> writer_;
   std::vector<Trial::CageSample> cage_log_;
+  std::vector<std::string> log_names_;
+  std::vector<double> log_row_;
+  bool header_written_{false};
+  bool aborted_{false};
+  std::string status_{"ok"};
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};

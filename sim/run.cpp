@@ -50,6 +50,7 @@ ContactOutcome Outcome(const std::vector<Trial::CageSample>& log, const CageCont
   o.dv_W = v1 - v0;
   o.dw_W = w1 - w0;
   for (const auto& e : ep) o.impulse_Ns += e.impulse_Ns;
+  if (!scene.probe.enabled) return o;
   // Restitution along the probe's line: relative normal speed after over before.
   Probe probe(scene.probe);
   Vec3 pp, vp0, vp1;
@@ -85,7 +86,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   if (mode == RunMode::kIdeal) {
     IdealTrial ideal(scene, out_dir);
     r.summary = ideal.Run();
-    r.status = r.summary["status"];
+    r.status = ideal.status();
     return r;
   }
 
@@ -138,8 +139,29 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
                                : Json(nullptr);
   f["contacts_emulated"] = oe.episodes;
   f["contacts_ideal"] = oi.episodes;
-  f["outcomes_agree"] =
-      (oe.episodes || oi.episodes) ? Json(oe.episodes == oi.episodes) : Json(nullptr);
+  if (scene.arm.enabled) {
+    // Capture: both outcomes, and how far apart the two cage trajectories run from the release
+    // to the end (through approach, contact, grasp and detumbling).
+    const Json& ce = emulated["capture"];
+    const Json& ci = ideal_summary["capture"];
+    const bool both = ce["captured"].get<bool>() && ci["captured"].get<bool>();
+    f["captured_emulated"] = ce["captured"];
+    f["captured_ideal"] = ci["captured"];
+    f["capture_time_diff_s"] =
+        both ? Json(ce["time_s"].get<double>() - ci["time_s"].get<double>()) : Json(nullptr);
+    const PoseComparison whole = CompareCageLogs(trial.cage_log(), ideal.cage_log(), from,
+                                                 std::min(trial.time_s(), ideal.time_s()) + 1e-9);
+    f["trajectory_pos_err_rms_m"] = num(whole.samples > 0, whole.pos_err_rms_m);
+    f["trajectory_att_err_rms_deg"] = num(whole.samples > 0, whole.att_err_rms_deg);
+    f["trajectory_pos_err_max_m"] = num(whole.samples > 0, whole.pos_err_max_m);
+    f["trajectory_att_err_max_deg"] = num(whole.samples > 0, whole.att_err_max_deg);
+    f["peak_force_emulated_N"] = emulated["contact"]["peak_force_N"];
+    f["peak_force_ideal_N"] = ideal_summary["contact"]["peak_force_N"];
+    f["outcomes_agree"] = ce["captured"] == ci["captured"] && ce["phase"] == ci["phase"];
+  } else {
+    f["outcomes_agree"] =
+        (oe.episodes || oi.episodes) ? Json(oe.episodes == oi.episodes) : Json(nullptr);
+  }
   j["fidelity"] = f;
   j["emulated"] = emulated;
   j["ideal"] = ideal_summary;

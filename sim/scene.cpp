@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "arm/arm_model.hpp"
 #include "robot/sensors.hpp"
 #include "sim/yaml_archive.hpp"
 
@@ -11,7 +12,60 @@ namespace zerog {
 
 namespace {
 
-SceneSpec Parse(YAML::Node root, YamlSource source, const std::vector<std::string>& overrides) {
+// "file:line" of a dotted key's node, or the file alone.
+std::string Where(const YAML::Node& root, std::initializer_list<const char*> keys,
+                  const YamlSource& source) {
+  YAML::Node n = root;
+  for (const char* k : keys) {
+    if (!n.IsMap() || !n[k]) return source.file;
+    n = n[k];
+  }
+  return source.file + ":" + std::to_string(n.Mark().line + 1);
+}
+
+// The arm's URDF must load, and the initial joints must fit it: checked at load time so that
+// a bad arm is a scene error, not a failure in the middle of a batch.
+void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source,
+              const std::filesystem::path& scene_dir) {
+  ArmSpec& arm = scene.arm;
+  if (!arm.enabled) return;
+  std::string xml = ShippedArmUrdf();
+  if (!arm.urdf.empty()) {
+    std::filesystem::path p(arm.urdf);
+    if (p.is_relative()) p = std::filesystem::absolute(scene_dir / p);
+    arm.urdf = p.lexically_normal().string();
+    std::ifstream in(p);
+    if (!in) {
+      throw SceneError(Where(root, {"arm", "urdf"}, source) + ": arm.urdf: '" + arm.urdf +
+                       "': cannot open the file");
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    xml = text.str();
+  }
+  try {
+    const ArmModel model =
+        LoadArmUrdf(xml, arm.urdf.empty() ? "space_arm7" : arm.urdf, arm.base_link, arm.tool_link);
+    if (static_cast<int>(arm.initial_joints_deg.size()) != model.dof()) {
+      throw std::runtime_error("initial_joints_deg has " +
+                               std::to_string(arm.initial_joints_deg.size()) + " values, the arm " +
+                               std::to_string(model.dof()) + " joints");
+    }
+    for (int i = 0; i < model.dof(); ++i) {
+      const double q = DegToRad(arm.initial_joints_deg[i]);
+      if (q < model.q_min_rad[i] || q > model.q_max_rad[i]) {
+        throw std::runtime_error("initial_joints_deg: joint '" + model.joint_names[i] +
+                                 "' starts outside its limits");
+      }
+    }
+  } catch (const std::runtime_error& e) {
+    throw SceneError(Where(root, {"arm"}, source) + ": arm: '" +
+                     (arm.urdf.empty() ? std::string("space_arm7") : arm.urdf) + "': " + e.what());
+  }
+}
+
+SceneSpec Parse(YAML::Node root, YamlSource source, const std::vector<std::string>& overrides,
+                const std::filesystem::path& scene_dir) {
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const auto& o : overrides) ApplyOverride(root, o, &source);
   SceneSpec scene;
@@ -35,6 +89,7 @@ SceneSpec Parse(YAML::Node root, YamlSource source, const std::vector<std::strin
       throw SceneError(source.file + ": " + e.what());
     }
   }
+  CheckArm(root, scene, source, scene_dir);
   return scene;
 }
 
@@ -49,7 +104,8 @@ SceneSpec LoadSceneFromString(const std::string& yaml, const std::string& name_f
     throw SceneError(name_for_errors + ":" + std::to_string(e.mark.line + 1) +
                      ": YAML syntax error: " + e.msg);
   }
-  SceneSpec s = Parse(root, YamlSource{name_for_errors, {}}, overrides);
+  SceneSpec s = Parse(root, YamlSource{name_for_errors, {}}, overrides,
+                      std::filesystem::path(name_for_errors).parent_path());
   if (s.name.empty()) s.name = std::filesystem::path(name_for_errors).stem().string();
   return s;
 }

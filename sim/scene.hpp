@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "arm/arm_spec.hpp"
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
 #include "robot/free_body.hpp"
@@ -72,6 +73,7 @@ struct SceneSpec {
   EmulationSpec emulation;
   ContactSpec contact;
   ProbeSpec probe;
+  ArmSpec arm;
   LogSpec log;
   MetricsSpec metrics;
   std::vector<ScriptEntry> script;
@@ -127,6 +129,9 @@ void Visit(A& a, SceneSpec& s) {
   a.Section("emulation", s.emulation);
   a.Section("contact", s.contact);
   a.Section("probe", s.probe);
+  a.Section("arm", s.arm);
+  a.Require(!s.arm.enabled || s.drone.fixture.enabled, "arm",
+            "the arm needs a grasp fixture on the cage (drone.fixture.enabled: true)");
   a.Section("log", s.log);
   a.Section("metrics", s.metrics);
   a.List("script", s.script);

@@ -1,5 +1,7 @@
 #include "sim/trial.hpp"
 
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -83,6 +85,7 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       ft_(scene.sensors.force_torque, scene.sensors.enabled, scene.seed, scene.physics.dt_s) {
   wall_start_ = std::chrono::steady_clock::now();
   drone_ = std::make_unique<DroneBody>(scene.drone, world_->bullet());
+  if (contacts_.arm()) contacts_.arm()->AddToBullet(world_->bullet());
   sensors_ =
       std::make_unique<Sensors>(scene.sensors, scene.seed, dt_s_, scene.physics.gravity_m_s2);
   controller_ = std::make_unique<FlightController>(scene.control, scene.drone, rotors_, dt_s_,
@@ -247,7 +250,7 @@ void Trial::ApplyScript() {
 }
 
 bool Trial::Step() {
-  if (diverged_ || step_ >= total_steps_) return false;
+  if (diverged_ || aborted_ || step_ >= total_steps_) return false;
   const double t = time_s();
 
   // 1–2. Script and references.
@@ -275,6 +278,13 @@ bool Trial::Step() {
   // 4. Actuators, and the contact wrench at the current state.
   const DroneState s = drone_->State();
   const Mat3 R_WC = s.R_WC();
+  {
+    const Violation* active = nullptr;
+    for (const auto& x : violations_) {
+      if (x.active && !active) active = &x;
+    }
+    contacts_.SetEnvelope(active == nullptr, active ? active->what : std::string());
+  }
   contacts_.Compute(t, s.p_W, Quat(R_WC), s.v_W, s.w_cage_W());
   applied_force_W_ = contacts_.force_W();
   applied_torque_W_ = contacts_.torque_W();
@@ -298,6 +308,10 @@ bool Trial::Step() {
     contacts_.Account(time_s(), dt_s_, events);
     for (auto& e : events) Event(std::move(e));
   }
+  if (!contacts_.abort_reason().empty()) {
+    aborted_ = true;
+    status_ = "aborted: " + contacts_.abort_reason();
+  }
   if (refs_.mode == FlightMode::kEmulate && virtual_) AdmittanceStep();
 
   // 6. After the step.
@@ -312,8 +326,8 @@ bool Trial::Step() {
   sensors_->Update(step_, s1, accel_W);
   UpdateMetrics(s1);
   if (refs_.mode == FlightMode::kEmulate && virtual_) UpdateEmulation(s1);
-  if (step_ % log_every_ == 0) Log(s1);
-  return step_ < total_steps_;
+  if (step_ % log_every_ == 0 || aborted_) Log(s1);
+  return !aborted_ && step_ < total_steps_;
 }
 
 void Trial::CheckDivergence(const DroneState& s) {
@@ -442,16 +456,21 @@ void Trial::AdmittanceStep() {
   // positive over an impact: the emulator then creates energy.
   observer_J_ = energy_virtual_J_ - energy_real_J_ - dissipated_J_;
   created_J_ = std::max(created_J_, energy_virtual_J_ - energy_real_J_);
-  Vec3 F_pc = Vec3::Zero();
-  const double v2 = vb.v_W.squaredNorm();
+  // Passivity controller: a damping wrench on the virtual body, F = −α v and τ = −α ℓ² ω (ℓ the
+  // cage radius, so one α in N·s/m damps both), just large enough to take out what the
+  // observer says was created, α ≤ max_passivity_damping_Ns_m.
+  Vec3 F_pc = Vec3::Zero(), tau_pc = Vec3::Zero();
+  const double l2 = scene_.drone.airframe.cage_radius_m * scene_.drone.airframe.cage_radius_m;
+  const double v2 = vb.v_W.squaredNorm() + l2 * vb.w_C.squaredNorm();
   if (scene_.emulation.passivity_control && observer_J_ > 0.0 && v2 > 1e-12) {
     const double alpha =
         std::min(scene_.emulation.max_passivity_damping_Ns_m, observer_J_ / (v2 * dt_s_));
     F_pc = -alpha * vb.v_W;
+    tau_pc = -alpha * l2 * vb.w_C;
     observer_J_ -= alpha * v2 * dt_s_;
     dissipated_J_ += alpha * v2 * dt_s_;
   }
-  virtual_->Step(dt_s_, F_W + F_pc, tau_C);
+  virtual_->Step(dt_s_, F_W + F_pc, tau_C + tau_pc);
 }
 
 void Trial::UpdateEmulation(const DroneState& s) {
@@ -593,6 +612,7 @@ void Trial::Log(const DroneState& s) {
   col("passivity_observer_J", observer_J_);
   col("motor_saturated", static_cast<double>(!open && u.mix.saturated()));
   col("mode", static_cast<double>(refs_.mode));
+  contacts_.Columns(col);
   if (!header_written_) {
     writer_->WriteHeader(log_names_);
     header_written_ = true;
@@ -614,7 +634,7 @@ Json Trial::Run() {
   CloseTrackers(roll_steps_, roll_settle_);
   CloseTrackers(pitch_steps_, pitch_settle_);
   CloseOpenLoopSegment();
-  if (!diverged_ && !violations_.empty()) {
+  if (!diverged_ && !aborted_ && !violations_.empty()) {
     const Violation& v = violations_.front();
     std::ostringstream os;
     os << "envelope: " << v.what << " from t = " << v.first_s << " s (worst " << v.worst << " "
@@ -687,22 +707,19 @@ Json Trial::Summary() const {
     j["cage"] = {{"pos_err_rms_m", nullptr}, {"att_err_rms_deg", nullptr}};
   }
   j["contact"] = contacts_.Summary();
-  if (contacts_.has_probe()) {
+  if ((contacts_.has_probe() || contacts_.has_arm())) {
     j["contact"]["energy_real_J"] = energy_real_J_;
     j["contact"]["energy_virtual_J"] = virtual_ ? Json(energy_virtual_J_) : Json(nullptr);
     j["contact"]["energy_injected_J"] =
         virtual_ ? Json(energy_virtual_J_ - energy_real_J_ - dissipated_J_) : Json(nullptr);
   }
-  j["passivity"] = virtual_ && contacts_.has_probe()
+  j["passivity"] = virtual_ && (contacts_.has_probe() || contacts_.has_arm())
                        ? Json{{"control", scene_.emulation.passivity_control},
                               {"created_J", created_J_},
                               {"dissipated_J", dissipated_J_},
                               {"observer_J", observer_J_}}
                        : Json(nullptr);
-  j["capture"] = {{"captured", nullptr},
-                  {"time_s", nullptr},
-                  {"residual_lin_vel_m_s", nullptr},
-                  {"residual_ang_vel_deg_s", nullptr}};
+  j["capture"] = contacts_.CaptureSummary();
   j["saturation"] = {{"motor_s", static_cast<double>(motor_sat_steps_) * dt_s_},
                      {"motor_airborne_s", static_cast<double>(motor_sat_airborne_steps_) * dt_s_},
                      {"servo_s", static_cast<double>(servo_sat_steps_) * dt_s_}};

@@ -150,12 +150,13 @@ class Trial {
   double energy_real_J_{0.0}, energy_virtual_J_{0.0};
   double observer_J_{0.0}, dissipated_J_{0.0}, created_J_{0.0};
   std::vector<std::string> log_names_;
-  std::array<double, 96> log_row_{};
+  std::array<double, 160> log_row_{};
   bool header_written_{false};
   Vec3 prev_v_W_{Vec3::Zero()};
   Quat prev_q_log_{Quat::Identity()};
 
   bool diverged_{false};
+  bool aborted_{false};  // the capture planner gave up: the trial ends with its reason
   std::string status_{"ok"};
   std::chrono::steady_clock::time_point wall_start_;
 

@@ -1,0 +1,163 @@
+#include "arm/arm_model.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace zerog {
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& where, const std::string& why) {
+  throw std::runtime_error(where + ": " + why);
+}
+
+KDL::Frame ToKdl(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+std::vector<LinkShape> Shapes(const urdf::Link& link, const std::string& where) {
+  std::vector<LinkShape> out;
+  for (const auto& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    LinkShape s;
+    s.p_L = Vec3(c->origin.position.x, c->origin.position.y, c->origin.position.z);
+    double x, y, z, w;
+    c->origin.rotation.getQuaternion(x, y, z, w);
+    s.q_L = Quat(w, x, y, z).normalized();
+    switch (c->geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+        s.kind = LinkShape::Kind::kBox;
+        s.size = 0.5 * Vec3(b.dim.x, b.dim.y, b.dim.z);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
+        s.kind = LinkShape::Kind::kCylinder;
+        s.size = Vec3(cy.radius, cy.length, 0.0);
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        const auto& sp = static_cast<const urdf::Sphere&>(*c->geometry);
+        s.kind = LinkShape::Kind::kSphere;
+        s.size = Vec3(sp.radius, 0.0, 0.0);
+        break;
+      }
+      default:
+        Fail(where, "link '" + link.name +
+                        "': collision geometry must be a box, cylinder or sphere (meshes have no "
+                        "reliable penetration depth)");
+    }
+    if ((s.size.array() < 0.0).any() || !s.size.allFinite()) {
+      Fail(where, "link '" + link.name + "': collision geometry with a negative size");
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std::string& base,
+                     const std::string& tool) {
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model) Fail(where, "not a valid URDF document");
+  ArmModel arm;
+  arm.name = model->getName();
+
+  urdf::LinkConstSharedPtr root = base.empty() ? model->getRoot() : model->getLink(base);
+  if (!root) Fail(where, "no link named '" + base + "'");
+  urdf::LinkConstSharedPtr tip;
+  if (tool.empty()) {
+    tip = root;
+    while (!tip->child_links.empty()) {
+      if (tip->child_links.size() > 1) {
+        Fail(where, "link '" + tip->name + "' branches: name the tool link (arm.tool_link)");
+      }
+      tip = tip->child_links.front();
+    }
+  } else {
+    tip = model->getLink(tool);
+    if (!tip) Fail(where, "no link named '" + tool + "'");
+  }
+
+  // Walk up from the tip to the base, then build the chain downwards.
+  std::vector<urdf::LinkConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr l = tip; l != root; l = l->getParent()) {
+    if (!l->getParent()) Fail(where, "link '" + tip->name + "' is not below '" + root->name + "'");
+    path.push_back(l);
+  }
+  if (path.empty()) Fail(where, "the tool link is the base link");
+  arm.base_shapes = Shapes(*root, where);
+
+  std::vector<double> lo, hi, vel;
+  KDL::Frame X_B = KDL::Frame::Identity();  // of the current segment at q = 0
+  bool first_joint = true;
+  double reach = 0.0;
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const urdf::Link& link = **it;
+    const urdf::Joint& j = *link.parent_joint;
+    const KDL::Frame F = ToKdl(j.parent_to_joint_origin_transform);
+    const KDL::Vector axis(j.axis.x, j.axis.y, j.axis.z);
+    KDL::Joint joint;
+    switch (j.type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: {
+        if (axis.Norm() < 1e-9) Fail(where, "joint '" + j.name + "' has a zero axis");
+        joint = KDL::Joint(j.name, F.p, F.M * axis, KDL::Joint::RotAxis);
+        const bool limited = j.type == urdf::Joint::REVOLUTE && j.limits;
+        lo.push_back(limited ? j.limits->lower : -1e9);
+        hi.push_back(limited ? j.limits->upper : 1e9);
+        const double v = j.limits ? j.limits->velocity : 0.0;
+        if (!(v > 0.0)) {
+          Fail(where, "joint '" + j.name + "' needs a positive <limit velocity=...>");
+        }
+        if (!(lo.back() < hi.back())) {
+          Fail(where, "joint '" + j.name + "' has an empty range (lower >= upper)");
+        }
+        vel.push_back(v);
+        arm.joint_names.push_back(j.name);
+        if (first_joint) {
+          arm.shoulder_B = Vec3((X_B * F).p.x(), (X_B * F).p.y(), (X_B * F).p.z());
+          first_joint = false;
+        } else {
+          reach += F.p.Norm();
+        }
+        break;
+      }
+      case urdf::Joint::FIXED:
+        joint = KDL::Joint(j.name, KDL::Joint::Fixed);
+        if (!first_joint) reach += F.p.Norm();
+        break;
+      default:
+        Fail(where, "joint '" + j.name + "': only revolute, continuous and fixed joints");
+    }
+    arm.chain.addSegment(KDL::Segment(link.name, joint, F));
+    X_B = X_B * F;
+    arm.link_names.push_back(link.name);
+    arm.link_shapes.push_back(Shapes(link, where));
+  }
+  if (arm.joint_names.empty()) Fail(where, "the chain has no movable joint");
+  const int n = arm.dof();
+  arm.q_min_rad = Eigen::Map<Eigen::VectorXd>(lo.data(), n);
+  arm.q_max_rad = Eigen::Map<Eigen::VectorXd>(hi.data(), n);
+  arm.qd_max_rad_s = Eigen::Map<Eigen::VectorXd>(vel.data(), n);
+  arm.reach_m = reach;
+  return arm;
+}
+
+const std::string& ShippedArmUrdf() {
+  static const std::string xml =
+#include "arm/space_arm7_urdf.inc"
+      ;
+  return xml;
+}
+
+}  // namespace zerog

@@ -1,0 +1,49 @@
+// An arm described in URDF, read with urdfdom and turned into a KDL chain from a base link to a
+// tool link, with the joints' limits and the links' collision primitives.
+//
+// Frames: B the arm base (the base link's frame), L_i the frame of chain segment i (the child
+// link of its joint), T the tool frame (the chain's last segment). Only revolute, continuous and
+// fixed joints are accepted; collision geometry must be boxes, cylinders or spheres (convex
+// primitives, DESIGN §6).
+#pragma once
+
+#include <Eigen/Core>
+#include <kdl/chain.hpp>
+#include <string>
+#include <vector>
+
+#include "robot/rotation.hpp"
+
+namespace zerog {
+
+struct LinkShape {
+  enum class Kind { kBox, kCylinder, kSphere };
+  Kind kind{Kind::kSphere};
+  Vec3 size{Vec3::Zero()};  // box: half extents; cylinder: (radius, length, 0); sphere: (r, 0, 0)
+  Vec3 p_L{Vec3::Zero()};   // pose of the shape in its link frame (cylinder axis: shape z)
+  Quat q_L{Quat::Identity()};
+};
+
+struct ArmModel {
+  std::string name;
+  KDL::Chain chain;  // base link → tool link; segment i carries link `link_names[i]`
+  std::vector<std::string> link_names;              // per segment
+  std::vector<std::vector<LinkShape>> link_shapes;  // per segment
+  std::vector<LinkShape> base_shapes;               // of the base link itself (fixed in the world)
+  std::vector<std::string> joint_names;             // movable joints, in chain order
+  Eigen::VectorXd q_min_rad, q_max_rad, qd_max_rad_s;
+  // Sum of the segment lengths after the first movable joint: no tool position farther than this
+  // from `shoulder_B` is reachable.
+  double reach_m{0.0};
+  Vec3 shoulder_B{Vec3::Zero()};  // the first movable joint's origin in B at q = 0
+  int dof() const { return static_cast<int>(joint_names.size()); }
+};
+
+// Parses URDF text. `where` names the source in messages. Empty link names choose the root link
+// and the single leaf below it. Throws std::runtime_error with a message naming `where`.
+ArmModel LoadArmUrdf(const std::string& xml, const std::string& where,
+                     const std::string& base_link = "", const std::string& tool_link = "");
+// The shipped space_arm7 (arm/models/space_arm7.urdf, compiled into the program).
+const std::string& ShippedArmUrdf();
+
+}  // namespace zerog

@@ -1,0 +1,130 @@
+// The capture planner: an explicit state machine that drives the arm's tool and the gripper.
+//
+//   idle ──start_s──▶ observe ──estimate ready, in reach──▶ approach ──at the stand-off,
+//   matched──▶ match ──held match_s──▶ close_in ──at the grasp pose (or first touch)──▶ grasp
+//   ──fixture enclosed and gripped for capture_confirm_s──▶ hold ──hold_s──▶ detumble
+//   ──relative motion at rest──▶ rest
+// and from any active phase ──▶ aborted, with a reason: timeout, excessive contact force or
+// torque, lost target, fixture out of reach, a target faster than the arm, an envelope
+// violation of the emulator, or fingers closed on nothing.
+//
+// Before capture the tool tracks a pose attached to the fixture estimate (the pre-grasp pose at
+// distance s along the fixture's outward axis, s shrinking from standoff_m to 0 at
+// approach_speed_m_s during close_in) with the fixture's predicted twist as feedforward plus
+// proportional pose feedback. After capture the arm turns compliant: the tool twist is the
+// reference motion of the held target plus the contact wrench on the gripper divided by a
+// damping, so pulls and pushes of the emulated body move the arm rather than build up force;
+// detumbling ramps the reference motion of the target's centre to rest at the force and torque
+// budgets (a ≤ F/m, α ≤ τ/J_max).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "arm/arm_spec.hpp"
+#include "arm/kinematics.hpp"
+#include "arm/target_observer.hpp"
+
+namespace zerog {
+
+enum class CapturePhase {
+  kIdle,
+  kObserve,
+  kApproach,
+  kMatch,
+  kCloseIn,
+  kGrasp,
+  kHold,
+  kDetumble,
+  kRest,
+  kAborted
+};
+const char* PhaseName(CapturePhase p);
+
+// What the planner knows of the target: where the fixture sits on it, and its nominal mass
+// properties (a capture mission estimates them beforehand).
+struct CaptureTarget {
+  Eigen::Isometry3d X_CF{Eigen::Isometry3d::Identity()};  // fixture frame in the cage frame
+  double mass_kg{1.0};
+  double max_inertia_kg_m2{1e-2};
+  double fixture_radius_m{0.01};
+};
+
+struct PlannerInputs {
+  double t_s{0.0};
+  FixtureEstimate fixture;
+  Eigen::Isometry3d X_WT{Eigen::Isometry3d::Identity()};  // the tool, exact (kinematic arm)
+  bool enclosed{false};
+  double pad_force_N{0.0};  // mean normal force of the two pads on the fixture
+  bool fully_closed{false};
+  Vec3 force_on_tool_W{Vec3::Zero()};  // contact wrench of the target on the arm, at the tool
+  Vec3 torque_on_tool_W{Vec3::Zero()};
+  double cage_force_N{0.0};  // magnitude of the contact force on the target
+  double cage_torque_Nm{0.0};
+  bool in_contact{false};
+  bool envelope_ok{true};
+  std::string envelope_what;
+};
+
+struct PlannerCommand {
+  Vec6 V_WT{Vec6::Zero()};  // tool twist, world frame, [v; ω] of the tool origin
+  bool close_gripper{false};
+};
+
+class CapturePlanner {
+ public:
+  CapturePlanner(const ArmSpec& spec, const CaptureTarget& target, const Vec3& shoulder_W,
+                 double reach_m);
+
+  PlannerCommand Tick(const PlannerInputs& in);
+
+  CapturePhase phase() const { return phase_; }
+  struct Transition {
+    double t_s;
+    CapturePhase from, to;
+    std::string note;
+  };
+  // The transitions since the last call.
+  std::vector<Transition> TakeTransitions();
+  const std::string& abort_reason() const { return abort_reason_; }
+  std::optional<double> captured_s() const { return captured_s_; }
+  std::optional<double> rest_s() const { return rest_s_; }
+  // The pose the tool tracks now (valid once observing).
+  const Eigen::Isometry3d& X_W_desired() const { return X_des_; }
+  // Tool pose error against the tracked pose at the last tick.
+  double position_err_m() const { return pos_err_; }
+  double attitude_err_deg() const { return att_err_deg_; }
+
+ private:
+  void Enter(double t, CapturePhase p, std::string note = {});
+  void Abort(double t, std::string reason);
+  // The tool pose at distance s from the grasp pose along the fixture's outward axis, and its
+  // twist if the fixture keeps its estimated twist.
+  void GraspPose(const FixtureEstimate& f, double s, Eigen::Isometry3d& X, Vec6& V) const;
+  Vec6 Track(const Eigen::Isometry3d& X_WT, const Eigen::Isometry3d& X_des, const Vec6& V_ff);
+  Vec6 Clip(Vec6 V) const;
+
+  ArmSpec spec_;
+  CaptureTarget target_;
+  Vec3 shoulder_W_;
+  double reach_m_;
+  double grasp_depth_m_;
+  CapturePhase phase_{CapturePhase::kIdle};
+  double phase_start_s_{0.0};
+  double matched_since_s_{-1.0};
+  double close_in_s_{0.0};
+  double confirm_since_s_{-1.0};
+  double rest_since_s_{-1.0};
+  bool waiting_noted_{false};
+  bool ever_valid_{false};
+  Vec3 v_ref_{Vec3::Zero()}, w_ref_{Vec3::Zero()};  // detumble reference of the target centre
+  std::vector<Transition> transitions_;
+  std::string abort_reason_;
+  std::optional<double> captured_s_, rest_s_;
+  Eigen::Isometry3d X_des_{Eigen::Isometry3d::Identity()};
+  double pos_err_{0.0}, att_err_deg_{0.0};
+};
+
+}  // namespace zerog

@@ -1,0 +1,93 @@
+// Kinematics of an ArmModel: forward kinematics of every link, the geometric Jacobian, inverse
+// kinematics and a resolved-rate solver with redundancy resolution.
+//
+// KDL does FK (ChainFkSolverPos_recursive, plus one pass over the segments for all link frames),
+// the Jacobian (ChainJntToJacSolver) and position IK (ChainIkSolverPos_LMA,
+// Levenberg–Marquardt, robust through singularities), wrapped here with seeded random restarts
+// and joint limits, which KDL's LMA does not enforce. The resolved-rate step is written here on
+// KDL's Jacobian, because no KDL velocity solver combines what a capture needs in one step:
+// damped least squares with damping that rises only near a singularity, a null-space motion
+// toward mid-range joints, and joint position, velocity and acceleration limits that keep the
+// direction of the commanded tool twist.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "arm/arm_model.hpp"
+#include "robot/random.hpp"
+
+namespace KDL {
+class ChainFkSolverPos_recursive;
+class ChainJntToJacSolver;
+class ChainIkSolverPos_LMA;
+}  // namespace KDL
+
+namespace zerog {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+class ArmKinematics {
+ public:
+  explicit ArmKinematics(ArmModel model);
+  ~ArmKinematics();
+  ArmKinematics(const ArmKinematics&) = delete;
+  ArmKinematics& operator=(const ArmKinematics&) = delete;
+
+  const ArmModel& model() const { return model_; }
+  int dof() const { return model_.dof(); }
+
+  // Tool frame in the base frame.
+  Eigen::Isometry3d Forward(const Eigen::VectorXd& q) const;
+  // Frames of every chain segment in the base frame (X_B_L[i] for segment i).
+  void LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_B_L) const;
+  // Geometric Jacobian of the tool origin, base frame: [v; ω] = J q̇.
+  Jacobian JacobianAt(const Eigen::VectorXd& q) const;
+
+  struct IkResult {
+    bool ok{false};
+    Eigen::VectorXd q;
+    double position_err_m{0.0}, rotation_err_rad{0.0};
+    int attempts{0};
+  };
+  // Joints within limits putting the tool at X_B_T, starting from `seed` and then from up to
+  // `restarts` random joint vectors drawn from rng. Converged: position within 1e-6 m and
+  // rotation within 1e-6 rad.
+  IkResult Inverse(const Eigen::Isometry3d& X_B_T, const Eigen::VectorXd& seed, Rng& rng,
+                   int restarts = 20) const;
+
+ private:
+  ArmModel model_;
+  std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
+  std::unique_ptr<KDL::ChainJntToJacSolver> jac_;
+  std::unique_ptr<KDL::ChainIkSolverPos_LMA> ik_;
+};
+
+// Limits and tuning of one resolved-rate step.
+struct RateLimits {
+  Eigen::VectorXd q_min, q_max, qd_max, qdd_max;
+};
+struct RateTuning {
+  double singular_value_threshold{0.05};
+  double max_damping{0.05};
+  double null_space_gain_1_s{0.5};
+};
+struct RateResult {
+  Eigen::VectorXd qd;              // joint rates to hold over dt
+  double scale{1.0};               // ≤ 1: the twist was slowed to respect a limit
+  double min_singular_value{0.0};  // of J
+};
+// Joint rates that produce the tool twist V_B (base frame, [v; ω] of the tool origin) as well as
+// the limits allow, from joints q moving at qd_prev, for a step of dt_s.
+RateResult ResolvedRate(const Jacobian& J, const Vec6& V_B, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd_prev, double dt_s, const RateLimits& limits,
+                        const RateTuning& tuning);
+
+// Rotation vector taking R_from to R_to, in the frame both are expressed in:
+// R_to = exp([e]×) R_from.
+Vec3 RotationError(const Mat3& R_to, const Mat3& R_from);
+
+}  // namespace zerog

@@ -1,0 +1,79 @@
+#include "arm/target_observer.hpp"
+
+#include <cmath>
+
+namespace zerog {
+
+TargetObserver::TargetObserver(const ArmSensingSpec& spec, bool noisy, std::uint64_t seed)
+    : spec_(spec), noisy_(noisy), rng_(seed, 0xA51) {}
+
+void TargetObserver::Sense(double t, const Vec3& p_W, const Mat3& R_WF) {
+  // Sample instants on a fixed grid (k / rate); the small epsilon keeps the grid exact in
+  // floating point over long runs.
+  if (t + 1e-9 >= next_sample_s_) {
+    Sample s{t, p_W, Quat(R_WF).normalized()};
+    if (noisy_) {
+      s.p_W += spec_.position_noise_m * Vec3(rng_.Normal(), rng_.Normal(), rng_.Normal());
+      const Vec3 e =
+          DegToRad(spec_.attitude_noise_deg) * Vec3(rng_.Normal(), rng_.Normal(), rng_.Normal());
+      if (e.norm() > 0.0) s.q_WF = (Quat(Eigen::AngleAxisd(e.norm(), e.normalized())) * s.q_WF);
+    }
+    pending_.push_back(s);
+    next_sample_s_ += 1.0 / spec_.rate_hz;
+    if (next_sample_s_ < t) next_sample_s_ = t + 1.0 / spec_.rate_hz;
+  }
+  const double latency = noisy_ ? spec_.latency_s : 0.0;
+  while (!pending_.empty() && pending_.front().t_s + latency <= t + 1e-12) {
+    window_.push_back(pending_.front());
+    pending_.pop_front();
+  }
+  while (!window_.empty() && window_.front().t_s < window_.back().t_s - spec_.window_s) {
+    window_.pop_front();
+  }
+}
+
+FixtureEstimate TargetObserver::Estimate(double t) const {
+  FixtureEstimate e;
+  if (window_.empty()) return e;
+  const Sample& newest = window_.back();
+  e.age_s = t - newest.t_s;
+  e.valid = e.age_s <= spec_.lost_after_s;
+  // Linear fits x(τ) = x̄ + ẋ (τ − τ̄) of position and of the rotation vector relative to the
+  // newest sample (small over the window).
+  const double n = static_cast<double>(window_.size());
+  double tm = 0.0;
+  Vec3 pm = Vec3::Zero(), rm = Vec3::Zero();
+  std::vector<Vec3> r;
+  r.reserve(window_.size());
+  for (const Sample& s : window_) {
+    const Eigen::AngleAxisd aa(s.q_WF * newest.q_WF.conjugate());
+    r.push_back(aa.angle() * aa.axis());
+    tm += s.t_s;
+    pm += s.p_W;
+    rm += r.back();
+  }
+  tm /= n;
+  pm /= n;
+  rm /= n;
+  double stt = 0.0;
+  Vec3 stp = Vec3::Zero(), str = Vec3::Zero();
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    const double dt = window_[i].t_s - tm;
+    stt += dt * dt;
+    stp += dt * (window_[i].p_W - pm);
+    str += dt * (r[i] - rm);
+  }
+  if (stt > 1e-12) {
+    e.v_W = stp / stt;
+    e.w_W = str / stt;
+  }
+  const double ahead = t - tm;
+  e.p_W = pm + e.v_W * ahead;
+  const Vec3 rot = rm + e.w_W * ahead;
+  const Quat dq =
+      rot.norm() > 0.0 ? Quat(Eigen::AngleAxisd(rot.norm(), rot.normalized())) : Quat::Identity();
+  e.R_WF = (dq * newest.q_WF).normalized().toRotationMatrix();
+  return e;
+}
+
+}  // namespace zerog

@@ -1,0 +1,125 @@
+// The arm in the world: its kinematics, joints, gripper, fixture sensing and capture planner,
+// and its collision bodies in the contact world. Shared by the emulated and the ideal trial
+// (through CageContacts), so both face the same arm with the same noise sequence.
+//
+// Each physics step: the observer samples the fixture; at arm.control_rate_hz the planner
+// turns the fixture estimate and the last step's contact feedback into a tool twist and a
+// gripper command, and the resolved-rate solver into joint rates; the joints then advance
+// exactly (a stiff position-controlled arm: the links follow the commanded joints), and every
+// link's pose and velocity go to the contact world.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "arm/capture_planner.hpp"
+#include "arm/gripper.hpp"
+#include "arm/kinematics.hpp"
+#include "arm/target_observer.hpp"
+#include "sim/contact.hpp"
+#include "sim/scene.hpp"
+
+class btCollisionShape;
+class btRigidBody;
+class btDynamicsWorld;
+
+namespace zerog {
+
+// Geometric capture test: the fixture bar is enclosed when both pads touch it (FCL distance
+// within the touch tolerance) and its axis passes through the region between the fingers,
+// from the palm to the finger tips (an FCL distance query between the axis segment and that
+// region). Touching only one pad, touching with the tips, or closing beside the bar is not
+// enclosure.
+class EnclosureCheck {
+ public:
+  EnclosureCheck(const Gripper& gripper, double bar_length_m);
+  // pad_distance_m: FCL distance of each pad to the bar (negative: penetration).
+  bool Enclosed(const Eigen::Isometry3d& X_WT, const Eigen::Isometry3d& X_WF,
+                const double pad_distance_m[2], double tolerance_m);
+
+ private:
+  ContactWorld query_;  // body 0: region between the fingers; body 1: the bar's axis segment
+};
+
+class ArmRig {
+ public:
+  // Body ids in the contact world.
+  static constexpr int kBase = 3;
+  static constexpr int kFirstLink = 4;
+  static constexpr int kGroup = 1000;  // arm bodies never collide with each other
+
+  ArmRig(const SceneSpec& scene, ContactWorld& world);
+  ~ArmRig();
+
+  // The step at time t: sensing, planning (at the arm's rate), joint and finger motion, and the
+  // new poses in the contact world. X_WF is the true fixture pose.
+  void Step(double t_s, double dt_s, const Eigen::Isometry3d& X_WF, const PlannerInputs& feedback);
+
+  // Velocity of the material point p_W of arm body `body` over the last step.
+  Vec3 PointVelocity(int body, const Vec3& p_W) const;
+  // World pose of arm body `body`.
+  Eigen::Isometry3d PoseOf(int body) const;
+  bool IsArmBody(int body) const { return body >= kBase && body < kFirstLink + n_bodies_; }
+  int finger_body(int k) const { return finger_[k]; }
+  int n_bodies() const { return n_bodies_ + 1; }  // with the base
+
+  // Joint and tool state, for logging and feedback.
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qd() const { return qd_; }
+  const Eigen::Isometry3d& X_WT() const { return X_WT_; }
+  const Vec6& V_WT() const { return V_WT_; }  // tool twist over the last step
+  const Gripper& gripper() const { return gripper_; }
+  CapturePlanner& planner() { return *planner_; }
+  const CapturePlanner& planner() const { return *planner_; }
+  const FixtureEstimate& estimate() const { return estimate_; }
+  const ArmKinematics& kinematics() const { return *kin_; }
+  double min_singular_value() const { return sigma_min_; }
+  double rate_scale() const { return rate_scale_; }
+  double singular_time_s() const { return singular_time_s_; }
+  EnclosureCheck& enclosure() { return enclosure_; }
+
+  // World poses of every body (base, links, fingers), for Bullet and rendering.
+  struct BodyPose {
+    int body;
+    Eigen::Isometry3d X_W;
+  };
+  const std::vector<BodyPose>& body_poses() const { return poses_; }
+
+  // Kinematic Bullet bodies mirroring the links (collision filtered out: FCL does contact).
+  void AddToBullet(btDynamicsWorld* world);
+  // Takes them out again (before that world is destroyed).
+  void RemoveFromBullet();
+
+ private:
+  void UpdatePoses(double dt_s);
+
+  std::unique_ptr<ArmKinematics> kin_;
+  Eigen::Isometry3d X_WB_;
+  Eigen::VectorXd q_, qd_;
+  RateLimits limits_;
+  RateTuning tuning_;
+  Gripper gripper_;
+  TargetObserver observer_;
+  std::unique_ptr<CapturePlanner> planner_;
+  FixtureEstimate estimate_;
+  EnclosureCheck enclosure_;
+  ContactWorld* world_;
+  int n_bodies_;  // links + 2 fingers
+  int finger_[2];
+  int control_every_;
+  std::int64_t ticks_{0};
+  Vec6 V_cmd_{Vec6::Zero()};
+  bool close_cmd_{false};
+  Eigen::Isometry3d X_WT_;
+  Vec6 V_WT_{Vec6::Zero()};
+  double sigma_min_{1.0}, rate_scale_{1.0}, singular_time_s_{0.0};
+  std::vector<Eigen::Isometry3d> X_BL_;
+  std::vector<BodyPose> poses_, prev_poses_;
+  std::vector<Vec3> v_W_, w_W_;  // per body (index: body − kBase)
+  struct BulletBody;
+  std::vector<std::unique_ptr<BulletBody>> bullet_;
+  btDynamicsWorld* bullet_world_{nullptr};
+};
+
+}  // namespace zerog
