@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace zerog {
 
@@ -161,7 +163,15 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
       if (sb->body != body_b) continue;
       fcl::DistanceRequest<double> request(true, true);
       fcl::DistanceResult<double> result;
-      fcl::distance(sa->object.get(), sb->object.get(), request, result);
+      try {
+        fcl::distance(sa->object.get(), sb->object.get(), request, result);
+      } catch (const std::exception&) {
+        // FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin outside
+        // of the polytope"): ask again unsigned, which reports touching or overlap as ≤ 0.
+        result.clear();
+        fcl::DistanceRequest<double> unsigned_request(true, false);
+        fcl::distance(sa->object.get(), sb->object.get(), unsigned_request, result);
+      }
       if (result.min_distance < best) {
         best = result.min_distance;
         if (pa) *pa = result.nearest_points[0];

@@ -22,7 +22,11 @@ zerog_test_executable(robot_tests
   robot/sensors_test.cpp
   robot/servo_test.cpp)
 
+zerog_test_executable(arm_tests
+  arm/kinematics_test.cpp)
+
 zerog_test_executable(sim_tests
+  sim/capture_test.cpp
   sim/contact_test.cpp
   sim/determinism_test.cpp
   sim/ideal_test.cpp
