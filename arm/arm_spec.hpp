@@ -76,7 +76,8 @@ struct ArmSpec {
   double detumble_force_N{1.0};  // force and torque budgets of the detumbling
   double detumble_torque_Nm{0.02};
   double compliance_Ns_m{60.0};    // after capture: tool velocity = force / this
-  double compliance_Nms_rad{0.6};  // and angular rate = torque about the tool / this
+  double compliance_Nms_rad{3.0};  // and angular rate = torque about the tool / this
+  double hold_gain_1_s{1.0};       // after capture: pull toward the reference pose
   double rest_speed_m_s{0.005};    // detumbled: below both
   double rest_rate_deg_s{2.0};     // above the estimate's noise (~0.7 deg/s at the default sensing)
   bool abort_on_envelope{true};    // an envelope violation of the emulator aborts
@@ -142,6 +143,7 @@ void Visit(A& a, ArmSpec& s) {
   a.Field("detumble_torque_Nm", s.detumble_torque_Nm, Check::Positive());
   a.Field("compliance_Ns_m", s.compliance_Ns_m, Check::Positive());
   a.Field("compliance_Nms_rad", s.compliance_Nms_rad, Check::Positive());
+  a.Field("hold_gain_1_s", s.hold_gain_1_s, Check::NonNegative());
   a.Field("rest_speed_m_s", s.rest_speed_m_s, Check::Positive());
   a.Field("rest_rate_deg_s", s.rest_rate_deg_s, Check::Positive());
   a.Field("abort_on_envelope", s.abort_on_envelope);

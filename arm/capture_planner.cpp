@@ -251,6 +251,8 @@ PlannerCommand CapturePlanner::Tick(const PlannerInputs& in) {
           const Vec3 p_C = f.p_W - R_WC * target_.X_CF.translation();
           v_ref_ = f.v_W + f.w_W.cross(p_C - f.p_W);
           w_ref_ = f.w_W;
+          p_C_ref_ = p_C;
+          X_hold_ = in.X_WT;
           Enter(t, CapturePhase::kHold, Fmt("captured: grip %.1f N", in.pad_force_N));
         }
       } else {
@@ -266,9 +268,6 @@ PlannerCommand CapturePlanner::Tick(const PlannerInputs& in) {
     case CapturePhase::kDetumble:
     case CapturePhase::kRest: {
       cmd.close_gripper = true;
-      // Reference motion of the held target's centre, and the tool's twist on that body.
-      const Mat3 R_WC = f.R_WF * target_.X_CF.linear().transpose();
-      const Vec3 p_C = f.p_W - R_WC * target_.X_CF.translation();
       if (phase_ == CapturePhase::kHold) {
         if (spec_.detumble && t - phase_start_s_ >= spec_.hold_s) {
           Enter(t, CapturePhase::kDetumble,
@@ -293,18 +292,30 @@ PlannerCommand CapturePlanner::Tick(const PlannerInputs& in) {
         v_ref_.setZero();
         w_ref_.setZero();
       }
-      Eigen::Isometry3d X_grasp;
-      Vec6 unused;
-      GraspPose(f, 0.0, X_grasp, unused);
-      X_des_ = X_grasp;
-      Vec6 V;
-      V.head<3>() = v_ref_ + w_ref_.cross(in.X_WT.translation() - p_C) +
-                    in.force_on_tool_W / spec_.compliance_Ns_m;
-      V.tail<3>() = w_ref_ + in.torque_on_tool_W / spec_.compliance_Nms_rad;
-      const Vec3 e_p = X_grasp.translation() - in.X_WT.translation();
+      // The tool's reference: where it would be had it moved rigidly with the reference motion
+      // since the capture (integrated here), pulled toward with hold_gain_1_s, plus the
+      // compliance: an impedance, so a held target neither builds up force nor wanders off.
+      const double dt = 1.0 / spec_.control_rate_hz;
+      Vec6 V_ref;
+      V_ref.head<3>() = v_ref_ + w_ref_.cross(X_hold_.translation() - p_C_ref_);
+      V_ref.tail<3>() = w_ref_;
+      Vec6 V = V_ref;
+      const Vec3 e_p = X_hold_.translation() - in.X_WT.translation();
+      const Vec3 e_r = RotationError(X_hold_.linear(), in.X_WT.linear());
+      V.head<3>() += spec_.hold_gain_1_s * e_p + in.force_on_tool_W / spec_.compliance_Ns_m;
+      V.tail<3>() += spec_.hold_gain_1_s * e_r + in.torque_on_tool_W / spec_.compliance_Nms_rad;
       pos_err_ = e_p.norm();
-      att_err_deg_ = RadToDeg(RotationError(X_grasp.linear(), in.X_WT.linear()).norm());
+      att_err_deg_ = RadToDeg(e_r.norm());
+      X_des_ = X_hold_;
       cmd.V_WT = Clip(V);
+      // Advance the reference over the tick.
+      X_hold_.translation() += V_ref.head<3>() * dt;
+      p_C_ref_ += v_ref_ * dt;
+      const double angle = w_ref_.norm() * dt;
+      if (angle > 0.0) {
+        X_hold_.linear() =
+            (Eigen::AngleAxisd(angle, w_ref_.normalized()) * X_hold_.linear()).eval();
+      }
       break;
     }
     default:

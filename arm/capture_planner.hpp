@@ -119,7 +119,9 @@ class CapturePlanner {
   double rest_since_s_{-1.0};
   bool waiting_noted_{false};
   bool ever_valid_{false};
-  Vec3 v_ref_{Vec3::Zero()}, w_ref_{Vec3::Zero()};  // detumble reference of the target centre
+  Vec3 v_ref_{Vec3::Zero()}, w_ref_{Vec3::Zero()};           // reference motion of the held target
+  Vec3 p_C_ref_{Vec3::Zero()};                               // and of its centre
+  Eigen::Isometry3d X_hold_{Eigen::Isometry3d::Identity()};  // the tool's reference pose
   std::vector<Transition> transitions_;
   std::string abort_reason_;
   std::optional<double> captured_s_, rest_s_;
