@@ -161,17 +161,11 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
     if (sa->body != body_a) continue;
     for (const auto& sb : shapes_) {
       if (sb->body != body_b) continue;
-      fcl::DistanceRequest<double> request(true, true);
+      // Unsigned: FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin
+      // outside of the polytope") and leaks on that path; depths come from Collide().
+      fcl::DistanceRequest<double> request(true, false);
       fcl::DistanceResult<double> result;
-      try {
-        fcl::distance(sa->object.get(), sb->object.get(), request, result);
-      } catch (const std::exception&) {
-        // FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin outside
-        // of the polytope"): ask again unsigned, which reports touching or overlap as ≤ 0.
-        result.clear();
-        fcl::DistanceRequest<double> unsigned_request(true, false);
-        fcl::distance(sa->object.get(), sb->object.get(), unsigned_request, result);
-      }
+      fcl::distance(sa->object.get(), sb->object.get(), request, result);
       if (result.min_distance < best) {
         best = result.min_distance;
         if (pa) *pa = result.nearest_points[0];

@@ -94,7 +94,8 @@ class ContactWorld {
 
   // All contacts between shapes of different bodies.
   const std::vector<ContactPoint>& Collide();
-  // Smallest distance between two bodies (negative: penetration depth), and the nearest points.
+  // Smallest distance between two bodies and the nearest points; ≤ 0 when they touch or overlap
+  // (no penetration depth here: Collide() gives depths).
   double Distance(int body_a, int body_b, Vec3* point_a = nullptr, Vec3* point_b = nullptr) const;
 
  private:
