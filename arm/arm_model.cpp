@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace zerog {
@@ -66,7 +67,11 @@ std::vector<LinkShape> Shapes(const urdf::Link& link, const std::string& where) 
 
 ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std::string& base,
                      const std::string& tool) {
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  // urdfdom logs parse errors to stderr; they come back as our message instead. Set once: the
+  // level is a global, and batches load arms from several threads.
+  static std::once_flag quiet;
+  std::call_once(quiet,
+                 [] { console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE); });
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) Fail(where, "not a valid URDF document");
   ArmModel arm;

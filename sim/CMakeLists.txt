@@ -1,5 +1,6 @@
 add_library(zerog_sim
   arm_rig.cpp
+  batch.cpp
   cage_contacts.cpp
   contact.cpp
   ideal.cpp
@@ -7,6 +8,7 @@ add_library(zerog_sim
   run.cpp
   run_writer.cpp
   scene.cpp
+  sweep.cpp
   trial.cpp
   world.cpp
   yaml_archive.cpp)

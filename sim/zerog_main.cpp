@@ -1,6 +1,8 @@
 // zerog: command-line front end. Subcommands:
 //   zerog run SCENE --out DIR [--mode emulated|ideal|both] [--seed N] [--set KEY=VALUE]...
 //   zerog check SCENE [--set KEY=VALUE]...
+//   zerog batch SWEEP --out DIR [--jobs N] [--resume] [--shard K/N]
+//   zerog merge SHARD_DIR... --out DIR
 // Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/batch.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
@@ -26,7 +29,7 @@ void PrintHeadline(const zerog::Json& s, const std::string& out) {
               static_cast<long long>(s["steps"].get<std::int64_t>()));
   // Every figure the scene produced (nulls are figures that do not apply).
   for (const char* group : {"tracking", "thrust", "saturation", "cage", "envelope", "contact",
-                            "passivity", "fidelity", "ideal"}) {
+                            "capture", "passivity", "fidelity", "ideal"}) {
     if (!s.contains(group) || !s[group].is_object()) continue;
     if (both && std::string(group) == "ideal") continue;  // the nested ideal run's summary
     std::string line;
@@ -64,9 +67,62 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_path, "Scene file (YAML)")->required();
   check->add_option("--set", sets, "Override a scene key")->take_all();
 
+  std::string sweep_path, shard;
+  int jobs = 1;
+  bool resume = false, quiet = false;
+  auto* batch = app.add_subcommand("batch", "Run every trial of a sweep file");
+  batch->add_option("sweep", sweep_path, "Sweep file (YAML)")->required();
+  batch->add_option("--out", out_dir, "Output folder")->required();
+  batch->add_option("--jobs", jobs, "Trials run at once (threads)")->check(CLI::Range(1, 1024));
+  batch->add_flag("--resume", resume, "Go on with a batch in --out, running only missing trials");
+  batch->add_option("--shard", shard, "K/N: run only trials with index % N == K (job arrays)");
+  batch->add_flag("--quiet", quiet, "No progress output");
+  std::vector<std::string> shard_dirs;
+  auto* merge = app.add_subcommand("merge", "Combine the results of batch shards");
+  merge->add_option("shards", shard_dirs, "Shard output folders")->required();
+  merge->add_option("--out", out_dir, "Output folder")->required();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*batch) {
+      zerog::BatchOptions opt;
+      opt.jobs = jobs;
+      opt.resume = resume;
+      opt.progress = !quiet;
+      if (!shard.empty()) {
+        int k = -1, n = 0;
+        char tail = 0;
+        if (std::sscanf(shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n) {
+          throw zerog::SceneError("--shard " + shard + ": expected K/N with 0 <= K < N");
+        }
+        opt.shard_index = k;
+        opt.shard_count = n;
+      }
+      const zerog::Sweep sweep = zerog::LoadSweep(sweep_path);
+      const zerog::BatchReport r = zerog::RunBatch(sweep, out_dir, opt);
+      std::printf("zerog: batch %s -> %s/{results.jsonl,results.csv,summary.json}\n",
+                  sweep.name.c_str(), out_dir.c_str());
+      std::printf(
+          "  %lld trials: %lld run now in %.1f s (%.2f trials/s, %d jobs), %lld already done, %lld "
+          "not ok\n",
+          static_cast<long long>(r.trials), static_cast<long long>(r.ran), r.wall_s, r.trials_per_s,
+          jobs, static_cast<long long>(r.already), static_cast<long long>(r.failed));
+      return 0;
+    }
+    if (*merge) {
+      std::vector<std::filesystem::path> dirs(shard_dirs.begin(), shard_dirs.end());
+      const std::int64_t n = zerog::MergeBatches(dirs, out_dir);
+      std::printf("zerog: merged %lld trials from %zu shards -> %s\n", static_cast<long long>(n),
+                  dirs.size(), out_dir.c_str());
+      return 0;
+    }
+    if (*check && zerog::IsSweepFile(scene_path)) {
+      const zerog::Sweep sweep = zerog::LoadSweep(scene_path);
+      std::fprintf(stderr, "zerog: %s is a valid sweep: %zu trials of %s\n", scene_path.c_str(),
+                   sweep.trials.size(), sweep.base_path.c_str());
+      return 0;
+    }
     zerog::SceneSpec scene = zerog::LoadScene(scene_path, sets);
     if (seed) scene.seed = *seed;
     if (*check) {

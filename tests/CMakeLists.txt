@@ -26,6 +26,7 @@ zerog_test_executable(arm_tests
   arm/kinematics_test.cpp)
 
 zerog_test_executable(sim_tests
+  sim/batch_test.cpp
   sim/capture_test.cpp
   sim/contact_test.cpp
   sim/determinism_test.cpp
@@ -52,3 +53,15 @@ set_tests_properties(cli.bad_set_message PROPERTIES PASS_REGULAR_EXPRESSION
                      "--set drone.airframe.mass_kg=-1: drone.airframe.mass_kg: '-1' must be > 0")
 add_test(NAME cli.run_writes_outputs
          COMMAND sh -c "rm -rf cli_run && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/thrust_stand.yaml --out cli_run && test -s cli_run/summary.json && test -s cli_run/timeseries.csv && test -s cli_run/events.jsonl && $<TARGET_FILE:zerog> check cli_run/scene.yaml")
+
+# Batches from the command line: 1 and 2 jobs agree, and a batch torn mid-write resumes to the
+# same files as an uninterrupted one.
+set(small_sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_small.yaml)
+add_test(NAME cli.batch_jobs_agree
+         COMMAND sh -c "rm -rf cb1 cb2 && $<TARGET_FILE:zerog> batch ${small_sweep} --out cb1 --jobs 1 --quiet && $<TARGET_FILE:zerog> batch ${small_sweep} --out cb2 --jobs 2 --quiet && cmp cb1/results.jsonl cb2/results.jsonl && cmp cb1/summary.json cb2/summary.json")
+add_test(NAME cli.batch_resume_after_torn_write
+         COMMAND sh -c "rm -rf cr1 cr2 && $<TARGET_FILE:zerog> batch ${small_sweep} --out cr1 --quiet && mkdir cr2 && cp cr1/batch.json cr2/ && head -c -150 cr1/results.jsonl > cr2/results.jsonl && $<TARGET_FILE:zerog> batch ${small_sweep} --out cr2 --resume --quiet && cmp cr1/results.jsonl cr2/results.jsonl && cmp cr1/results.csv cr2/results.csv && cmp cr1/summary.json cr2/summary.json")
+add_test(NAME cli.bad_sweep_message
+         COMMAND sh -c "printf 'base: ../../scenes/probe_impact.yaml\\ngrid:\\n  - {key: probe.speed_m_s, valus: [1]}\\n' > bad_sweep.yaml && $<TARGET_FILE:zerog> batch bad_sweep.yaml --out cbad 2>&1; test $? -eq 2")
+set_tests_properties(cli.bad_sweep_message PROPERTIES PASS_REGULAR_EXPRESSION
+                     "bad_sweep.yaml:3: grid.0.valus: unknown key")

@@ -1,0 +1,479 @@
+#include "sim/batch.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "sim/cage_contacts.hpp"
+
+namespace zerog {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Summary figures as dotted keys; wall-clock times are left out (they differ run to run).
+void Flatten(const Json& j, const std::string& prefix, Json& out) {
+  for (const auto& [k, v] : j.items()) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (k == "wall_time_s") continue;
+    if (v.is_object()) {
+      Flatten(v, key, out);
+    } else {
+      out[key] = v;
+    }
+  }
+}
+
+std::string StatusClass(const std::string& status) {
+  const auto colon = status.find(':');
+  return colon == std::string::npos ? status : status.substr(0, colon);
+}
+
+// One line appended with a single write and made durable before the next trial is recorded.
+class ResultsFile {
+ public:
+  explicit ResultsFile(const fs::path& path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + " for appending");
+  }
+  ~ResultsFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  void Append(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mu_);
+    const std::string text = line + "\n";
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+      if (n < 0) throw std::runtime_error("write to results.jsonl failed");
+      done += static_cast<std::size_t>(n);
+    }
+    ::fsync(fd_);
+  }
+
+ private:
+  int fd_{-1};
+  std::mutex mu_;
+};
+
+// The finished trials in results.jsonl; a torn last line (a kill mid-write) is cut off.
+std::map<std::int64_t, std::string> ReadResults(const fs::path& path, bool repair) {
+  std::map<std::int64_t, std::string> done;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return done;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::size_t pos = 0, good_end = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;  // no newline: torn
+    const std::string line = text.substr(pos, nl - pos);
+    try {
+      const Json j = Json::parse(line);
+      done[j.at("trial").get<std::int64_t>()] = line;
+      good_end = nl + 1;
+    } catch (const std::exception&) {
+      break;
+    }
+    pos = nl + 1;
+  }
+  if (good_end < text.size()) {
+    if (!repair)
+      throw std::runtime_error(path.string() + ": damaged after byte " + std::to_string(good_end));
+    fs::resize_file(path, good_end);
+  }
+  return done;
+}
+
+Json BatchInfo(const Sweep& s) {
+  return {{"sweep", s.name},           {"sweep_file", s.path},
+          {"base", s.base_path},       {"fingerprint", s.fingerprint},
+          {"trials", s.trials.size()}, {"axes", s.axis_keys}};
+}
+
+Json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  return Json::parse(in);
+}
+
+void WriteText(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, p);
+}
+
+class Progress {
+ public:
+  Progress(std::int64_t total, bool enabled)
+      : total_(total), enabled_(enabled && total > 0), tty_(::isatty(2) == 1) {
+    start_ = std::chrono::steady_clock::now();
+  }
+  void Tick(std::int64_t done) {
+    if (!enabled_) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = t > 0 ? done / t : 0.0;
+    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+    if (tty_) {
+      const int width = 30, filled = static_cast<int>(width * done / total_);
+      std::fprintf(stderr, "\r[%s%s] %lld/%lld trials  %.2f trials/s  ETA %.0f s ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   static_cast<long long>(done), static_cast<long long>(total_), rate, eta);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else if (done == total_ || t - last_line_s_ >= 10.0 ||
+               done * 10 / total_ != (done - 1) * 10 / total_) {
+      std::fprintf(stderr, "batch: %lld/%lld trials, %.2f trials/s, ETA %.0f s\n",
+                   static_cast<long long>(done), static_cast<long long>(total_), rate, eta);
+      last_line_s_ = t;
+    }
+  }
+
+ private:
+  std::int64_t total_;
+  bool enabled_, tty_;
+  double last_line_s_{0.0};
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mu_;
+};
+
+// FCL builds function-local static tables on first use: one query before the threads start.
+void WarmUp() {
+  ContactWorld w;
+  w.AddSphere(0, 0.1);
+  w.AddBox(1, Vec3(0.1, 0.1, 0.1), Vec3(0.15, 0, 0));
+  w.AddCylinder(2, 0.05, 0.1, Vec3(0, 0.15, 0));
+  w.AddCapsule(3, 0.05, 0.1, Vec3(0, -0.15, 0));
+  w.Collide();
+  for (int b = 1; b < 4; ++b) w.Distance(0, b);
+}
+
+// Percentile by linear interpolation between order statistics.
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double x = p * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(x));
+  const std::size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (x - i) * (v[j] - v[i]);
+}
+
+Json Stats(const std::vector<double>& v) {
+  if (v.empty()) return {{"count", 0}};
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return {{"count", v.size()},
+          {"mean", sum / v.size()},
+          {"min", *std::min_element(v.begin(), v.end())},
+          {"p5", Percentile(v, 0.05)},
+          {"p50", Percentile(v, 0.5)},
+          {"p95", Percentile(v, 0.95)},
+          {"max", *std::max_element(v.begin(), v.end())}};
+}
+
+// Figures reported per value of each axis (any that a trial has, whatever the mode prefix).
+bool MainFigure(const std::string& key) {
+  static const char* kSuffixes[] = {"capture.time_s",
+                                    "contact.peak_force_N",
+                                    "contact.impulse_Ns",
+                                    "contact.rebounds",
+                                    "capture.residual_lin_vel_m_s",
+                                    "capture.residual_ang_vel_deg_s",
+                                    "cage.pos_err_rms_m",
+                                    "fidelity.trajectory_pos_err_rms_m",
+                                    "fidelity.delta_v_err_rel",
+                                    "fidelity.impulse_err_rel"};
+  for (const char* s : kSuffixes) {
+    const std::string suffix(s);
+    if (key.size() >= suffix.size() &&
+        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return true;
+  }
+  return false;
+}
+bool CaptureFlag(const std::string& key) {
+  const std::string suffix = "capture.captured";
+  return key.size() >= suffix.size() &&
+         key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Json Group(const std::vector<const Json*>& rows) {
+  Json g;
+  g["count"] = rows.size();
+  std::map<std::string, int> status;
+  std::map<std::string, std::vector<double>> values;
+  std::map<std::string, std::pair<int, int>> captured;  // key → (true, non-null)
+  std::vector<std::string> order;
+  for (const Json* r : rows) {
+    ++status[StatusClass((*r)["status"].get<std::string>())];
+    for (const auto& [k, v] : (*r)["figures"].items()) {
+      if (CaptureFlag(k) && v.is_boolean()) {
+        auto& c = captured[k];
+        c.first += v.get<bool>() ? 1 : 0;
+        ++c.second;
+      }
+      if (v.is_number()) {
+        if (!values.count(k)) order.push_back(k);
+        values[k].push_back(v.get<double>());
+      }
+    }
+  }
+  g["by_status"] = status;
+  Json rate = Json::object();
+  for (const auto& [k, c] : captured) rate[k] = static_cast<double>(c.first) / c.second;
+  g["capture_rate"] = rate;
+  Json figures = Json::object();
+  for (const std::string& k : order) figures[k] = Stats(values[k]);
+  g["figures"] = figures;
+  return g;
+}
+
+}  // namespace
+
+std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
+  Json j;
+  j["trial"] = t.index;
+  j["seed"] = t.seed;
+  j["params"] = t.ParamsJson();
+  Json figures = Json::object();
+  try {
+    const RunResult r = RunScene(sweep.SceneOf(t), sweep.mode, std::nullopt);
+    j["status"] = r.status;
+    Flatten(r.summary, "", figures);
+    figures.erase("status");
+    figures.erase("seed");  // the trial's own, already on the line
+  } catch (const std::exception& e) {
+    j["status"] = std::string("failed: ") + e.what();
+  }
+  j["figures"] = figures;
+  return j.dump();
+}
+
+BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
+  fs::create_directories(dir);
+  const fs::path results = dir / "results.jsonl", info_path = dir / "batch.json";
+  const Json info = BatchInfo(sweep);
+  std::map<std::int64_t, std::string> done;
+  if (fs::exists(results) && fs::file_size(results) > 0) {
+    if (!opt.resume) {
+      throw std::runtime_error(
+          dir.string() +
+          " already holds results.jsonl: add --resume to go on with it, or choose another --out");
+    }
+    if (fs::exists(info_path) && ReadJson(info_path)["fingerprint"] != sweep.fingerprint) {
+      throw std::runtime_error(dir.string() + " holds results of a different sweep (fingerprint " +
+                               ReadJson(info_path)["fingerprint"].get<std::string>() +
+                               ", this one " + sweep.fingerprint + ")");
+    }
+    done = ReadResults(results, true);
+  }
+  WriteText(info_path, info.dump(2) + "\n");
+
+  std::vector<const SweepTrial*> pending;
+  BatchReport rep;
+  for (const SweepTrial& t : sweep.trials) {
+    if (t.index % opt.shard_count != opt.shard_index) continue;
+    ++rep.trials;
+    if (done.count(t.index)) {
+      ++rep.already;
+    } else {
+      pending.push_back(&t);
+    }
+  }
+  if (opt.stop_after >= 0 && static_cast<std::int64_t>(pending.size()) > opt.stop_after) {
+    pending.resize(opt.stop_after);
+  }
+
+  WarmUp();
+  ResultsFile file(results);
+  Progress progress(static_cast<std::int64_t>(pending.size()), opt.progress);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::int64_t> finished{0}, failed{0};
+  std::mutex error_mu;
+  std::string error;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= pending.size()) return;
+      try {
+        const std::string line = ResultLine(sweep, *pending[i]);
+        if (Json::parse(line)["status"] != "ok") ++failed;
+        file.Append(line);
+      } catch (const std::exception& e) {  // the results file itself failed: stop
+        std::lock_guard<std::mutex> lock(error_mu);
+        error = e.what();
+        next = pending.size();
+        return;
+      }
+      progress.Tick(++finished);
+    }
+  };
+  const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(pending.size())));
+  std::vector<std::thread> threads;
+  for (int k = 1; k < jobs; ++k) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (!error.empty()) throw std::runtime_error(error);
+  rep.ran = finished;
+  rep.failed = failed;
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.trials_per_s = rep.wall_s > 0 ? rep.ran / rep.wall_s : 0.0;
+  if (rep.already + rep.ran == rep.trials) FinalizeBatch(dir);
+  return rep;
+}
+
+void FinalizeBatch(const fs::path& dir) {
+  const Json info = ReadJson(dir / "batch.json");
+  const auto done = ReadResults(dir / "results.jsonl", false);
+  std::string sorted;
+  std::vector<Json> rows;
+  for (const auto& [k, line] : done) {
+    sorted += line + "\n";
+    rows.push_back(Json::parse(line));
+  }
+  WriteText(dir / "results.jsonl", sorted);
+
+  // CSV: trial, seed, the axes, status, then every figure that is a number or a flag.
+  std::vector<std::string> axes = info["axes"].get<std::vector<std::string>>();
+  std::vector<std::string> cols;
+  std::set<std::string> seen;
+  for (const Json& r : rows) {
+    for (const auto& [k, v] : r["figures"].items()) {
+      if ((v.is_number() || v.is_boolean() || v.is_null()) && !seen.count(k)) {
+        seen.insert(k);
+        cols.push_back(k);
+      }
+    }
+  }
+  std::string csv = "trial,seed";
+  for (const auto& a : axes) csv += "," + a;
+  csv += ",status";
+  for (const auto& c : cols) csv += "," + c;
+  csv += "\n";
+  auto cell = [](const Json& v) -> std::string {
+    if (v.is_null()) return "";
+    if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+    if (v.is_number_float()) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+      return buf;
+    }
+    if (v.is_number()) return v.dump();
+    std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+    std::string q = "\"";
+    for (char ch : s) {
+      if (ch == '"') q += '"';
+      q += ch;
+    }
+    return q + "\"";
+  };
+  for (const Json& r : rows) {
+    // Appended piece by piece (GCC 12 misreads `"," + temporary` as an overlapping copy).
+    csv += r["trial"].dump();
+    csv += ',';
+    csv += r["seed"].dump();
+    for (const auto& a : axes) {
+      csv += ',';
+      if (r["params"].contains(a)) csv += cell(r["params"][a]);
+    }
+    csv += ',';
+    csv += cell(r["status"]);
+    for (const auto& c : cols) {
+      csv += ',';
+      if (r["figures"].contains(c)) csv += cell(r["figures"][c]);
+    }
+    csv += '\n';
+  }
+  WriteText(dir / "results.csv", csv);
+
+  // Summary: the whole batch, then grouped by each value of each axis.
+  std::vector<const Json*> all;
+  for (const Json& r : rows) all.push_back(&r);
+  Json s = Group(all);
+  Json summary;
+  summary["sweep"] = info["sweep"];
+  summary["fingerprint"] = info["fingerprint"];
+  summary["trials"] = info["trials"];
+  summary["finished"] = rows.size();
+  summary["by_status"] = s["by_status"];
+  summary["capture_rate"] = s["capture_rate"];
+  summary["figures"] = s["figures"];
+  Json by_axis = Json::object();
+  for (const auto& a : axes) {
+    std::map<std::string, std::vector<const Json*>> groups;
+    std::vector<std::string> order;
+    for (const Json& r : rows) {
+      const std::string v = r["params"].contains(a) ? r["params"][a].dump() : "null";
+      if (!groups.count(v)) order.push_back(v);
+      groups[v].push_back(&r);
+    }
+    Json per = Json::object();
+    for (const auto& v : order) {
+      Json g = Group(groups[v]);
+      Json slim;
+      slim["count"] = g["count"];
+      slim["by_status"] = g["by_status"];
+      slim["capture_rate"] = g["capture_rate"];
+      Json means = Json::object();
+      for (const auto& [k, st] : g["figures"].items()) {
+        if (MainFigure(k) && st.contains("mean")) means[k] = st["mean"];
+      }
+      slim["mean"] = means;
+      per[v] = slim;
+    }
+    by_axis[a] = per;
+  }
+  summary["by_axis"] = by_axis;
+  WriteText(dir / "summary.json", summary.dump(2) + "\n");
+}
+
+std::int64_t MergeBatches(const std::vector<fs::path>& shards, const fs::path& out) {
+  if (shards.empty()) throw std::runtime_error("merge: no shard folders given");
+  Json info;
+  std::map<std::int64_t, std::string> all;
+  for (const fs::path& d : shards) {
+    const Json i = ReadJson(d / "batch.json");
+    if (info.is_null()) {
+      info = i;
+    } else if (i["fingerprint"] != info["fingerprint"]) {
+      throw std::runtime_error("merge: " + d.string() + " holds a different sweep (fingerprint " +
+                               i["fingerprint"].get<std::string>() + ", expected " +
+                               info["fingerprint"].get<std::string>() + ")");
+    }
+    for (const auto& [k, line] : ReadResults(d / "results.jsonl", false)) {
+      const auto it = all.find(k);
+      if (it != all.end() && it->second != line) {
+        throw std::runtime_error("merge: trial " + std::to_string(k) + " differs between shards");
+      }
+      all[k] = line;
+    }
+  }
+  fs::create_directories(out);
+  WriteText(out / "batch.json", info.dump(2) + "\n");
+  std::string text;
+  for (const auto& [k, line] : all) text += line + "\n";
+  WriteText(out / "results.jsonl", text);
+  FinalizeBatch(out);
+  return static_cast<std::int64_t>(all.size());
+}
+
+}  // namespace zerog

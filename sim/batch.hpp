@@ -1,0 +1,51 @@
+// Batches of trials (DESIGN §9): a worker pool, one independent world per trial, results
+// appended to DIR/results.jsonl as each trial ends (one write and an fsync per line, so a killed
+// batch loses at most the trials in flight), and DIR/results.csv and DIR/summary.json once all
+// are in. A trial that fails or diverges is recorded with its reason; the batch goes on.
+//
+// Files: DIR/batch.json (the sweep's name, fingerprint and trial count: what --resume and merge
+// check), DIR/results.jsonl (at the end sorted by trial index, so an interrupted and resumed
+// batch ends byte-identical to an uninterrupted one), DIR/results.csv, DIR/summary.json.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/sweep.hpp"
+
+namespace zerog {
+
+struct BatchOptions {
+  int jobs{1};
+  bool resume{false};
+  int shard_index{0}, shard_count{1};  // --shard k/N: trials with index % N == k
+  std::int64_t stop_after{-1};         // stop after this many new trials (tests: an interruption)
+  bool progress{true};
+};
+
+struct BatchReport {
+  std::int64_t trials{0};   // in this batch (or shard)
+  std::int64_t already{0};  // found done on --resume
+  std::int64_t ran{0};      // run now
+  std::int64_t failed{0};   // of those, not "ok" (aborted, envelope, diverged, failed)
+  double wall_s{0.0};
+  double trials_per_s{0.0};
+};
+
+BatchReport RunBatch(const Sweep& sweep, const std::filesystem::path& dir,
+                     const BatchOptions& options);
+
+// One results.jsonl line of a trial, without the trailing newline. Deterministic: no wall time.
+std::string ResultLine(const Sweep& sweep, const SweepTrial& trial);
+
+// Rewrites results.jsonl sorted and writes results.csv and summary.json from it.
+void FinalizeBatch(const std::filesystem::path& dir);
+
+// Combines the results of shard folders (same sweep fingerprint) into `out`; a trial present
+// twice must be identical. Returns the number of trials merged.
+std::int64_t MergeBatches(const std::vector<std::filesystem::path>& shards,
+                          const std::filesystem::path& out);
+
+}  // namespace zerog

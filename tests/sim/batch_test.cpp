@@ -1,0 +1,206 @@
+// Sweeps and batches: expansion, errors that name file, line and key, results independent of
+// the job count, and a resumed or sharded batch ending identical to an uninterrupted one.
+#include "sim/batch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Data(const std::string& name) {
+  return std::string(ZEROG_SOURCE_DIR) + "/tests/data/" + name;
+}
+std::string Read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+fs::path Fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("zerog_batch_" + name);
+  fs::remove_all(d);
+  return d;
+}
+// A sweep file next to the shipped scenes, so `base` resolves.
+Sweep FromText(const std::string& yaml) {
+  return LoadSweepFromString(yaml, std::string(ZEROG_SOURCE_DIR) + "/scenes/inline_sweep.yaml");
+}
+
+TEST(Sweep, GridIsTheProductWithRepeatsAndDistinctSeeds) {
+  const Sweep s = LoadSweep(Data("sweep_small.yaml"));
+  ASSERT_EQ(s.trials.size(), 8u);  // 2 speeds × 2 stiffnesses × 2 repeats
+  // The last axis varies fastest; repeats are adjacent.
+  EXPECT_EQ(s.trials[0].params[0].second, "0.05");
+  EXPECT_EQ(s.trials[0].params[1].second, "1000");
+  EXPECT_EQ(s.trials[2].params[1].second, "10000");  // log range ends exactly
+  EXPECT_EQ(s.trials[4].params[0].second, "0.1");
+  std::set<std::uint64_t> seeds;
+  for (const auto& t : s.trials) seeds.insert(t.seed);
+  EXPECT_EQ(seeds.size(), s.trials.size());
+  EXPECT_EQ(s.trials[5].seed, TrialSeed(3, 5));
+  EXPECT_EQ(s.SceneOf(s.trials[5]).seed, TrialSeed(3, 5));
+  EXPECT_DOUBLE_EQ(s.SceneOf(s.trials[5]).probe.speed_m_s, 0.1);
+  EXPECT_EQ(s.fingerprint, LoadSweep(Data("sweep_small.yaml")).fingerprint);
+}
+
+TEST(Sweep, LatinHypercubePutsOneSampleInEverySlice) {
+  const Sweep s = FromText(
+      "base: probe_impact.yaml\nseed: 9\nrandom:\n  count: 20\n  method: latin_hypercube\n"
+      "  axes:\n    - {key: probe.speed_m_s, low: 0.02, high: 0.22}\n"
+      "    - {key: probe.start_m, low: [0.5, -0.05, 0.95], high: [0.5, 0.05, 1.05]}\n");
+  ASSERT_EQ(s.trials.size(), 20u);
+  std::vector<int> hits(20, 0);
+  for (const auto& t : s.trials) {
+    const double v = std::stod(t.params[0].second);
+    ++hits[std::min(19, static_cast<int>((v - 0.02) / 0.01))];
+    EXPECT_EQ(t.params[1].second.front(), '[');  // a vector axis gives vectors
+  }
+  for (int h : hits) EXPECT_EQ(h, 1);
+}
+
+TEST(Sweep, ErrorsNameFileLineAndKey) {
+  auto message = [](const std::string& yaml) {
+    try {
+      FromText(yaml);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(
+      message("base: probe_impact.yaml\naxes: []\n").find("inline_sweep.yaml:2: axes: unknown key"),
+      std::string::npos);
+  EXPECT_NE(message("base: nowhere.yaml\n")
+                .find("inline_sweep.yaml:1: base: 'nowhere.yaml' no such scene file"),
+            std::string::npos);
+  EXPECT_NE(message("base: probe_impact.yaml\ngrid:\n  - {key: probe.speed_m_s, range: {from: 0, "
+                    "to: 1, steps: 0.5}}\n")
+                .find("grid.0.range.steps: '0.5' must be an integer"),
+            std::string::npos);
+  // A value the scene rejects names the trial and the scene key.
+  const std::string bad =
+      message("base: probe_impact.yaml\ngrid:\n  - {key: probe.speed_m_s, values: [0.1, -1]}\n");
+  EXPECT_NE(bad.find("trial 1"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("probe.speed_m_s: '-1'"), std::string::npos) << bad;
+  const std::string unknown =
+      message("base: probe_impact.yaml\ngrid:\n  - {key: probe.sped_m_s, values: [0.1]}\n");
+  EXPECT_NE(unknown.find("probe.sped_m_s: unknown key"), std::string::npos) << unknown;
+  EXPECT_NE(message("base: probe_impact.yaml\nrandom: {count: 3, axes: [{key: probe.speed_m_s, "
+                    "low: 1, high: 0}]}\n")
+                .find("low must not exceed high"),
+            std::string::npos);
+}
+
+BatchOptions Quiet(int jobs) {
+  BatchOptions o;
+  o.jobs = jobs;
+  o.progress = false;
+  return o;
+}
+
+TEST(Batch, SameResultsForOneAndTwoJobs) {
+  const Sweep s = LoadSweep(Data("sweep_small.yaml"));
+  const fs::path a = Fresh("jobs1"), b = Fresh("jobs2");
+  const BatchReport ra = RunBatch(s, a, Quiet(1));
+  const BatchReport rb = RunBatch(s, b, Quiet(2));
+  EXPECT_EQ(ra.ran, 8);
+  EXPECT_EQ(rb.ran, 8);
+  EXPECT_EQ(Read(a / "results.jsonl"), Read(b / "results.jsonl"));
+  EXPECT_EQ(Read(a / "results.csv"), Read(b / "results.csv"));
+  EXPECT_EQ(Read(a / "summary.json"), Read(b / "summary.json"));
+  // One line per trial, each a trial's own result.
+  std::istringstream lines(Read(a / "results.jsonl"));
+  std::string line;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    const Json j = Json::parse(line);
+    EXPECT_EQ(j["trial"], n);
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_TRUE(j["figures"]["contact.peak_force_N"].is_number());
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+  const Json summary = Json::parse(Read(a / "summary.json"));
+  EXPECT_EQ(summary["by_status"]["ok"], 8);
+  EXPECT_EQ(summary["by_axis"]["probe.speed_m_s"]["0.05"]["count"], 4);
+}
+
+TEST(Batch, InterruptedAndResumedEqualsUninterrupted) {
+  const Sweep s = LoadSweep(Data("sweep_small.yaml"));
+  const fs::path full = Fresh("full"), cut = Fresh("cut");
+  RunBatch(s, full, Quiet(2));
+  BatchOptions first = Quiet(2);
+  first.stop_after = 3;  // "killed" after three trials
+  EXPECT_EQ(RunBatch(s, cut, first).ran, 3);
+  EXPECT_FALSE(fs::exists(cut / "summary.json"));
+  // A kill in the middle of a write leaves a torn line: resume cuts it off and redoes it.
+  {
+    std::ofstream torn(cut / "results.jsonl", std::ios::app);
+    torn << "{\"trial\": 7, \"seed\": 12";
+  }
+  EXPECT_THROW(RunBatch(s, cut, Quiet(2)), std::runtime_error);  // not without --resume
+  BatchOptions resume = Quiet(2);
+  resume.resume = true;
+  const BatchReport r = RunBatch(s, cut, resume);
+  EXPECT_EQ(r.already, 3);
+  EXPECT_EQ(r.ran, 5);
+  EXPECT_EQ(Read(full / "results.jsonl"), Read(cut / "results.jsonl"));
+  EXPECT_EQ(Read(full / "results.csv"), Read(cut / "results.csv"));
+  EXPECT_EQ(Read(full / "summary.json"), Read(cut / "summary.json"));
+}
+
+TEST(Batch, ResumeRefusesADifferentSweep) {
+  const Sweep s = LoadSweep(Data("sweep_small.yaml"));
+  const fs::path d = Fresh("other");
+  BatchOptions o = Quiet(1);
+  o.stop_after = 1;
+  RunBatch(s, d, o);
+  const Sweep other = FromText("base: probe_impact.yaml\nset: [\"duration_s=6.5\"]\n");
+  o.resume = true;
+  o.stop_after = -1;
+  EXPECT_THROW(RunBatch(other, d, o), std::runtime_error);
+}
+
+TEST(Batch, ShardsMergeToTheWholeBatch) {
+  const Sweep s = LoadSweep(Data("sweep_small.yaml"));
+  const fs::path full = Fresh("whole"), s0 = Fresh("shard0"), s1 = Fresh("shard1"),
+                 m = Fresh("merged");
+  RunBatch(s, full, Quiet(1));
+  BatchOptions o = Quiet(1);
+  o.shard_count = 2;
+  o.shard_index = 0;
+  EXPECT_EQ(RunBatch(s, s0, o).trials, 4);
+  o.shard_index = 1;
+  RunBatch(s, s1, o);
+  EXPECT_EQ(MergeBatches({s0, s1}, m), 8);
+  EXPECT_EQ(Read(full / "results.jsonl"), Read(m / "results.jsonl"));
+  EXPECT_EQ(Read(full / "summary.json"), Read(m / "summary.json"));
+}
+
+TEST(Batch, AFailedTrialIsRecordedAndTheBatchGoesOn) {
+  // A tumble beyond the arm's limits aborts that capture; the other trial still runs.
+  const Sweep s = FromText(
+      "base: capture_static.yaml\nmode: ideal\nset: [\"duration_s=6.0\"]\ngrid:\n"
+      "  - {key: target.angular_velocity_deg_s, values: [[0, 0, 60], [0, 0, 0]]}\n");
+  const fs::path d = Fresh("failed");
+  const BatchReport r = RunBatch(s, d, Quiet(2));
+  EXPECT_EQ(r.ran, 2);
+  EXPECT_EQ(r.failed, 1);
+  std::istringstream lines(Read(d / "results.jsonl"));
+  std::string first;
+  std::getline(lines, first);
+  EXPECT_NE(Json::parse(first)["status"].get<std::string>().find("aborted: target too fast"),
+            std::string::npos);
+  EXPECT_EQ(Json::parse(Read(d / "summary.json"))["by_status"]["aborted"], 1);
+}
+
+}  // namespace
+}  // namespace zerog
