@@ -24,6 +24,11 @@ find_package(CLI11 REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)
+# OpenMPI for batches across machines (zerog batch under mpirun); optional.
+option(ZEROG_MPI "Build the MPI batch engine when MPI is found" ON)
+if(ZEROG_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 if(ZEROG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev   # summary.json, events.jsonl
   libgtest-dev         # test suite
   libbenchmark-dev     # kernel benchmarks (bench/)
+  libopenmpi-dev openmpi-bin  # zerog batch under mpirun, across cluster nodes
 )
 
 missing=()

@@ -15,6 +15,10 @@ add_library(zerog_sim
 add_library(zerog::sim ALIAS zerog_sim)
 target_link_libraries(zerog_sim PUBLIC zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json fcl)
 zerog_warnings(zerog_sim)
+if(MPI_CXX_FOUND)
+  target_link_libraries(zerog_sim PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(zerog_sim PRIVATE ZEROG_HAVE_MPI)
+endif()
 
 add_executable(zerog zerog_main.cpp)
 target_link_libraries(zerog PRIVATE zerog::sim CLI11::CLI11)

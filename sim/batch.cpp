@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -267,7 +268,14 @@ std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
   return j.dump();
 }
 
-BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
+namespace {
+struct Plan {
+  std::vector<const SweepTrial*> pending;
+  BatchReport rep;
+};
+
+// Checks the output folder (resume or fresh), records batch.json, and lists the trials to run.
+Plan Prepare(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
   fs::create_directories(dir);
   const fs::path results = dir / "results.jsonl", info_path = dir / "batch.json";
   const Json info = BatchInfo(sweep);
@@ -301,9 +309,16 @@ BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions
   if (opt.stop_after >= 0 && static_cast<std::int64_t>(pending.size()) > opt.stop_after) {
     pending.resize(opt.stop_after);
   }
+  return {pending, rep};
+}
+}  // namespace
 
+BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
+  Plan plan = Prepare(sweep, dir, opt);
+  const std::vector<const SweepTrial*>& pending = plan.pending;
+  BatchReport rep = plan.rep;
   WarmUp();
-  ResultsFile file(results);
+  ResultsFile file(dir / "results.jsonl");
   Progress progress(static_cast<std::int64_t>(pending.size()), opt.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> finished{0}, failed{0};
@@ -445,6 +460,112 @@ void FinalizeBatch(const fs::path& dir) {
   summary["by_axis"] = by_axis;
   WriteText(dir / "summary.json", summary.dump(2) + "\n");
 }
+
+#ifdef ZEROG_HAVE_MPI
+}  // namespace zerog
+#include <mpi.h>
+namespace zerog {
+
+bool LaunchedUnderMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) {
+    if (std::getenv(v)) return true;
+  }
+  return false;
+}
+
+// Dynamic distribution: rank 0 hands out one trial at a time to whichever rank asks, and is the
+// only one to touch the output folder; results arrive in any order and are recorded as they
+// come, so the files are those of a thread-pool batch.
+BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size < 2) return RunBatch(sweep, dir, opt);
+  enum Tag { kReady = 1, kResult = 2, kWork = 3, kStop = 4 };
+  // Rank 0 prepares; everyone learns whether that worked before any work is sent.
+  Plan plan;
+  std::string error;
+  if (rank == 0) {
+    try {
+      plan = Prepare(sweep, dir, opt);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  int ok = error.empty() ? 1 : 0;
+  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!ok) {
+    if (rank == 0) throw std::runtime_error(error);
+    return {};
+  }
+  WarmUp();
+  if (rank != 0) {
+    MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
+    for (;;) {
+      long long index = 0;
+      MPI_Status st;
+      MPI_Recv(&index, 1, MPI_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+      if (st.MPI_TAG == kStop) break;
+      const std::string line = ResultLine(sweep, sweep.trials.at(static_cast<std::size_t>(index)));
+      MPI_Send(line.data(), static_cast<int>(line.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD);
+    }
+    return {};
+  }
+  BatchReport rep = plan.rep;
+  ResultsFile file(dir / "results.jsonl");
+  Progress progress(static_cast<std::int64_t>(plan.pending.size()), opt.progress);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t next = 0;
+  int stopped = 0;
+  std::int64_t finished = 0, failed = 0;
+  while (stopped < size - 1) {
+    MPI_Status st;
+    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    int count = 0;
+    MPI_Get_count(&st, MPI_CHAR, &count);
+    std::string line(static_cast<std::size_t>(count), '\0');
+    MPI_Recv(line.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    if (st.MPI_TAG == kResult) {
+      if (Json::parse(line)["status"] != "ok") ++failed;
+      file.Append(line);
+      progress.Tick(++finished);
+    }
+    if (next < plan.pending.size()) {
+      const long long index = plan.pending[next++]->index;
+      MPI_Send(&index, 1, MPI_LONG_LONG, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+    } else {
+      const long long none = -1;
+      MPI_Send(&none, 1, MPI_LONG_LONG, st.MPI_SOURCE, kStop, MPI_COMM_WORLD);
+      ++stopped;
+    }
+  }
+  rep.ran = finished;
+  rep.failed = failed;
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.trials_per_s = rep.wall_s > 0 ? rep.ran / rep.wall_s : 0.0;
+  if (rep.already + rep.ran == rep.trials) FinalizeBatch(dir);
+  return rep;
+}
+bool MpiBuilt() { return true; }
+void StartMpi(int* argc, char*** argv) { MPI_Init(argc, argv); }
+void StopMpi() { MPI_Finalize(); }
+int MpiRank() {
+  int rank = 0, init = 0;
+  MPI_Initialized(&init);
+  if (init) MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
+#else
+bool MpiBuilt() { return false; }
+void StartMpi(int*, char***) {}
+void StopMpi() {}
+int MpiRank() { return 0; }
+bool LaunchedUnderMpi() { return false; }
+BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
+  return RunBatch(sweep, dir, opt);
+}
+#endif
 
 std::int64_t MergeBatches(const std::vector<fs::path>& shards, const fs::path& out) {
   if (shards.empty()) throw std::runtime_error("merge: no shard folders given");

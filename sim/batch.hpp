@@ -37,6 +37,17 @@ struct BatchReport {
 BatchReport RunBatch(const Sweep& sweep, const std::filesystem::path& dir,
                      const BatchOptions& options);
 
+// Under mpirun (OpenMPI or a PMI launcher) with several ranks: rank 0 distributes trials one at
+// a time and writes the files, the others run trials. Without MPI support built in, or with one
+// rank, the same as RunBatch. MPI must be initialised by the caller.
+bool LaunchedUnderMpi();
+BatchReport RunBatchMpi(const Sweep& sweep, const std::filesystem::path& dir,
+                        const BatchOptions& options);
+bool MpiBuilt();
+void StartMpi(int* argc, char*** argv);
+void StopMpi();
+int MpiRank();  // 0 without MPI
+
 // One results.jsonl line of a trial, without the trailing newline. Deterministic: no wall time.
 std::string ResultLine(const Sweep& sweep, const SweepTrial& trial);
 

@@ -100,6 +100,28 @@ int main(int argc, char** argv) {
         opt.shard_count = n;
       }
       const zerog::Sweep sweep = zerog::LoadSweep(sweep_path);
+      if (zerog::LaunchedUnderMpi()) {
+        zerog::StartMpi(&argc, &argv);
+        zerog::BatchReport r;
+        std::string error;
+        try {
+          r = zerog::RunBatchMpi(sweep, out_dir, opt);
+        } catch (const std::exception& e) {
+          error = e.what();
+        }
+        const int rank = zerog::MpiRank();
+        zerog::StopMpi();
+        if (!error.empty()) throw std::runtime_error(error);
+        if (rank != 0) return 0;
+        std::printf("zerog: batch %s (MPI) -> %s/{results.jsonl,results.csv,summary.json}\n",
+                    sweep.name.c_str(), out_dir.c_str());
+        std::printf(
+            "  %lld trials: %lld run now in %.1f s (%.2f trials/s), %lld already done, "
+            "%lld not ok\n",
+            static_cast<long long>(r.trials), static_cast<long long>(r.ran), r.wall_s,
+            r.trials_per_s, static_cast<long long>(r.already), static_cast<long long>(r.failed));
+        return 0;
+      }
       const zerog::BatchReport r = zerog::RunBatch(sweep, out_dir, opt);
       std::printf("zerog: batch %s -> %s/{results.jsonl,results.csv,summary.json}\n",
                   sweep.name.c_str(), out_dir.c_str());

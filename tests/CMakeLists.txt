@@ -65,3 +65,13 @@ add_test(NAME cli.bad_sweep_message
          COMMAND sh -c "printf 'base: ../../scenes/probe_impact.yaml\\ngrid:\\n  - {key: probe.speed_m_s, valus: [1]}\\n' > bad_sweep.yaml && $<TARGET_FILE:zerog> batch bad_sweep.yaml --out cbad 2>&1; test $? -eq 2")
 set_tests_properties(cli.bad_sweep_message PROPERTIES PASS_REGULAR_EXPRESSION
                      "bad_sweep.yaml:3: grid.0.valus: unknown key")
+
+# The MPI engine: 2 and 3 ranks (one coordinator, dynamic hand-out) give the thread pool's files.
+find_program(ZEROG_MPIRUN mpirun)
+if(MPI_CXX_FOUND AND ZEROG_MPIRUN)
+  set(mpirun_cmd "${ZEROG_MPIRUN} --allow-run-as-root --oversubscribe")
+  add_test(NAME cli.batch_mpi_agrees
+           COMMAND sh -c "rm -rf cm0 cm2 cm3 && $<TARGET_FILE:zerog> batch ${small_sweep} --out cm0 --jobs 2 --quiet && ${mpirun_cmd} -np 2 $<TARGET_FILE:zerog> batch ${small_sweep} --out cm2 --quiet && ${mpirun_cmd} -np 3 $<TARGET_FILE:zerog> batch ${small_sweep} --out cm3 --quiet && cmp cm0/results.jsonl cm2/results.jsonl && cmp cm0/results.jsonl cm3/results.jsonl && cmp cm0/summary.json cm3/summary.json")
+  # OpenMPI's own allocations at finalize are not ours to report.
+  set_tests_properties(cli.batch_mpi_agrees PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
