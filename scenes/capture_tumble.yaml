@@ -1,36 +1,13 @@
 # Capture of a drifting, tumbling target: drift 2 cm/s toward the arm and a 5 deg/s tumble about
 # an axis that is not principal (so the spin axis itself wanders, as a free body's does). The
 # arm tracks the handle's pose and rotation, matches both, closes in, grips, and detumbles the
-# target within its force and torque budgets.
+# target within its force and torque budgets. Everything else is capture_static's.
+extends: capture_static.yaml
 name: capture_tumble
-duration_s: 20.0
-seed: 1
-control:
-  position:
-    ki_z_1_s3: 2.0     # altitude integral, as in free_drift
-drone:
-  fixture:
-    enabled: true
-    position_m: [0.235, 0.0, 0.0]   # handle bar centre, cage frame: on the side facing the arm
 target:
-  mass_kg: 0.9
-  inertia_kg_m2: [4.0e-3, 6.0e-3, 8.0e-3]
   position_m: [-0.15, 0.0, 1.0]
   velocity_m_s: [0.02, 0.0, 0.0]
   angular_velocity_deg_s: [2.0, 2.5, 3.8]   # |w| = 5.0 deg/s, body frame, off every principal axis
-emulation:
-  passivity_control: true   # a held target closes the admittance loop through the arm
-contact:
-  stiffness_N_m: 2.0e3    # rubber-padded fingers: a few mm of compression at the grip force
-  damping_Ns_m: 20.0
-  friction: 0.5
-arm:
-  enabled: true
-  start_s: 4.5
-  approach_speed_m_s: 0.02
-  standoff_m: 0.06
-metrics:
-  from_s: 4.5
 script:
   - {t_s: 0.0, label: take-off, mode: position, position_m: [-0.15, 0.0, 1.0], position_move_s: 2.0}
   - {t_s: 4.0, label: release, mode: emulate}

@@ -95,15 +95,61 @@ SceneSpec Parse(YAML::Node root, YamlSource source, const std::vector<std::strin
 
 }  // namespace
 
+namespace {
+
+// The child's keys over the base's: mappings merge key by key, anything else (numbers, lists
+// such as the script) replaces the base's value whole.
+// The child's own nodes are kept (not cloned) so that their line numbers reach the messages.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& child) {
+  if (!base.IsMap() || !child.IsMap()) return child;
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : child) {
+    const std::string k = kv.first.as<std::string>();
+    if (out[k] && out[k].IsMap() && kv.second.IsMap()) {
+      out[k] = Merge(out[k], kv.second);
+    } else {
+      out[k] = kv.second;
+    }
+  }
+  return out;
+}
+
+YAML::Node ParseText(const std::string& yaml, const std::string& name) {
+  try {
+    return YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
+                     e.msg);
+  }
+}
+
+// `extends: base.yaml` (relative to the scene file): the base must be a valid scene on its own
+// (its errors name its own file and lines), and the scene is the base with these keys over it.
+YAML::Node ResolveExtends(YAML::Node root, const std::string& name, int depth) {
+  if (!root.IsMap() || !root["extends"]) return root;
+  const YAML::Node ext = root["extends"];
+  const std::string where = name + ":" + std::to_string(ext.Mark().line + 1) + ": extends";
+  if (!ext.IsScalar()) throw SceneError(where + ": expected the path of a base scene");
+  if (depth > 8) throw SceneError(where + ": more than 8 levels of extends (a cycle?)");
+  std::filesystem::path base(ext.as<std::string>());
+  if (base.is_relative()) base = std::filesystem::path(name).parent_path() / base;
+  std::ifstream in(base);
+  if (!in) throw SceneError(where + ": '" + ext.as<std::string>() + "' cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string base_name = base.lexically_normal().string();
+  LoadSceneFromString(text.str(), base_name);  // the base is valid by itself
+  YAML::Node base_root = ResolveExtends(ParseText(text.str(), base_name), base_name, depth + 1);
+  root.remove("extends");
+  if (!root["name"]) root["name"] = std::filesystem::path(name).stem().string();
+  return Merge(base_root, root);
+}
+
+}  // namespace
+
 SceneSpec LoadSceneFromString(const std::string& yaml, const std::string& name_for_errors,
                               const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(name_for_errors + ":" + std::to_string(e.mark.line + 1) +
-                     ": YAML syntax error: " + e.msg);
-  }
+  YAML::Node root = ResolveExtends(ParseText(yaml, name_for_errors), name_for_errors, 0);
   SceneSpec s = Parse(root, YamlSource{name_for_errors, {}}, overrides,
                       std::filesystem::path(name_for_errors).parent_path());
   if (s.name.empty()) s.name = std::filesystem::path(name_for_errors).stem().string();

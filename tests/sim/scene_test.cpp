@@ -79,3 +79,42 @@ TEST(Scene, EchoReadsBackToTheSameScene) {
 
 }  // namespace
 }  // namespace zerog
+
+namespace zerog {
+namespace {
+
+TEST(SceneExtends, TheChildsKeysOverTheBase) {
+  // capture_tumble extends capture_static: its own target, the base's arm and contact.
+  const SceneSpec base = LoadScene(test::ScenePath("capture_static.yaml"));
+  const SceneSpec s = LoadScene(test::ScenePath("capture_tumble.yaml"));
+  EXPECT_EQ(s.name, "capture_tumble");
+  EXPECT_DOUBLE_EQ(s.target.velocity_m_s[0], 0.02);
+  EXPECT_DOUBLE_EQ(s.target.mass_kg, base.target.mass_kg);  // mapping merged key by key
+  EXPECT_TRUE(s.arm.enabled);
+  EXPECT_DOUBLE_EQ(s.contact.damping_Ns_m, base.contact.damping_Ns_m);
+  EXPECT_EQ(s.script.size(), 2u);  // a list replaces the base's whole
+  EXPECT_DOUBLE_EQ((*s.script[0].position_m)[0], -0.15);
+}
+
+TEST(SceneExtends, ErrorsNameTheFileTheyAreIn) {
+  const std::string dir = std::string(ZEROG_SOURCE_DIR) + "/scenes/";
+  try {
+    LoadSceneFromString("extends: capture_static.yaml\ntarget:\n  mass_kg: -1\n",
+                        dir + "child.yaml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("child.yaml:3: target.mass_kg: '-1'"), std::string::npos)
+        << e.what();
+  }
+  try {
+    LoadSceneFromString("extends: missing.yaml\n", dir + "child.yaml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("child.yaml:1: extends: 'missing.yaml'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace zerog
