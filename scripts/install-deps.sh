@@ -16,6 +16,7 @@ packages=(
   libgtest-dev         # test suite
   libbenchmark-dev     # kernel benchmarks (bench/)
   libopenmpi-dev openmpi-bin  # zerog batch under mpirun, across cluster nodes
+  python3-matplotlib   # zerog plot (figures and report.html), headless
 )
 
 missing=()

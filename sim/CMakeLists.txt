@@ -21,6 +21,10 @@ if(MPI_CXX_FOUND)
 endif()
 
 add_executable(zerog zerog_main.cpp)
+# zerog plot runs this script; the build puts a copy beside the program.
+configure_file(plots/zerog_plot.py ${PROJECT_BINARY_DIR}/zerog_plot.py COPYONLY)
+target_compile_definitions(zerog PRIVATE
+                           ZEROG_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plots/zerog_plot.py")
 target_link_libraries(zerog PRIVATE zerog::sim CLI11::CLI11)
 zerog_warnings(zerog)
 set_target_properties(zerog PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

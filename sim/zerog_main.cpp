@@ -3,9 +3,15 @@
 //   zerog check SCENE [--set KEY=VALUE]...
 //   zerog batch SWEEP --out DIR [--jobs N] [--resume] [--shard K/N]
 //   zerog merge SHARD_DIR... --out DIR
+//   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2]   (sim/plots/zerog_plot.py)
 // Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -39,6 +45,38 @@ void PrintHeadline(const zerog::Json& s, const std::string& out) {
     }
     if (!line.empty()) std::printf("  %s:%s\n", group, line.c_str());
   }
+}
+
+// The plotting script: next to the program (the build copies it there), else in the source tree.
+std::string PlotScript(const char* argv0) {
+  std::error_code ec;
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) self = argv0;
+  const std::filesystem::path beside = self.parent_path() / "zerog_plot.py";
+  if (std::filesystem::exists(beside)) return beside.string();
+  return ZEROG_PLOT_SCRIPT_SOURCE;
+}
+
+// Plots are matplotlib's (Debian's python3-matplotlib), in a Python script this replaces itself
+// with; its exit status is the command's.
+int Plot(const char* argv0, const std::string& dir, const std::string& out,
+         const std::string& axes) {
+  const char* env = std::getenv("ZEROG_PYTHON");
+  const std::string python = env                                           ? env
+                             : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                                           : "python3";
+  const std::string script = PlotScript(argv0);
+  std::vector<std::string> args = {python, script, dir};
+  if (!out.empty()) args.insert(args.end(), {"--out", out});
+  if (!axes.empty()) args.insert(args.end(), {"--axes", axes});
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  std::fflush(stdout);
+  ::execvp(cargs[0], cargs.data());
+  std::fprintf(stderr, "zerog: error: cannot run %s (install python3-matplotlib): %s\n",
+               python.c_str(), std::strerror(errno));
+  return 2;
 }
 
 }  // namespace
@@ -82,7 +120,14 @@ int main(int argc, char** argv) {
   merge->add_option("shards", shard_dirs, "Shard output folders")->required();
   merge->add_option("--out", out_dir, "Output folder")->required();
 
+  std::string plot_dir, plot_out, plot_axes;
+  auto* plot = app.add_subcommand("plot", "Figures and report.html from a run or batch folder");
+  plot->add_option("dir", plot_dir, "A zerog run or batch output folder")->required();
+  plot->add_option("--out", plot_out, "Where the figures go (default: DIR/plots)");
+  plot->add_option("--axes", plot_axes, "Batch heat map axes: KEY1,KEY2");
+
   CLI11_PARSE(app, argc, argv);
+  if (*plot) return Plot(argv[0], plot_dir, plot_out, plot_axes);
 
   try {
     if (*batch) {

@@ -75,3 +75,11 @@ if(MPI_CXX_FOUND AND ZEROG_MPIRUN)
   # OpenMPI's own allocations at finalize are not ours to report.
   set_tests_properties(cli.batch_mpi_agrees PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# zerog plot (matplotlib) on every shipped scene and a batch, where Debian's python3 has it.
+find_program(ZEROG_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(ZEROG_DEBIAN_PYTHON)
+  add_test(NAME plots.every_scene_and_a_batch
+           COMMAND ${ZEROG_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_test.py
+                   $<TARGET_FILE:zerog> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_runs)
+endif()
