@@ -45,7 +45,8 @@ double BareBulletSeconds(const zerog::SceneSpec& scene, std::int64_t steps) {
 int main() {
   std::printf("%-16s %10s %14s %14s %8s %10s\n", "scene", "steps", "trial steps/s",
               "bullet steps/s", "ratio", "x realtime");
-  for (const char* name : {"hover", "cage_rotation", "free_drift", "probe_impact"}) {
+  for (const char* name : {"hover", "cage_rotation", "free_drift", "probe_impact", "capture_static",
+                           "capture_tumble"}) {
     const zerog::SceneSpec scene =
         zerog::LoadScene(std::string(ZEROG_SOURCE_DIR) + "/scenes/" + name + ".yaml");
     std::int64_t steps = 0;

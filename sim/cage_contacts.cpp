@@ -43,6 +43,12 @@ CageContacts::CageContacts(const SceneSpec& scene)
     world_.AddSphere(kProbe, scene.probe.radius_m);
   }
   if (scene.arm.enabled) arm_ = std::make_unique<ArmRig>(scene, world_);
+  target_radius_m_ = std::max(world_.BoundingRadius(kCage), world_.BoundingRadius(kFixture));
+  if (arm_) {
+    for (const ArmRig::BodyPose& b : arm_->body_poses()) {
+      arm_radii_m_.push_back({b.body, world_.BoundingRadius(b.body)});
+    }
+  }
 }
 
 CageContacts::~CageContacts() = default;
@@ -75,9 +81,20 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
   Vec3 f_arm = Vec3::Zero(), tau_arm = Vec3::Zero();
   const Vec3 p_T = arm_ ? Vec3(arm_->X_WT().translation()) : Vec3::Zero();
   double pad[2] = {0.0, 0.0};
+  // Far apart (only the arm, and every arm body's sphere clear of the target's): no contact.
+  bool far = arm_ && !probe_;
+  if (far) {
+    const auto& poses = arm_->body_poses();
+    for (std::size_t i = 0; i < poses.size() && far; ++i) {
+      const double gap = (poses[i].X_W.translation() - p).norm() - arm_radii_m_[i].second;
+      far = gap > target_radius_m_ + 1e-3;
+    }
+  }
+  static const std::vector<ContactPoint> kNone;
+  if (far) ++culled_steps_;
   auto is_target = [](int body) { return body == kCage || body == kFixture; };
   int prev_a = -1, prev_b = -1, rank = 0;
-  for (ContactPoint c : world_.Collide()) {
+  for (ContactPoint c : far ? kNone : world_.Collide()) {
     // Body a the target (cage or fixture), body b the other: the law gives the force on b.
     if (!is_target(c.body_a)) {
       if (!is_target(c.body_b)) continue;  // probe against arm: not the target's business

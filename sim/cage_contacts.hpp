@@ -72,6 +72,12 @@ class CageContacts {
   double dt_s_;
   ContactWorld world_;
   FrictionAnchors anchors_;
+  // Culling: bounding radii of the target (cage and fixture, about the cage centre) and of each
+  // arm body (about its origin). While every arm body is clear of the target's sphere, no
+  // narrowphase or broadphase work is done at all.
+  double target_radius_m_{0.0};
+  std::vector<std::pair<int, double>> arm_radii_m_;
+  std::int64_t culled_steps_{0};
   std::optional<Probe> probe_;
   std::unique_ptr<ArmRig> arm_;
   Eigen::Isometry3d X_CF_{Eigen::Isometry3d::Identity()};

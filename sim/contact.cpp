@@ -117,6 +117,13 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
     if (s1->body == s2->body || d->world->GroupOf(s1->body) == d->world->GroupOf(s2->body)) {
       return false;
     }
+    // The narrowphase in a fixed order (lower shape index first), whatever order the tree hands
+    // the pair over in: GJK/EPA are not exactly symmetric, and the tree's shape depends on the
+    // history of updates, so results would otherwise depend on it at round-off level.
+    if (s1->index > s2->index) {
+      std::swap(o1, o2);
+      std::swap(s1, s2);
+    }
     fcl::CollisionRequest<double> request(4, true);
     fcl::CollisionResult<double> result;
     fcl::collide(o1, o2, request, result);
@@ -153,6 +160,16 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
                                         y.point_W.data() + 3);
   });
   return contacts_;
+}
+
+double ContactWorld::BoundingRadius(int body) const {
+  double r = 0.0;
+  for (const auto& s : shapes_) {
+    if (s->body != body) continue;
+    const auto& g = s->object->collisionGeometry();
+    r = std::max(r, (s->X_body_shape * g->aabb_center).norm() + g->aabb_radius);
+  }
+  return r;
 }
 
 double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const {

@@ -94,6 +94,8 @@ class ContactWorld {
 
   // All contacts between shapes of different bodies.
   const std::vector<ContactPoint>& Collide();
+  // Radius about the body's origin of a sphere holding all its shapes (0 for no shapes).
+  double BoundingRadius(int body) const;
   // Smallest distance between two bodies and the nearest points; ≤ 0 when they touch or overlap
   // (no penetration depth here: Collide() gives depths).
   double Distance(int body_a, int body_b, Vec3* point_a = nullptr, Vec3* point_b = nullptr) const;

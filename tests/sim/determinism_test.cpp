@@ -28,7 +28,7 @@ std::string Read(const std::filesystem::path& p) {
   return s.str();
 }
 
-constexpr std::uint64_t kGolden = 17087069188432284326ULL;
+constexpr std::uint64_t kGolden = 3166447089990233665ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden";
