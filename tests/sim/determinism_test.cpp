@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "sim/batch.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"
 
@@ -40,6 +41,41 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir2 = dir / "again";
   RunScene(LoadScene(test::ScenePath("probe_impact.yaml")), RunMode::kEmulated, dir2);
   EXPECT_EQ(Read(dir / "timeseries.csv"), Read(dir2 / "timeseries.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+// The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
+// same figures again when that trial runs inside a two-job batch.
+constexpr std::uint64_t kGoldenCapture = 7904303262146367775ULL;
+
+TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
+  const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";
+  std::filesystem::remove_all(dir);
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_tumble.yaml"));
+  const RunResult alone = RunScene(scene, RunMode::kEmulated, dir);
+  const std::uint64_t h = Fnv1a(Read(dir / "events.jsonl"), Fnv1a(Read(dir / "timeseries.csv")));
+  EXPECT_EQ(h, kGoldenCapture) << "new hash: " << h;
+  const Sweep sweep =
+      LoadSweepFromString("base: capture_tumble.yaml\nmode: emulated\nseed: 5\nrepeats: 2\n",
+                          std::string(ZEROG_SOURCE_DIR) + "/scenes/golden_sweep.yaml");
+  BatchOptions two;
+  two.jobs = 2;
+  two.progress = false;
+  const auto bdir = dir / "batch";
+  RunBatch(sweep, bdir, two);
+  // Trial 0 of the batch is the scene with its derived seed: run it alone with that seed.
+  SceneSpec seeded = scene;
+  seeded.seed = TrialSeed(5, 0);
+  const RunResult single = RunScene(seeded, RunMode::kEmulated, std::nullopt);
+  std::ifstream lines(bdir / "results.jsonl");
+  std::string first;
+  std::getline(lines, first);
+  const Json row = Json::parse(first);
+  EXPECT_EQ(row["figures"]["capture.time_s"], single.summary["capture"]["time_s"]);
+  EXPECT_EQ(row["figures"]["capture.final_speed_m_s"],
+            single.summary["capture"]["final_speed_m_s"]);
+  EXPECT_EQ(row["figures"]["contact.impulse_Ns"], single.summary["contact"]["impulse_Ns"]);
+  EXPECT_EQ(alone.status, "ok");
   std::filesystem::remove_all(dir);
 }
 
