@@ -33,4 +33,11 @@ double WrapAngle(double a) {
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
 
+Eigen::Isometry3d Isometry(const Vec3& p, const Quat& q) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q.normalized().toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
 }  // namespace zerog

@@ -32,6 +32,8 @@ Mat3 RotationFromEuler(const Euler& e);
 Euler EulerFromRotation(const Mat3& R);
 
 Mat3 RotX(double angle_rad);
+// The rigid transform with rotation q (normalised) and translation p.
+Eigen::Isometry3d Isometry(const Vec3& p, const Quat& q);
 Mat3 RotY(double angle_rad);
 Mat3 RotZ(double angle_rad);
 

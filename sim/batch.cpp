@@ -313,6 +313,17 @@ Plan Prepare(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
 }
 }  // namespace
 
+// The report of the trials just run; with every trial in, the final files.
+static BatchReport Finish(BatchReport rep, std::int64_t finished, std::int64_t failed,
+                          std::chrono::steady_clock::time_point t0, const fs::path& dir) {
+  rep.ran = finished;
+  rep.failed = failed;
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.trials_per_s = rep.wall_s > 0 ? rep.ran / rep.wall_s : 0.0;
+  if (rep.already + rep.ran == rep.trials) FinalizeBatch(dir);
+  return rep;
+}
+
 BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
   Plan plan = Prepare(sweep, dir, opt);
   const std::vector<const SweepTrial*>& pending = plan.pending;
@@ -348,12 +359,7 @@ BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions
   worker();
   for (auto& t : threads) t.join();
   if (!error.empty()) throw std::runtime_error(error);
-  rep.ran = finished;
-  rep.failed = failed;
-  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.trials_per_s = rep.wall_s > 0 ? rep.ran / rep.wall_s : 0.0;
-  if (rep.already + rep.ran == rep.trials) FinalizeBatch(dir);
-  return rep;
+  return Finish(rep, finished, failed, t0, dir);
 }
 
 void FinalizeBatch(const fs::path& dir) {
@@ -540,12 +546,7 @@ BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOpti
       ++stopped;
     }
   }
-  rep.ran = finished;
-  rep.failed = failed;
-  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.trials_per_s = rep.wall_s > 0 ? rep.ran / rep.wall_s : 0.0;
-  if (rep.already + rep.ran == rep.trials) FinalizeBatch(dir);
-  return rep;
+  return Finish(rep, finished, failed, t0, dir);
 }
 bool MpiBuilt() { return true; }
 void StartMpi(int* argc, char*** argv) { MPI_Init(argc, argv); }

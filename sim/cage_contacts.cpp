@@ -5,15 +5,6 @@
 
 namespace zerog {
 
-namespace {
-Eigen::Isometry3d Pose(const Vec3& p, const Quat& q) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = q.normalized().toRotationMatrix();
-  X.translation() = p;
-  return X;
-}
-}  // namespace
-
 CageContacts::CageContacts(const SceneSpec& scene)
     : arm_spec_(scene.arm), spec_(scene.contact), dt_s_(scene.physics.dt_s) {
   world_.AddSphere(kCage, scene.drone.airframe.cage_radius_m);
@@ -63,7 +54,7 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
   torque_W_.setZero();
   in_contact_ = false;
   if (!probe_ && !arm_) return;
-  const Eigen::Isometry3d X_WC = Pose(p, q);
+  const Eigen::Isometry3d X_WC = Isometry(p, q);
   const Eigen::Isometry3d X_WF = X_WC * X_CF_;
   world_.SetBodyPose(kCage, p, q);
   world_.SetBodyPose(kFixture, p, q);
@@ -111,7 +102,7 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
     ContactForce f;
     if (spec_.friction_model == FrictionModel::kAnchored) {
       const Eigen::Isometry3d X_Wb =
-          c.body_b == kProbe ? Pose(probe_p_, Quat::Identity()) : arm_->PoseOf(c.body_b);
+          c.body_b == kProbe ? Isometry(probe_p_, Quat::Identity()) : arm_->PoseOf(c.body_b);
       f = anchors_.Force(spec_, c, rank, X_WC, X_Wb, v_cage_point, v_other);
     } else {
       f = ContactLaw(spec_, c, v_cage_point, v_other);

@@ -36,18 +36,9 @@ int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
   return static_cast<int>(shapes_.size()) - 1;
 }
 
-namespace {
-Eigen::Isometry3d Pose(const Vec3& p, const Quat& q) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = q.normalized().toRotationMatrix();
-  X.translation() = p;
-  return X;
-}
-}  // namespace
-
 int ContactWorld::AddSphere(int body, double r, const Vec3& p) {
   auto s = std::make_unique<Shape>();
-  s->X_body_shape = Pose(p, Quat::Identity());
+  s->X_body_shape = Isometry(p, Quat::Identity());
   s->object =
       std::make_unique<fcl::CollisionObject<double>>(std::make_shared<fcl::Sphere<double>>(r));
   return Add(body, std::move(s));
@@ -55,7 +46,7 @@ int ContactWorld::AddSphere(int body, double r, const Vec3& p) {
 
 int ContactWorld::AddBox(int body, const Vec3& half, const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
-  s->X_body_shape = Pose(p, q);
+  s->X_body_shape = Isometry(p, q);
   s->object = std::make_unique<fcl::CollisionObject<double>>(
       std::make_shared<fcl::Box<double>>(2 * half.x(), 2 * half.y(), 2 * half.z()));
   return Add(body, std::move(s));
@@ -63,7 +54,7 @@ int ContactWorld::AddBox(int body, const Vec3& half, const Vec3& p, const Quat& 
 
 int ContactWorld::AddCapsule(int body, double r, double length, const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
-  s->X_body_shape = Pose(p, q);
+  s->X_body_shape = Isometry(p, q);
   s->object = std::make_unique<fcl::CollisionObject<double>>(
       std::make_shared<fcl::Capsule<double>>(r, length));
   return Add(body, std::move(s));
@@ -71,7 +62,7 @@ int ContactWorld::AddCapsule(int body, double r, double length, const Vec3& p, c
 
 int ContactWorld::AddCylinder(int body, double r, double length, const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
-  s->X_body_shape = Pose(p, q);
+  s->X_body_shape = Isometry(p, q);
   s->object = std::make_unique<fcl::CollisionObject<double>>(
       std::make_shared<fcl::Cylinder<double>>(r, length));
   return Add(body, std::move(s));
@@ -89,7 +80,7 @@ int ContactWorld::GroupOf(int body) const {
 }
 
 void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
-  const Eigen::Isometry3d X_W_body = Pose(p_W, q_W);
+  const Eigen::Isometry3d X_W_body = Isometry(p_W, q_W);
   for (auto& s : shapes_) {
     if (s->body != body) continue;
     s->object->setTransform(X_W_body * s->X_body_shape);

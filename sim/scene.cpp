@@ -118,8 +118,8 @@ YAML::Node ParseText(const std::string& yaml, const std::string& name) {
   try {
     return YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw SceneError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                     e.msg);
+    throw SceneError(name + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   }
 }
 
