@@ -102,43 +102,29 @@ def run_figures(ts, events, out, title, ideal=None):
     made = []
     t = ts["t_s"]
     spans = phases(events, t[-1])
-    if has(ts, "roll_deg", "roll_ref_deg"):  # attitude tracking, as the paper's Fig. 8
-        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 6))
-        for ax, k in zip(axes, ("roll", "pitch", "yaw")):
+    def tracking(keys, unit, colour, label, what, name, size, phase_legend=False):
+        """One panel per key: the logged value against its reference."""
+        if not has(ts, f"{keys[0]}_{unit}", f"{keys[0]}_ref_{unit}"):
+            return
+        fig, axes = plt.subplots(len(keys), 1, sharex=True, figsize=size)
+        for ax, k in zip(axes, keys):
             shade(ax, spans)
-            ax.plot(t, ts[k + "_ref_deg"], "k--", lw=1, label="reference")
-            ax.plot(t, ts[k + "_deg"], "C0", lw=1.2, label="measured")
-            ax.set_ylabel(k + " (deg)")
+            ax.plot(t, ts[f"{k}_ref_{unit}"], "k--", lw=1, label="reference")
+            ax.plot(t, ts[f"{k}_{unit}"], colour, lw=1.2, label=label)
+            ax.set_ylabel(f"{k} ({unit})")
             ax.grid(alpha=0.3)
         axes[0].legend(fontsize=8, loc="upper right")
         axes[-1].set_xlabel("t (s)")
-        fig.suptitle(f"{title}: attitude tracking")
-        legend_phases(fig, spans)
-        save(fig, out, "attitude.png", made)
-    if has(ts, "x_m", "x_ref_m"):
-        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 6))
-        for ax, k in zip(axes, "xyz"):
-            shade(ax, spans)
-            ax.plot(t, ts[k + "_ref_m"], "k--", lw=1, label="reference")
-            ax.plot(t, ts[k + "_m"], "C1", lw=1.2, label="position")
-            ax.set_ylabel(k + " (m)")
-            ax.grid(alpha=0.3)
-        axes[0].legend(fontsize=8, loc="upper right")
-        axes[-1].set_xlabel("t (s)")
-        fig.suptitle(f"{title}: position")
-        save(fig, out, "position.png", made)
-    if has(ts, "servo1_deg", "servo1_ref_deg"):
-        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 4.5))
-        for ax, k in zip(axes, ("servo1", "servo2")):
-            shade(ax, spans)
-            ax.plot(t, ts[k + "_ref_deg"], "k--", lw=1, label="reference")
-            ax.plot(t, ts[k + "_deg"], "C2", lw=1.2, label="angle")
-            ax.set_ylabel(k + " (deg)")
-            ax.grid(alpha=0.3)
-        axes[0].legend(fontsize=8, loc="upper right")
-        axes[-1].set_xlabel("t (s)")
-        fig.suptitle(f"{title}: servo angles")
-        save(fig, out, "servos.png", made)
+        fig.suptitle(f"{title}: {what}")
+        if phase_legend:
+            legend_phases(fig, spans)
+        save(fig, out, name, made)
+
+    # Attitude tracking, as the paper's Fig. 8; position; servo angles.
+    tracking(("roll", "pitch", "yaw"), "deg", "C0", "measured", "attitude tracking",
+             "attitude.png", (8, 6), phase_legend=True)
+    tracking(("x", "y", "z"), "m", "C1", "position", "position", "position.png", (8, 6))
+    tracking(("servo1", "servo2"), "deg", "C2", "angle", "servo angles", "servos.png", (8, 4.5))
     if has(ts, "omega1_rad_s", "throttle1"):
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
         sat = ts.get("motor_saturated")
