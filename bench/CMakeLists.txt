@@ -11,3 +11,9 @@ add_executable(zerog_trial_bench trial_bench.cpp)
 target_link_libraries(zerog_trial_bench PRIVATE zerog::sim)
 target_compile_definitions(zerog_trial_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zerog_warnings(zerog_trial_bench)
+
+# Rendering: whole frames of a capture against clear + readback on the same GL context.
+add_executable(zerog_render_bench render_bench.cpp)
+target_link_libraries(zerog_render_bench PRIVATE zerog::render)
+target_compile_definitions(zerog_render_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+zerog_warnings(zerog_render_bench)

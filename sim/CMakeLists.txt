@@ -20,11 +20,28 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(zerog_sim PRIVATE ZEROG_HAVE_MPI)
 endif()
 
+# Rendering: GL is opened at run time (dlopen), so only headers, FreeType and libpng link.
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
+add_library(zerog_render
+  render/capture_view.cpp
+  render/font.cpp
+  render/frame_io.cpp
+  render/frame_source.cpp
+  render/gl_api.cpp
+  render/gl_context.cpp
+  render/mesh.cpp
+  render/render_run.cpp
+  render/renderer.cpp)
+add_library(zerog::render ALIAS zerog_render)
+target_link_libraries(zerog_render PUBLIC zerog::sim PRIVATE PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS})
+zerog_warnings(zerog_render)
+
 add_executable(zerog zerog_main.cpp)
 # zerog plot runs this script; the build puts a copy beside the program.
 configure_file(plots/zerog_plot.py ${PROJECT_BINARY_DIR}/zerog_plot.py COPYONLY)
 target_compile_definitions(zerog PRIVATE
                            ZEROG_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plots/zerog_plot.py")
-target_link_libraries(zerog PRIVATE zerog::sim CLI11::CLI11)
+target_link_libraries(zerog PRIVATE zerog::sim zerog::render CLI11::CLI11)
 zerog_warnings(zerog)
 set_target_properties(zerog PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -224,6 +224,12 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
   UpdatePoses(dt);
 }
 
+void ArmRig::SetConfiguration(const Eigen::VectorXd& q, double opening_m) {
+  q_ = q;
+  gripper_.set_opening_m(opening_m);
+  UpdatePoses(0.0);
+}
+
 Vec3 ArmRig::PointVelocity(int body, const Vec3& p_W) const {
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     if (poses_[i].body == body) return v_W_[i] + w_W_[i].cross(p_W - poses_[i].X_W.translation());

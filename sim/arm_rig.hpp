@@ -86,6 +86,10 @@ class ArmRig {
   };
   const std::vector<BodyPose>& body_poses() const { return poses_; }
 
+  // Puts the arm at joint angles q with the gripper at `opening_m` (replaying a recorded run;
+  // no planning, no velocities).
+  void SetConfiguration(const Eigen::VectorXd& q, double opening_m);
+
   // Kinematic Bullet bodies mirroring the links (collision filtered out: FCL does contact).
   void AddToBullet(btDynamicsWorld* world);
   // Takes them out again (before that world is destroyed).

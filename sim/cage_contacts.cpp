@@ -53,6 +53,7 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
   force_W_.setZero();
   torque_W_.setZero();
   in_contact_ = false;
+  points_.clear();
   if (!probe_ && !arm_) return;
   const Eigen::Isometry3d X_WC = Isometry(p, q);
   const Eigen::Isometry3d X_WF = X_WC * X_CF_;
@@ -109,6 +110,7 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
     }
     const Vec3 on_cage = -f.force_on_b_W;
     force_W_ += on_cage;
+    if (f.normal_N > 0.0) points_.push_back({c.point_W, on_cage});
     torque_W_ += r.cross(on_cage);
     in_contact_ = in_contact_ || f.normal_N > 0.0;
     if (arm_ && c.body_b != kProbe) {

@@ -45,6 +45,16 @@ class CageContacts {
   bool has_arm() const { return arm_ != nullptr; }
   const ArmRig* arm() const { return arm_.get(); }
   ArmRig* arm() { return arm_.get(); }
+  // The contacts of the last Compute: point, and force on the cage (world frame).
+  struct PointForce {
+    Vec3 point_W;
+    Vec3 force_on_cage_W;
+  };
+  const std::vector<PointForce>& points() const { return points_; }
+  // The contact geometry (shapes of the cage, probe, fixture and arm bodies) and the fixture's
+  // pose in the cage frame, for drawing.
+  const ContactWorld& world() const { return world_; }
+  const Eigen::Isometry3d& X_CF() const { return X_CF_; }
   // The capture ended the trial (aborted): the reason, empty while it goes on.
   const std::string& abort_reason() const;
 
@@ -85,6 +95,7 @@ class CageContacts {
   Vec3 probe_p_{Vec3::Zero()}, probe_v_{Vec3::Zero()};
   bool in_contact_{false}, was_in_contact_{false};
   std::vector<Episode> episodes_;
+  std::vector<PointForce> points_;
   PlannerInputs feedback_;  // of the last step, for the planner's next tick
   double pad_force_N_[2]{0.0, 0.0};
   bool enclosed_{false};

@@ -68,6 +68,28 @@ int ContactWorld::AddCylinder(int body, double r, double length, const Vec3& p, 
   return Add(body, std::move(s));
 }
 
+std::vector<ContactWorld::ShapeInfo> ContactWorld::Shapes() const {
+  std::vector<ShapeInfo> out;
+  for (const auto& s : shapes_) {
+    ShapeInfo info{s->body, ShapeInfo::Kind::kSphere, Vec3::Zero(), s->X_body_shape};
+    const auto* g = s->object->collisionGeometry().get();
+    if (const auto* sp = dynamic_cast<const fcl::Sphere<double>*>(g)) {
+      info.size = Vec3(sp->radius, 0, 0);
+    } else if (const auto* b = dynamic_cast<const fcl::Box<double>*>(g)) {
+      info.kind = ShapeInfo::Kind::kBox;
+      info.size = 0.5 * b->side;
+    } else if (const auto* c = dynamic_cast<const fcl::Capsule<double>*>(g)) {
+      info.kind = ShapeInfo::Kind::kCapsule;
+      info.size = Vec3(c->radius, c->lz, 0);
+    } else if (const auto* y = dynamic_cast<const fcl::Cylinder<double>*>(g)) {
+      info.kind = ShapeInfo::Kind::kCylinder;
+      info.size = Vec3(y->radius, y->lz, 0);
+    }
+    out.push_back(info);
+  }
+  return out;
+}
+
 void ContactWorld::SetGroup(int body, int group) {
   if (body >= static_cast<int>(group_.size())) group_.resize(body + 1, -1);
   group_[body] = group;

@@ -94,6 +94,16 @@ class ContactWorld {
 
   // All contacts between shapes of different bodies.
   const std::vector<ContactPoint>& Collide();
+  // What a shape is, for drawing it: kind, size (sphere: (r, 0, 0); box: half extents; capsule
+  // and cylinder: (r, length, 0), axis along the shape's z) and its pose in its body's frame.
+  struct ShapeInfo {
+    enum class Kind { kSphere, kBox, kCapsule, kCylinder };
+    int body;
+    Kind kind;
+    Vec3 size;
+    Eigen::Isometry3d X_body_shape;
+  };
+  std::vector<ShapeInfo> Shapes() const;
   // Radius about the body's origin of a sphere holding all its shapes (0 for no shapes).
   double BoundingRadius(int body) const;
   // Smallest distance between two bodies and the nearest points; ≤ 0 when they touch or overlap

@@ -171,6 +171,9 @@ void IdealTrial::Log() {
     header_written_ = true;
   }
   writer_->WriteRow(log_row_.data(), n);
+  for (const CageContacts::PointForce& c : contacts_.points()) {
+    writer_->WriteContact(time_s(), c.point_W.data(), c.force_on_cage_W.data());
+  }
 }
 
 Json IdealTrial::Run() {

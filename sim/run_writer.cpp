@@ -24,11 +24,14 @@ RunWriter::RunWriter(const std::filesystem::path& dir) : dir_(dir) {
   if (ec) throw std::runtime_error(dir.string() + ": cannot create output folder: " + ec.message());
   csv_ = Open(dir / "timeseries.csv");
   events_ = Open(dir / "events.jsonl");
+  contacts_ = Open(dir / "contacts.csv");
+  std::fputs("t_s,x_m,y_m,z_m,fx_N,fy_N,fz_N\n", contacts_);
 }
 
 RunWriter::~RunWriter() {
   if (csv_) std::fclose(csv_);
   if (events_) std::fclose(events_);
+  if (contacts_) std::fclose(contacts_);
 }
 
 void RunWriter::WriteSceneEcho(const std::string& yaml) { WriteText(dir_ / "scene.yaml", yaml); }
@@ -51,6 +54,11 @@ void RunWriter::WriteRow(const double* values, std::size_t n) {
   std::fwrite(line_.data(), 1, line_.size(), csv_);
 }
 
+void RunWriter::WriteContact(double t, const double p[3], const double f[3]) {
+  std::fprintf(contacts_, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, p[0], p[1], p[2], f[0],
+               f[1], f[2]);
+}
+
 void RunWriter::WriteEvent(const Json& event) {
   const std::string s = event.dump() + "\n";
   std::fwrite(s.data(), 1, s.size(), events_);
@@ -64,6 +72,7 @@ void RunWriter::WriteJson(const std::filesystem::path& path, const Json& j) {
 
 void RunWriter::WriteSummary(const Json& summary) {
   std::fflush(csv_);
+  std::fflush(contacts_);
   WriteText(dir_ / "summary.json", summary.dump(2) + "\n");
 }
 

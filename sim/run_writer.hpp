@@ -1,4 +1,5 @@
-// The files of one run (DESIGN §7): timeseries.csv, events.jsonl, summary.json, scene.yaml.
+// The files of one run (DESIGN §7): timeseries.csv, events.jsonl, summary.json, scene.yaml, and
+// contacts.csv (every contact point at each log tick: what `zerog render` replays).
 #pragma once
 
 #include <cstdio>
@@ -23,6 +24,8 @@ class RunWriter {
   void WriteHeader(const std::vector<std::string>& columns);
   void WriteRow(const double* values, std::size_t n);
   void WriteEvent(const Json& event);
+  // One contact point at log tick t: point and force on the cage, world frame.
+  void WriteContact(double t_s, const double point_W[3], const double force_on_cage_W[3]);
   void WriteSummary(const Json& summary);
   const std::filesystem::path& dir() const { return dir_; }
   // A JSON file on its own (creating its folder).
@@ -32,6 +35,7 @@ class RunWriter {
   std::filesystem::path dir_;
   std::FILE* csv_{nullptr};
   std::FILE* events_{nullptr};
+  std::FILE* contacts_{nullptr};
   std::string line_;
 };
 

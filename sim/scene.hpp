@@ -43,6 +43,31 @@ struct MetricsSpec {
   double settle_band{0.05};  // settled: error within this fraction of the step, for good
 };
 
+// How `zerog render` draws the scene. Cameras: the scene's own fixed views by name, and the
+// built-in "overview" (fixed, framing the drone and the arm), "follow" (tracking the cage) and
+// "gripper" (riding on the arm's tool frame, looking along the approach).
+struct CameraSpec {
+  std::string name;
+  std::array<double, 3> position_m{3.0, -3.0, 2.0};
+  std::array<double, 3> look_at_m{0.0, 0.0, 1.0};
+  double fov_deg{40.0};  // vertical
+};
+struct RenderSpec {
+  double fps{30.0};
+  int width{640};
+  int height{480};
+  std::string camera{"overview"};
+  std::vector<CameraSpec> cameras;
+  // Overlays.
+  bool contacts{true};  // contact points, force arrows scaled by magnitude
+  bool ghost{true};     // the virtual (emulated) free body as a translucent cage
+  bool trails{true};    // paths of the cage and of the tool over the last trail_s
+  bool hud{true};       // time, capture phase, contact force, speeds
+  bool shadows{true};
+  double trail_s{4.0};
+  double force_scale_m_N{0.05};  // arrow length per newton
+};
+
 // One entry of the experiment script: from t_s on, the fields it sets hold until a later entry
 // changes them. Servo moves are smooth (minimum-jerk) over servo_move_s.
 struct ScriptEntry {
@@ -77,6 +102,7 @@ struct SceneSpec {
   LogSpec log;
   MetricsSpec metrics;
   std::vector<ScriptEntry> script;
+  RenderSpec render;
 };
 
 template <class A>
@@ -99,6 +125,29 @@ template <class A>
 void Visit(A& a, MetricsSpec& s) {
   a.Field("from_s", s.from_s, Check::NonNegative());
   a.Field("settle_band", s.settle_band, Check{0.0, 1.0, true, true});
+}
+template <class A>
+void Visit(A& a, CameraSpec& s) {
+  a.Field("name", s.name);
+  a.Require(!s.name.empty(), "name", "a camera needs a name");
+  a.Field("position_m", s.position_m);
+  a.Field("look_at_m", s.look_at_m);
+  a.Field("fov_deg", s.fov_deg, Check{0.0, 170.0, true, true});
+}
+template <class A>
+void Visit(A& a, RenderSpec& s) {
+  a.Field("fps", s.fps, Check{0.0, 1000.0, true, false});
+  a.Field("width", s.width, Check{16, 8192});
+  a.Field("height", s.height, Check{16, 8192});
+  a.Field("camera", s.camera);
+  a.List("cameras", s.cameras);
+  a.Field("contacts", s.contacts);
+  a.Field("ghost", s.ghost);
+  a.Field("trails", s.trails);
+  a.Field("hud", s.hud);
+  a.Field("shadows", s.shadows);
+  a.Field("trail_s", s.trail_s, Check::NonNegative());
+  a.Field("force_scale_m_N", s.force_scale_m_N, Check::Positive());
 }
 template <class A>
 void Visit(A& a, ScriptEntry& s) {
@@ -139,6 +188,7 @@ void Visit(A& a, SceneSpec& s) {
   for (std::size_t i = 1; i < s.script.size(); ++i)
     sorted &= s.script[i - 1].t_s <= s.script[i].t_s;
   a.Require(sorted, "script", "entries must be in order of t_s");
+  a.Section("render", s.render);
 }
 
 // Loads and validates a scene; `overrides` are "dotted.key=value" strings applied first.

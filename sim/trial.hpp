@@ -71,6 +71,9 @@ class Trial {
   };
   const CageContacts& contacts() const { return contacts_; }
   const std::vector<CageSample>& cage_log() const { return cage_log_; }
+  // The virtual free body the cage emulates (null before its release), and the rotor speeds.
+  const FreeBody* virtual_body() const { return virtual_ ? &*virtual_ : nullptr; }
+  const std::array<double, 4>& omega_rad_s() const { return omega_; }
 
  private:
   struct ServoMove {

@@ -4,6 +4,7 @@
 //   zerog batch SWEEP --out DIR [--jobs N] [--resume] [--shard K/N]
 //   zerog merge SHARD_DIR... --out DIR
 //   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2]   (sim/plots/zerog_plot.py)
+//   zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera NAME]  (sim/render/)
 // Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "sim/batch.hpp"
+#include "sim/render/render_run.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
@@ -126,10 +128,75 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "Where the figures go (default: DIR/plots)");
   plot->add_option("--axes", plot_axes, "Batch heat map axes: KEY1,KEY2");
 
+  std::string render_input, render_size, render_camera, render_backend = "auto";
+  std::string render_mode = "emulated";
+  std::optional<double> render_fps, render_until;
+  bool no_video = false, no_png = false;
+  auto* render = app.add_subcommand(
+      "render", "Frames (PNG) and a video (MP4, with ffmpeg) of a scene or of a recorded run");
+  render->add_option("input", render_input, "Scene file (simulated while drawn) or run folder")
+      ->required();
+  render->add_option("--out", out_dir, "Output folder")->required();
+  render->add_option("--fps", render_fps, "Frames per second (default: the scene's render.fps)");
+  render->add_option("--size", render_size, "WxH, e.g. 1280x720 (default: render.width/height)");
+  render->add_option("--camera", render_camera,
+                     "overview, follow, gripper or one of the scene's render.cameras");
+  render->add_option("--mode", render_mode, "Which trial: emulated or ideal")
+      ->check(CLI::IsMember({"emulated", "ideal"}));
+  render->add_option("--gl", render_backend, "GL backend: auto, osmesa or egl")
+      ->check(CLI::IsMember({"auto", "osmesa", "egl"}));
+  render->add_option("--until", render_until, "Stop at this time, s");
+  render->add_option("--seed", seed, "Seed (a scene only)");
+  render->add_option("--set", sets, "Override a scene key (a scene only)")->take_all();
+  render->add_flag("--no-video", no_video, "PNG frames only");
+  render->add_flag("--no-png", no_png, "Video only");
+  render->add_flag("--quiet", quiet, "No progress output");
+
   CLI11_PARSE(app, argc, argv);
   if (*plot) return Plot(argv[0], plot_dir, plot_out, plot_axes);
 
   try {
+    if (*render) {
+      zerog::render::RenderRequest req;
+      req.input = render_input;
+      req.out = out_dir;
+      req.overrides = sets;
+      req.seed = seed;
+      req.fps = render_fps;
+      req.until_s = render_until;
+      req.mode = render_mode;
+      req.backend = zerog::render::ParseBackend(render_backend);
+      req.video = !no_video;
+      req.png = !no_png;
+      req.quiet = quiet;
+      if (!render_camera.empty()) req.camera = render_camera;
+      if (!render_size.empty()) {
+        int w = 0, h = 0;
+        char tail = 0;
+        if (std::sscanf(render_size.c_str(), "%dx%d%c", &w, &h, &tail) != 2) {
+          throw std::invalid_argument("--size " + render_size + ": expected WxH, e.g. 640x480");
+        }
+        req.width = w;
+        req.height = h;
+      }
+      const zerog::Json j = zerog::render::Render(req);
+      const double wall = j["wall_time_s"].get<double>();
+      std::printf("zerog: render %s (%s, %s camera) -> %s/{frames/,%s,render.json}\n",
+                  render_input.c_str(), j["source"].get<std::string>().c_str(),
+                  j["camera"].get<std::string>().c_str(), out_dir.c_str(),
+                  j["video"].is_null() ? "no video" : j["video"].get<std::string>().c_str());
+      std::printf(
+          "  %lld frames %dx%d at %.4g fps of %.2f s in %.2f s wall (%.1f frames/s; %s, %s)\n",
+          static_cast<long long>(j["frames"].get<long>()), j["width"].get<int>(),
+          j["height"].get<int>(), j["fps"].get<double>(), j["sim_time_s"].get<double>(), wall,
+          wall > 0 ? j["frames"].get<double>() / wall : 0.0,
+          j["gl_backend"].get<std::string>().c_str(), j["gl_renderer"].get<std::string>().c_str());
+      if (!j["trial_status"].is_null()) {
+        std::printf("  trial status %s (its files: %s/run/)\n",
+                    j["trial_status"].get<std::string>().c_str(), out_dir.c_str());
+      }
+      return 0;
+    }
     if (*batch) {
       zerog::BatchOptions opt;
       opt.jobs = jobs;

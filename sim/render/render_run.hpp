@@ -1,0 +1,40 @@
+// `zerog render`: frames of a scene simulated as it is drawn, or of a recorded run replayed.
+//
+//   OUT/frames/frame_000000.png …   every frame, numbered from 0 at t = 0
+//   OUT/<camera>.mp4                 H.264 video, where the ffmpeg command exists
+//   OUT/render.json                  what was rendered: source, camera, size, fps, frames, GL
+//                                    backend and renderer, wall time, the trial's status
+//   OUT/run/                         (a scene only) the trial's own files, as `zerog run` writes
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/render/gl_context.hpp"
+#include "sim/run_writer.hpp"
+
+namespace zerog::render {
+
+struct RenderRequest {
+  std::string input;  // a scene file or a run folder
+  std::filesystem::path out;
+  std::vector<std::string> overrides;  // --set, for a scene
+  std::optional<std::uint64_t> seed;
+  std::optional<double> fps;
+  std::optional<int> width, height;
+  std::optional<std::string> camera;
+  std::string mode{"emulated"};  // which trial: emulated or ideal
+  Backend backend{Backend::kAuto};
+  bool png{true};
+  bool video{true};
+  std::optional<double> until_s;  // stop at this time (default: the end)
+  bool quiet{false};
+};
+
+// Renders; returns render.json's content. Throws std::runtime_error / std::invalid_argument /
+// SceneError with a one-line reason.
+Json Render(const RenderRequest& request);
+
+}  // namespace zerog::render

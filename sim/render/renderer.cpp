@@ -1,0 +1,550 @@
+#include "sim/render/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace zerog::render {
+
+namespace {
+
+using Mat4f = Eigen::Matrix4f;
+
+const char* kMeshVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_view_proj;
+uniform mat4 u_model;
+uniform mat3 u_normal;
+out vec3 v_pos;
+out vec3 v_normal;
+void main() {
+  vec4 p = u_model * vec4(a_pos, 1.0);
+  v_pos = p.xyz;
+  v_normal = u_normal * a_normal;
+  gl_Position = u_view_proj * p;
+}
+)";
+
+// Key light from above and behind the default view, a weaker fill from the other side, sky and
+// ground ambient by the normal's z, Blinn-Phong highlights. Both faces are lit (open ducts).
+const char* kMeshFs = R"(#version 330 core
+in vec3 v_pos;
+in vec3 v_normal;
+uniform vec4 u_color;
+uniform vec3 u_eye;
+uniform vec3 u_key;
+uniform vec3 u_fill;
+out vec4 o_color;
+void main() {
+  vec3 n = normalize(v_normal);
+  vec3 v = normalize(u_eye - v_pos);
+  if (dot(n, v) < 0.0) n = -n;
+  float key = max(dot(n, u_key), 0.0);
+  float fill = max(dot(n, u_fill), 0.0);
+  vec3 ambient = mix(vec3(0.20, 0.19, 0.18), vec3(0.34, 0.37, 0.42), 0.5 + 0.5 * n.z);
+  vec3 h = normalize(u_key + v);
+  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.35;
+  vec3 c = u_color.rgb * (ambient + 0.75 * key + 0.25 * fill) + vec3(spec);
+  o_color = vec4(c, u_color.a);
+}
+)";
+
+const char* kShadowFs = R"(#version 330 core
+out vec4 o_color;
+void main() { o_color = vec4(0.0, 0.0, 0.0, 0.32); }
+)";
+
+// The floor: a light grey square with lines every 0.5 m (heavier every 1 m), anti-aliased by
+// their screen-space width, fading into the background with distance.
+const char* kFloorFs = R"(#version 330 core
+in vec3 v_pos;
+in vec3 v_normal;
+uniform vec3 u_eye;
+uniform vec3 u_background;
+out vec4 o_color;
+float grid(vec2 p, float spacing, float width) {
+  vec2 q = p / spacing;
+  vec2 d = abs(fract(q - 0.5) - 0.5) / fwidth(q);
+  return 1.0 - clamp(min(d.x, d.y) - width, 0.0, 1.0);
+}
+void main() {
+  vec3 base = vec3(0.62, 0.63, 0.62);
+  float minor = grid(v_pos.xy, 0.5, 0.2);
+  float major = grid(v_pos.xy, 1.0, 0.8);
+  vec3 c = mix(base, vec3(0.45, 0.46, 0.47), minor * 0.6);
+  c = mix(c, vec3(0.32, 0.33, 0.35), major * 0.8);
+  float fade = clamp((length(v_pos - u_eye) - 6.0) / 10.0, 0.0, 1.0);
+  o_color = vec4(mix(c, u_background, fade), 1.0);
+}
+)";
+
+const char* kLineVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_view_proj;
+void main() { gl_Position = u_view_proj * vec4(a_pos, 1.0); }
+)";
+const char* kLineFs = R"(#version 330 core
+uniform vec4 u_color;
+out vec4 o_color;
+void main() { o_color = u_color; }
+)";
+
+// 2-D layer: x, y in pixels (top-left origin), u, v in the glyph atlas; u_solid draws panels.
+const char* kHudVs = R"(#version 330 core
+layout(location = 0) in vec4 a_xyuv;
+uniform vec2 u_size;
+out vec2 v_uv;
+void main() {
+  v_uv = a_xyuv.zw;
+  gl_Position = vec4(2.0 * a_xyuv.x / u_size.x - 1.0, 1.0 - 2.0 * a_xyuv.y / u_size.y, 0.0, 1.0);
+}
+)";
+const char* kHudFs = R"(#version 330 core
+in vec2 v_uv;
+uniform sampler2D u_atlas;
+uniform vec4 u_color;
+uniform int u_solid;
+out vec4 o_color;
+void main() {
+  float a = u_solid == 1 ? 1.0 : texture(u_atlas, v_uv).r;
+  o_color = vec4(u_color.rgb, u_color.a * a);
+}
+)";
+
+Mat4f LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, Eigen::Vector3d up) {
+  const Eigen::Vector3d f = (target - eye).normalized();
+  if (std::abs(f.dot(up.normalized())) > 0.999) up = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d s = f.cross(up).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m.cast<float>();
+}
+
+Mat4f Perspective(double fov_y_deg, double aspect, double near_m, double far_m) {
+  const double t = 1.0 / std::tan(0.5 * fov_y_deg * std::numbers::pi / 180.0);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 0) = t / aspect;
+  m(1, 1) = t;
+  m(2, 2) = (far_m + near_m) / (near_m - far_m);
+  m(2, 3) = 2.0 * far_m * near_m / (near_m - far_m);
+  m(3, 2) = -1.0;
+  return m.cast<float>();
+}
+
+struct GlProgram {
+  GLuint id{0};
+  GLint view_proj{-1}, model{-1}, normal{-1}, color{-1}, eye{-1}, key{-1}, fill{-1}, background{-1},
+      size{-1}, atlas{-1}, solid{-1};
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  struct GpuMesh {
+    GLuint vao{0}, vbo{0}, ebo{0};
+    GLsizei count{0};
+  };
+  struct Item {
+    int mesh;
+    Mat4f model;
+    Rgba rgba;
+    float depth;  // distance to the eye, for sorting the translucent ones
+  };
+  std::vector<GpuMesh> meshes;
+  std::vector<Item> opaque, translucent;
+  std::vector<std::pair<std::vector<Eigen::Vector3f>, Rgba>> lines;
+  std::vector<float> hud_text;  // x, y, u, v per vertex, 6 vertices per glyph
+  std::vector<std::pair<std::size_t, Rgba>> text_runs;  // (vertex count, colour)
+  std::vector<std::pair<std::array<float, 4>, Rgba>> panels;
+  GlProgram mesh, shadow, floor, line, hud;
+  GLuint fbo_ms{0}, color_ms{0}, depth_ms{0}, fbo{0}, color{0};
+  GLuint line_vao{0}, line_vbo{0}, hud_vao{0}, hud_vbo{0}, atlas{0};
+  int floor_mesh{-1};
+  Mat4f view_proj{Mat4f::Identity()};
+  Eigen::Vector3d eye{Eigen::Vector3d::Zero()};
+};
+
+namespace {
+
+GLuint Compile(const Gl& gl, GLenum type, const char* src) {
+  const GLuint s = gl.CreateShader(type);
+  gl.ShaderSource(s, 1, &src, nullptr);
+  gl.CompileShader(s);
+  GLint ok = 0;
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shader does not compile: ") + log);
+  }
+  return s;
+}
+
+void Link(const Gl& gl, GlProgram& p, const char* vs, const char* fs) {
+  const GLuint v = Compile(gl, GL_VERTEX_SHADER, vs), f = Compile(gl, GL_FRAGMENT_SHADER, fs);
+  p.id = gl.CreateProgram();
+  gl.AttachShader(p.id, v);
+  gl.AttachShader(p.id, f);
+  gl.LinkProgram(p.id);
+  gl.DeleteShader(v);
+  gl.DeleteShader(f);
+  GLint ok = 0;
+  gl.GetProgramiv(p.id, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    gl.GetProgramInfoLog(p.id, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shaders do not link: ") + log);
+  }
+  auto u = [&](const char* n) { return gl.GetUniformLocation(p.id, n); };
+  p.view_proj = u("u_view_proj");
+  p.model = u("u_model");
+  p.normal = u("u_normal");
+  p.color = u("u_color");
+  p.eye = u("u_eye");
+  p.key = u("u_key");
+  p.fill = u("u_fill");
+  p.background = u("u_background");
+  p.size = u("u_size");
+  p.atlas = u("u_atlas");
+  p.solid = u("u_solid");
+}
+
+const Eigen::Vector3f kBackground(0.80, 0.84, 0.88);
+// Light directions (towards the light).
+const Eigen::Vector3f kKey = Eigen::Vector3f(0.35, 0.45, 0.82).normalized();
+const Eigen::Vector3f kFill = Eigen::Vector3f(-0.6, -0.3, 0.4).normalized();
+
+}  // namespace
+
+Renderer::Renderer(GlContext& context, const RendererOptions& options)
+    : context_(context), gl_(context.gl()), options_(options), impl_(std::make_unique<Impl>()) {
+  if (options_.width <= 0 || options_.height <= 0 || options_.width > 8192 ||
+      options_.height > 8192) {
+    throw std::invalid_argument("frame size must be between 1x1 and 8192x8192");
+  }
+  font_ = std::make_unique<FontAtlas>(
+      options_.font_path.empty() ? DefaultFontPath() : options_.font_path,
+      std::max(10, options_.height / 36));
+  const Gl& gl = gl_;
+  Impl& m = *impl_;
+  Link(gl, m.mesh, kMeshVs, kMeshFs);
+  Link(gl, m.shadow, kMeshVs, kShadowFs);
+  Link(gl, m.floor, kMeshVs, kFloorFs);
+  Link(gl, m.line, kLineVs, kLineFs);
+  Link(gl, m.hud, kHudVs, kHudFs);
+
+  // Multisampled colour + depth/stencil, resolved into a single-sample colour buffer.
+  const int samples = std::max(1, options_.samples);
+  gl.GenFramebuffers(1, &m.fbo_ms);
+  gl.GenRenderbuffers(1, &m.color_ms);
+  gl.GenRenderbuffers(1, &m.depth_ms);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, m.color_ms);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, options_.width,
+                                    options_.height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.color_ms);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, m.depth_ms);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, options_.width,
+                                    options_.height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                             m.depth_ms);
+  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("multisampled framebuffer is incomplete");
+  }
+  gl.GenFramebuffers(1, &m.fbo);
+  gl.GenRenderbuffers(1, &m.color);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, m.color);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, options_.width, options_.height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.color);
+  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("resolve framebuffer is incomplete");
+  }
+
+  gl.GenVertexArrays(1, &m.line_vao);
+  gl.GenBuffers(1, &m.line_vbo);
+  gl.BindVertexArray(m.line_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  gl.GenVertexArrays(1, &m.hud_vao);
+  gl.GenBuffers(1, &m.hud_vbo);
+  gl.BindVertexArray(m.hud_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.hud_vbo);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  gl.BindVertexArray(0);
+
+  gl.GenTextures(1, &m.atlas);
+  gl.BindTexture(GL_TEXTURE_2D, m.atlas);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, font_->width(), font_->height(), 0, GL_RED,
+                GL_UNSIGNED_BYTE, font_->coverage().data());
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+  Mesh floor;
+  const double h = options_.floor_half_m;
+  floor.vertices = {float(-h), float(-h), 0, 0, 0, 1, float(h),  float(-h), 0, 0, 0, 1,
+                    float(h),  float(h),  0, 0, 0, 1, float(-h), float(h),  0, 0, 0, 1};
+  floor.indices = {0, 1, 2, 0, 2, 3};
+  m.floor_mesh = AddMesh(floor);
+  if (gl.GetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL error while setting up");
+}
+
+Renderer::~Renderer() {
+  const Gl& gl = gl_;
+  Impl& m = *impl_;
+  for (const auto& g : m.meshes) {
+    gl.DeleteVertexArrays(1, &g.vao);
+    gl.DeleteBuffers(1, &g.vbo);
+    gl.DeleteBuffers(1, &g.ebo);
+  }
+  gl.DeleteVertexArrays(1, &m.line_vao);
+  gl.DeleteBuffers(1, &m.line_vbo);
+  gl.DeleteVertexArrays(1, &m.hud_vao);
+  gl.DeleteBuffers(1, &m.hud_vbo);
+  gl.DeleteTextures(1, &m.atlas);
+  gl.DeleteRenderbuffers(1, &m.color_ms);
+  gl.DeleteRenderbuffers(1, &m.depth_ms);
+  gl.DeleteRenderbuffers(1, &m.color);
+  gl.DeleteFramebuffers(1, &m.fbo_ms);
+  gl.DeleteFramebuffers(1, &m.fbo);
+  for (GLuint p : {m.mesh.id, m.shadow.id, m.floor.id, m.line.id, m.hud.id}) gl.DeleteProgram(p);
+}
+
+int Renderer::AddMesh(const Mesh& mesh) {
+  const Gl& gl = gl_;
+  Impl::GpuMesh g;
+  gl.GenVertexArrays(1, &g.vao);
+  gl.GenBuffers(1, &g.vbo);
+  gl.GenBuffers(1, &g.ebo);
+  gl.BindVertexArray(g.vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(float)),
+                mesh.vertices.data(), GL_STATIC_DRAW);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+                mesh.indices.data(), GL_STATIC_DRAW);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                         reinterpret_cast<const void*>(3 * sizeof(float)));
+  gl.BindVertexArray(0);
+  g.count = static_cast<GLsizei>(mesh.indices.size());
+  impl_->meshes.push_back(g);
+  return static_cast<int>(impl_->meshes.size()) - 1;
+}
+
+void Renderer::Begin(const Camera& camera) {
+  Impl& m = *impl_;
+  m.opaque.clear();
+  m.translucent.clear();
+  m.lines.clear();
+  m.hud_text.clear();
+  m.text_runs.clear();
+  m.panels.clear();
+  m.eye = camera.eye_W;
+  const double aspect = static_cast<double>(options_.width) / options_.height;
+  m.view_proj = Perspective(camera.fov_y_deg, aspect, 0.02, 60.0) *
+                LookAt(camera.eye_W, camera.target_W, camera.up_W);
+}
+
+void Renderer::Draw(int mesh, const Eigen::Isometry3d& X_W, const Rgba& rgba,
+                    const Eigen::Vector3d& scale) {
+  Eigen::Matrix4d model = X_W.matrix();
+  model.block<3, 3>(0, 0) = X_W.linear() * scale.asDiagonal();
+  const float depth = static_cast<float>((X_W.translation() - impl_->eye).norm());
+  Impl::Item item{mesh, model.cast<float>(), rgba, depth};
+  (rgba.w() < 1.0f ? impl_->translucent : impl_->opaque).push_back(item);
+}
+
+void Renderer::Line(const std::vector<Eigen::Vector3f>& points, const Rgba& rgba) {
+  if (points.size() >= 2) impl_->lines.emplace_back(points, rgba);
+}
+
+void Renderer::Panel(int x, int y, int w, int h, const Rgba& rgba) {
+  impl_->panels.push_back({{float(x), float(y), float(w), float(h)}, rgba});
+}
+
+void Renderer::Text(int x, int y, const std::string& text, const Rgba& rgba) {
+  Impl& m = *impl_;
+  const float aw = static_cast<float>(font_->width()), ah = static_cast<float>(font_->height());
+  std::size_t n = 0;
+  for (char c : text) {
+    const FontAtlas::Glyph& g = font_->glyph(c);
+    if (g.w > 0 && g.h > 0) {
+      const float x0 = float(x + g.bearing_x), y0 = float(y - g.bearing_y);
+      const float x1 = x0 + float(g.w), y1 = y0 + float(g.h);
+      const float u0 = g.x / aw, v0 = g.y / ah, u1 = (g.x + g.w) / aw, v1 = (g.y + g.h) / ah;
+      m.hud_text.insert(m.hud_text.end(), {x0, y0, u0, v0, x1, y0, u1, v0, x1, y1, u1, v1,
+                                           x0, y0, u0, v0, x1, y1, u1, v1, x0, y1, u0, v1});
+      n += 6;
+    }
+    x += g.advance;
+  }
+  m.text_runs.emplace_back(n, rgba);
+}
+
+void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
+  const Gl& gl = gl_;
+  Impl& m = *impl_;
+  triangles_ = 0;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
+  gl.Viewport(0, 0, options_.width, options_.height);
+  gl.ClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
+  gl.ClearStencil(0);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LEQUAL);
+  gl.Disable(GL_CULL_FACE);
+  gl.Disable(GL_BLEND);
+
+  auto draw = [&](const GlProgram& p, const Impl::Item& it) {
+    const Eigen::Matrix3f normal = it.model.block<3, 3>(0, 0).inverse().transpose();
+    gl.UniformMatrix4fv(p.model, 1, GL_FALSE, it.model.data());
+    if (p.normal >= 0) gl.UniformMatrix3fv(p.normal, 1, GL_FALSE, normal.data());
+    if (p.color >= 0) gl.Uniform4fv(p.color, 1, it.rgba.data());
+    const Impl::GpuMesh& g = m.meshes[it.mesh];
+    gl.BindVertexArray(g.vao);
+    gl.DrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+    triangles_ += static_cast<std::size_t>(g.count) / 3;
+  };
+  const Eigen::Vector3f eye = m.eye.cast<float>();
+  auto use = [&](const GlProgram& p) {
+    gl.UseProgram(p.id);
+    gl.UniformMatrix4fv(p.view_proj, 1, GL_FALSE, m.view_proj.data());
+    if (p.eye >= 0) gl.Uniform3fv(p.eye, 1, eye.data());
+    if (p.key >= 0) gl.Uniform3fv(p.key, 1, kKey.data());
+    if (p.fill >= 0) gl.Uniform3fv(p.fill, 1, kFill.data());
+    if (p.background >= 0) gl.Uniform3fv(p.background, 1, kBackground.data());
+  };
+
+  // 1. Floor.
+  use(m.floor);
+  draw(m.floor, {m.floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f});
+
+  // 2. Shadows: each opaque mesh flattened onto z = 0 along the key light; the stencil lets a
+  //    floor pixel darken once however many shadows overlap there.
+  if (options_.shadows) {
+    Mat4f project = Mat4f::Identity();
+    project(0, 2) = -kKey.x() / kKey.z();
+    project(1, 2) = -kKey.y() / kKey.z();
+    project(2, 2) = 0.0f;
+    project(2, 3) = 0.0005f;  // just above the floor
+    use(m.shadow);
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.Enable(GL_STENCIL_TEST);
+    gl.StencilFunc(GL_EQUAL, 0, 0xff);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+    gl.DepthMask(GL_FALSE);
+    for (const Impl::Item& it : m.opaque) {
+      if (it.model(2, 3) < -0.01f) continue;  // below the floor: no shadow
+      Impl::Item s = it;
+      s.model = project * it.model;
+      draw(m.shadow, s);
+    }
+    gl.DepthMask(GL_TRUE);
+    gl.Disable(GL_STENCIL_TEST);
+    gl.Disable(GL_BLEND);
+  }
+
+  // 3. Opaque meshes, 4. line strips, 5. translucent meshes back to front (no depth writes).
+  use(m.mesh);
+  for (const Impl::Item& it : m.opaque) draw(m.mesh, it);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  if (!m.lines.empty()) {
+    use(m.line);
+    gl.BindVertexArray(m.line_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
+    for (const auto& [pts, rgba] : m.lines) {
+      gl.Uniform4fv(m.line.color, 1, rgba.data());
+      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(pts[0])),
+                    pts.data(), GL_STREAM_DRAW);
+      gl.DrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(pts.size()));
+    }
+  }
+  std::stable_sort(m.translucent.begin(), m.translucent.end(),
+                   [](const Impl::Item& a, const Impl::Item& b) { return a.depth > b.depth; });
+  use(m.mesh);
+  gl.DepthMask(GL_FALSE);
+  for (const Impl::Item& it : m.translucent) draw(m.mesh, it);
+  gl.DepthMask(GL_TRUE);
+
+  // 6. HUD: panels, then text, over everything.
+  gl.Disable(GL_DEPTH_TEST);
+  gl.UseProgram(m.hud.id);
+  gl.Uniform2f(m.hud.size, float(options_.width), float(options_.height));
+  gl.BindVertexArray(m.hud_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.hud_vbo);
+  gl.Uniform1i(m.hud.solid, 1);
+  for (const auto& [r, rgba] : m.panels) {
+    const float x0 = r[0], y0 = r[1], x1 = r[0] + r[2], y1 = r[1] + r[3];
+    const float q[] = {x0, y0, 0, 0, x1, y0, 0, 0, x1, y1, 0, 0,
+                       x0, y0, 0, 0, x1, y1, 0, 0, x0, y1, 0, 0};
+    gl.Uniform4fv(m.hud.color, 1, rgba.data());
+    gl.BufferData(GL_ARRAY_BUFFER, sizeof q, q, GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, 6);
+  }
+  if (!m.hud_text.empty()) {
+    gl.Uniform1i(m.hud.solid, 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, m.atlas);
+    gl.Uniform1i(m.hud.atlas, 0);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.hud_text.size() * sizeof(float)),
+                  m.hud_text.data(), GL_STREAM_DRAW);
+    GLint first = 0;
+    for (const auto& [n, rgba] : m.text_runs) {
+      gl.Uniform4fv(m.hud.color, 1, rgba.data());
+      gl.DrawArrays(GL_TRIANGLES, first, static_cast<GLsizei>(n));
+      first += static_cast<GLint>(n);
+    }
+  }
+  gl.Disable(GL_BLEND);
+  gl.BindVertexArray(0);
+  Resolve(rgb);
+}
+
+void Renderer::ClearAndRead(std::vector<std::uint8_t>& rgb) {
+  const Gl& gl = gl_;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, impl_->fbo_ms);
+  gl.Viewport(0, 0, options_.width, options_.height);
+  gl.ClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  Resolve(rgb);
+}
+
+void Renderer::Resolve(std::vector<std::uint8_t>& rgb) {
+  const Gl& gl = gl_;
+  Impl& m = *impl_;
+  const int w = options_.width, h = options_.height;
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
+  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
+  gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(w) * h * 3);
+  gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
+  // GL rows run bottom-up: flip into the top-down order image files use.
+  rgb.resize(bottom_up.size());
+  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  for (int y = 0; y < h; ++y) {
+    std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row), row,
+                rgb.begin() + static_cast<std::ptrdiff_t>(y * row));
+  }
+  if (gl.GetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL error while rendering");
+}
+
+}  // namespace zerog::render
