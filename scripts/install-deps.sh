@@ -17,6 +17,11 @@ packages=(
   libbenchmark-dev     # kernel benchmarks (bench/)
   libopenmpi-dev openmpi-bin  # zerog batch under mpirun, across cluster nodes
   python3-matplotlib   # zerog plot (figures and report.html), headless
+  libosmesa6-dev libgl-dev  # zerog render: OSMesa's OpenGL 4.5 core context (llvmpipe), GL headers
+  libegl-dev libegl-mesa0   # zerog render: the EGL surfaceless backend (Mesa 25.1 drops OSMesa)
+  libfreetype-dev fonts-dejavu-core  # zerog render: real text in the HUD
+  libpng-dev           # zerog render: PNG frames
+  ffmpeg               # zerog render: H.264 MP4 from the frames (optional at run time)
 )
 
 missing=()

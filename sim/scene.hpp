@@ -65,7 +65,7 @@ struct RenderSpec {
   bool hud{true};       // time, capture phase, contact force, speeds
   bool shadows{true};
   double trail_s{4.0};
-  double force_scale_m_N{0.05};  // arrow length per newton
+  double force_scale_m_N{0.02};  // arrow length per newton
 };
 
 // One entry of the experiment script: from t_s on, the fields it sets hold until a later entry

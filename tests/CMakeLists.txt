@@ -34,6 +34,16 @@ zerog_test_executable(sim_tests
   sim/scene_test.cpp
   sim/trial_test.cpp)
 
+# Rendering (sim/render/). Mesa's own allocations left at exit (LLVM's JIT, the driver) are not
+# ours to report: LeakSanitizer suppresses leaks whose stack is entirely inside those libraries.
+add_executable(render_tests sim/render/mesh_test.cpp sim/render/render_test.cpp)
+target_link_libraries(render_tests PRIVATE zerog::render GTest::gtest_main)
+target_compile_definitions(render_tests PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+zerog_warnings(render_tests)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
+
 # The command line: every shipped scene validates; bad input exits 2 with file, line and key.
 file(GLOB shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
 foreach(scene ${shipped_scenes})

@@ -210,7 +210,7 @@ void CaptureView::DrawOverlays(const FrameState& f) {
       const Vec3 dir = c.force_on_cage_W / n;
       const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), dir).toRotationMatrix();
       const double len = std::max(0.01, n * s.force_scale_m_N);
-      const double width = std::min(0.08, 0.25 * len + 0.02);
+      const double width = std::min(0.03, 0.2 * len + 0.01);
       r_.Draw(arrow_, Pose(c.point_W, R), kArrow, {width, width, len});
     }
   }
@@ -236,7 +236,10 @@ void CaptureView::DrawOverlays(const FrameState& f) {
     r_.Text(pad, pad + r_.font().ascender(), text, {1.0f, 1.0f, 1.0f, 1.0f});
     const std::string name = (scene_.name.empty() ? "scene" : scene_.name) + " (" + f.mode + ")";
     const int w = r_.font().TextWidth(name);
-    r_.Text(r_.width() - w - pad, pad + r_.font().ascender(), name, {0.8f, 0.85f, 1.0f, 1.0f});
+    // The scene's name where the figures leave room for it.
+    if (r_.font().TextWidth(text) + w + 4 * pad <= r_.width()) {
+      r_.Text(r_.width() - w - pad, pad + r_.font().ascender(), name, {0.8f, 0.85f, 1.0f, 1.0f});
+    }
   }
 }
 

@@ -1,0 +1,262 @@
+// Rendering: golden images of a capture from each built-in camera (compared with a tolerance;
+// ZEROG_UPDATE_GOLDEN=1 rewrites them), the same frame twice is the same bytes, replaying a
+// recorded run draws what the live trial drew, both GL backends agree, every shipped scene
+// renders, and the video path with and without ffmpeg.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <nlohmann/json.hpp>
+
+#include "sim/render/capture_view.hpp"
+#include "sim/render/frame_io.hpp"
+#include "sim/render/frame_source.hpp"
+#include "sim/render/gl_context.hpp"
+#include "sim/render/render_run.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/scene.hpp"
+#include "sim/sweep.hpp"
+#include "test_util.hpp"
+
+namespace zerog::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kW = 200, kH = 150;
+
+// One context for the whole test program (as `zerog render` has one).
+GlContext& Context() {
+  static std::unique_ptr<GlContext> c = CreateGlContext(Backend::kAuto);
+  return *c;
+}
+
+struct Difference {
+  double mean_abs;       // mean |a − b| over all channels, in 0..255 steps
+  double share_over_32;  // share of pixels with a channel differing by more than 32
+};
+Difference Compare(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double sum = 0.0;
+  std::size_t over = 0;
+  for (std::size_t p = 0; p + 2 < a.size() && p + 2 < b.size(); p += 3) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int d = std::abs(int(a[p + c]) - int(b[p + c]));
+      sum += d;
+      worst = std::max(worst, d);
+    }
+    over += worst > 32;
+  }
+  return {sum / static_cast<double>(a.size()), 3.0 * static_cast<double>(over) / a.size()};
+}
+
+// Same Mesa, same frame: identical in practice. The tolerance admits what another CPU's JIT
+// (vector width, FMA) or an LLVM point release can change — ±1 in shading and a few edge
+// pixels — and nothing a real change to the picture would stay under (moving a link by one
+// pixel changes more than 0.5 % of a 200×150 frame's pixels by > 32).
+void ExpectLooksLike(const std::vector<std::uint8_t>& got, const std::vector<std::uint8_t>& want,
+                     const std::string& what) {
+  const Difference d = Compare(got, want);
+  EXPECT_LT(d.mean_abs, 1.0) << what;
+  EXPECT_LT(d.share_over_32, 0.005) << what;
+}
+
+// Frames of capture_static at 14 s: the arm holds the cage (contacts, arrows, ghost, trails).
+struct Held {
+  SceneSpec scene;
+  FrameState frame;
+};
+const Held& HeldFrame() {
+  static const Held h = [] {
+    Held x;
+    x.scene = LoadScene(test::ScenePath("capture_static.yaml"));
+    LiveFrames live(x.scene, "emulated", std::nullopt);
+    // Trails are built from the frames shown: feed a second of them before the one we keep.
+    for (double t = 0.0; t <= 14.0 + 1e-9; t += 0.5) live.At(t, x.frame);
+    return x;
+  }();
+  return h;
+}
+
+std::vector<std::uint8_t> Draw(const SceneSpec& scene, const FrameState& f,
+                               const std::string& camera, GlContext& gl) {
+  RendererOptions o;
+  o.width = kW;
+  o.height = kH;
+  Renderer r(gl, o);
+  CaptureView view(scene, r);
+  std::vector<std::uint8_t> rgb;
+  view.Render(f, camera, rgb);
+  return rgb;
+}
+
+TEST(Render, ContextIsCoreProfileOnAFastRasterizer) {
+  GlContext& c = Context();
+  EXPECT_NE(c.version().find("Core Profile"), std::string::npos) << c.version();
+  EXPECT_EQ(c.renderer().find("softpipe"), std::string::npos) << c.renderer();
+}
+
+TEST(Render, GoldenImagesOfAHeldCage) {
+  const Held& h = HeldFrame();
+  ASSERT_EQ(h.frame.phase.empty(), false);
+  ASSERT_FALSE(h.frame.contacts.empty()) << "the cage should be held at 14 s";
+  const fs::path dir = fs::path(ZEROG_SOURCE_DIR) / "tests/data/golden";
+  const bool update = std::getenv("ZEROG_UPDATE_GOLDEN") != nullptr;
+  for (const char* camera : {"overview", "follow", "gripper"}) {
+    const std::vector<std::uint8_t> rgb = Draw(h.scene, h.frame, camera, Context());
+    const fs::path golden = dir / (std::string("capture_static_14s_") + camera + ".png");
+    if (update) {
+      WritePng(golden, kW, kH, rgb);
+      continue;
+    }
+    ASSERT_TRUE(fs::exists(golden)) << golden << " missing: ZEROG_UPDATE_GOLDEN=1 makes it";
+    int w = 0, hh = 0;
+    const std::vector<std::uint8_t> want = ReadPng(golden, w, hh);
+    ASSERT_EQ(w, kW);
+    ASSERT_EQ(hh, kH);
+    ExpectLooksLike(rgb, want, camera);
+  }
+}
+
+TEST(Render, SameFrameSameBytes) {
+  const Held& h = HeldFrame();
+  EXPECT_EQ(Draw(h.scene, h.frame, "follow", Context()),
+            Draw(h.scene, h.frame, "follow", Context()));
+}
+
+TEST(Render, APictureChangesWithWhatItShows) {
+  // The golden comparison must be able to fail: the frame a second later (the cage moved, the
+  // rotors turned) is told apart from the held one.
+  const Held& h = HeldFrame();
+  FrameState later = h.frame;
+  later.p_W += Vec3(0.0, 0.05, 0.0);
+  later.q_WC = later.q_WC * Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  const Difference d = Compare(Draw(h.scene, h.frame, "follow", Context()),
+                               Draw(h.scene, later, "follow", Context()));
+  EXPECT_GT(d.share_over_32, 0.005);
+}
+
+TEST(Render, BothBackendsDrawTheSameFrame) {
+  std::unique_ptr<GlContext> osmesa, egl;
+  try {
+    osmesa = CreateGlContext(Backend::kOsMesa);
+    egl = CreateGlContext(Backend::kEgl);
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "both backends are not available here: " << e.what();
+  }
+  const Held& h = HeldFrame();
+  const auto a = Draw(h.scene, h.frame, "follow", *osmesa);
+  const auto b = Draw(h.scene, h.frame, "follow", *egl);
+  ExpectLooksLike(a, b, std::string(osmesa->renderer()) + " vs " + egl->renderer());
+}
+
+TEST(Render, ReplayOfARecordedRunDrawsWhatTheLiveTrialDrew) {
+  const fs::path out = fs::temp_directory_path() / "zerog_render_replay";
+  fs::remove_all(out);
+  RenderRequest live;
+  live.input = test::ScenePath("capture_static.yaml");
+  live.out = out / "live";
+  live.fps = 2.0;
+  live.width = kW;
+  live.height = kH;
+  live.camera = "follow";
+  live.until_s = 14.0;
+  live.video = false;
+  live.quiet = true;
+  const Json a = Render(live);
+  EXPECT_EQ(a["frames"], 29);
+  EXPECT_EQ(a["trial_status"], "ok");
+  RenderRequest replay = live;
+  replay.input = (out / "live" / "run").string();
+  replay.out = out / "replay";
+  const Json b = Render(replay);
+  EXPECT_EQ(b["source"], "replay");
+  EXPECT_EQ(b["frames"], 29);
+  for (const char* frame : {"frame_000000.png", "frame_000020.png", "frame_000028.png"}) {
+    int w = 0, h = 0;
+    const auto x = ReadPng(out / "live/frames" / frame, w, h);
+    const auto y = ReadPng(out / "replay/frames" / frame, w, h);
+    // The log keeps 10 significant digits: sub-micrometre differences, no visible ones.
+    ExpectLooksLike(x, y, frame);
+  }
+  fs::remove_all(out);
+}
+
+TEST(Render, EveryShippedSceneRenders) {
+  const fs::path out = fs::temp_directory_path() / "zerog_render_scenes";
+  for (const auto& entry : fs::directory_iterator(fs::path(ZEROG_SOURCE_DIR) / "scenes")) {
+    if (entry.path().extension() != ".yaml" || IsSweepFile(entry.path().string())) continue;
+    fs::remove_all(out);
+    RenderRequest r;
+    r.input = entry.path().string();
+    r.out = out;
+    r.fps = 2.0;
+    r.width = 96;
+    r.height = 72;
+    r.until_s = 1.0;
+    r.video = false;
+    r.quiet = true;
+    const Json j = Render(r);
+    EXPECT_EQ(j["frames"], 3) << entry.path();
+    int w = 0, h = 0;
+    const auto rgb = ReadPng(out / "frames/frame_000002.png", w, h);
+    // Not a blank frame: the floor, the sky and the drone give many distinct colours.
+    std::set<int> colours;
+    for (std::size_t p = 0; p + 2 < rgb.size(); p += 3)
+      colours.insert(rgb[p] << 16 | rgb[p + 1] << 8 | rgb[p + 2]);
+    EXPECT_GT(colours.size(), 50u) << entry.path();
+  }
+  fs::remove_all(out);
+}
+
+TEST(Render, VideoWithFfmpegAndFramesOnlyWithout) {
+  const fs::path out = fs::temp_directory_path() / "zerog_render_video";
+  fs::remove_all(out);
+  RenderRequest r;
+  r.input = test::ScenePath("hover.yaml");
+  r.out = out / "with";
+  r.fps = 10.0;
+  r.width = 96;
+  r.height = 72;
+  r.until_s = 1.0;
+  r.quiet = true;
+  if (!FindFfmpeg().empty()) {
+    const Json j = Render(r);
+    ASSERT_TRUE(j["video"].is_string());
+    EXPECT_GT(fs::file_size(out / "with" / j["video"].get<std::string>()), 1000u);
+  }
+  setenv("ZEROG_FFMPEG", "/nonexistent/ffmpeg", 1);
+  r.out = out / "without";
+  const Json j = Render(r);
+  unsetenv("ZEROG_FFMPEG");
+  EXPECT_TRUE(j["video"].is_null());
+  EXPECT_NE(j["video_note"].get<std::string>().find("no ffmpeg"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "without/frames/frame_000010.png"));
+  fs::remove_all(out);
+}
+
+TEST(Render, BadRequestsSayWhatIsWrong) {
+  RenderRequest r;
+  r.input = test::ScenePath("hover.yaml");
+  r.out = fs::temp_directory_path() / "zerog_render_bad";
+  r.quiet = true;
+  r.camera = "gripper";  // hover has no arm
+  try {
+    Render(r);
+    FAIL() << "a camera the scene does not have must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no camera 'gripper'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("overview, follow"), std::string::npos) << e.what();
+  }
+  r.camera.reset();
+  r.input = fs::temp_directory_path().string();  // a folder without a run
+  EXPECT_THROW(Render(r), std::runtime_error);
+  fs::remove_all(r.out);
+}
+
+}  // namespace
+}  // namespace zerog::render
