@@ -66,7 +66,7 @@ CaptureView::CaptureView(const SceneSpec& scene, Renderer& renderer)
   disc_ = r_.AddMesh(Cylinder(0.92 * a.duct_radius_m, 0.001, 20));
   inner_ring_ = r_.AddMesh(Torus(a.inner_ring_radius_m, 0.005, 64, 6));
   outer_ring_ = r_.AddMesh(Torus(a.outer_ring_radius_m, 0.005, 64, 6));
-  lattice_ = r_.AddMesh(Lattice(a.cage_radius_m, 0.0025, 6, 5));
+  lattice_ = r_.AddMesh(Lattice(a.cage_radius_m, 0.0025, 6, 4));
   marker_ = r_.AddMesh(Sphere(1.0, 12, 8));
   arrow_ = r_.AddMesh(Arrow(0.06, 0.16, 0.3));
 
@@ -204,14 +204,14 @@ void CaptureView::DrawOverlays(const FrameState& f) {
   if (s.contacts) {
     for (const CageContacts::PointForce& c : f.contacts) {
       const double mark = 0.006;
-      r_.Draw(marker_, Pose(c.point_W, Mat3::Identity()), kContact, Vec3::Constant(mark));
+      r_.Draw(marker_, Pose(c.point_W, Mat3::Identity()), kContact, Vec3::Constant(mark), false);
       const double n = c.force_on_cage_W.norm();
       if (n <= 1e-6) continue;
       const Vec3 dir = c.force_on_cage_W / n;
       const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), dir).toRotationMatrix();
       const double len = std::max(0.01, n * s.force_scale_m_N);
       const double width = std::min(0.03, 0.2 * len + 0.01);
-      r_.Draw(arrow_, Pose(c.point_W, R), kArrow, {width, width, len});
+      r_.Draw(arrow_, Pose(c.point_W, R), kArrow, {width, width, len}, false);
     }
   }
   if (s.trails) {

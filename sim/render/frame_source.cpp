@@ -97,8 +97,16 @@ bool IsRunFolder(const std::filesystem::path& p) {
   return run(p) || run(p / "emulated") || run(p / "ideal");
 }
 
-ReplayFrames::ReplayFrames(const std::filesystem::path& dir, const std::string& mode)
+ReplayFrames::ReplayFrames(const std::filesystem::path& dir, const std::string& mode,
+                           const std::vector<std::string>& overrides)
     : mode_(mode) {
+  for (const std::string& o : overrides) {
+    if (o.rfind("render.", 0) != 0) {
+      throw std::invalid_argument("--set " + o +
+                                  ": a recorded run can only be drawn differently (render.* "
+                                  "keys); re-run the scene to change anything else");
+    }
+  }
   namespace fs = std::filesystem;
   folder_ = dir;
   if (!fs::exists(dir / "timeseries.csv")) folder_ = dir / mode;
@@ -108,7 +116,7 @@ ReplayFrames::ReplayFrames(const std::filesystem::path& dir, const std::string& 
                              "scene.yaml in it or in its " +
                              mode + "/ folder");
   }
-  scene_ = LoadScene((folder_ / "scene.yaml").string());
+  scene_ = LoadScene((folder_ / "scene.yaml").string(), overrides);
   if (scene_.probe.enabled) probe_.emplace(scene_.probe);
 
   std::ifstream csv(folder_ / "timeseries.csv");

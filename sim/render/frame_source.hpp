@@ -49,10 +49,12 @@ class LiveFrames final : public FrameSource {
 };
 
 // Reads a run folder: one made by `zerog run` in any mode (for `both`, `mode` picks the
-// emulated/ or ideal/ sub-folder). Throws std::runtime_error naming what is missing.
+// emulated/ or ideal/ sub-folder). `overrides` (--set) may change how it is drawn (render.*
+// keys) and nothing else. Throws std::runtime_error naming what is missing.
 class ReplayFrames final : public FrameSource {
  public:
-  ReplayFrames(const std::filesystem::path& dir, const std::string& mode);
+  ReplayFrames(const std::filesystem::path& dir, const std::string& mode,
+               const std::vector<std::string>& overrides = {});
   const SceneSpec& scene() const { return scene_; }
   const std::filesystem::path& folder() const { return folder_; }
   bool At(double t_s, FrameState& frame) override;

@@ -168,7 +168,7 @@ Mesh Arrow(double shaft_radius, double head_radius, double head_length) {
 
 Mesh Lattice(double R, double wire, int meridians, int parallels) {
   Mesh m;
-  const Mesh great = Torus(R, wire, 48, 4);
+  const Mesh great = Torus(R, wire, 40, 4);
   for (int i = 0; i < meridians; ++i) {
     const double a = kPi * i / meridians;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -181,7 +181,7 @@ Mesh Lattice(double R, double wire, int meridians, int parallels) {
     const double phi = -0.5 * kPi + kPi * k / (parallels + 1);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Eigen::Vector3d(0, 0, R * std::sin(phi));
-    m.Append(Torus(R * std::cos(phi), wire, 40, 4), X);
+    m.Append(Torus(R * std::cos(phi), wire, 32, 4), X);
   }
   return m;
 }

@@ -23,10 +23,8 @@ Json Render(const RenderRequest& req) {
   std::unique_ptr<ReplayFrames> replayed;
   std::unique_ptr<LiveFrames> live;
   if (replay) {
-    if (!req.overrides.empty() || req.seed) {
-      throw std::invalid_argument("--set and --seed apply to a scene, not to a recorded run");
-    }
-    replayed = std::make_unique<ReplayFrames>(req.input, req.mode);
+    if (req.seed) throw std::invalid_argument("--seed applies to a scene, not to a recorded run");
+    replayed = std::make_unique<ReplayFrames>(req.input, req.mode, req.overrides);
     scene = replayed->scene();
   } else {
     scene = LoadScene(req.input, req.overrides);

@@ -157,6 +157,7 @@ struct Renderer::Impl {
     Mat4f model;
     Rgba rgba;
     float depth;  // distance to the eye, for sorting the translucent ones
+    bool shadow;
   };
   std::vector<GpuMesh> meshes;
   std::vector<Item> opaque, translucent;
@@ -361,11 +362,11 @@ void Renderer::Begin(const Camera& camera) {
 }
 
 void Renderer::Draw(int mesh, const Eigen::Isometry3d& X_W, const Rgba& rgba,
-                    const Eigen::Vector3d& scale) {
+                    const Eigen::Vector3d& scale, bool shadow) {
   Eigen::Matrix4d model = X_W.matrix();
   model.block<3, 3>(0, 0) = X_W.linear() * scale.asDiagonal();
   const float depth = static_cast<float>((X_W.translation() - impl_->eye).norm());
-  Impl::Item item{mesh, model.cast<float>(), rgba, depth};
+  Impl::Item item{mesh, model.cast<float>(), rgba, depth, shadow};
   (rgba.w() < 1.0f ? impl_->translucent : impl_->opaque).push_back(item);
 }
 
@@ -432,7 +433,7 @@ void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
 
   // 1. Floor.
   use(m.floor);
-  draw(m.floor, {m.floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f});
+  draw(m.floor, {m.floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false});
 
   // 2. Shadows: each opaque mesh flattened onto z = 0 along the key light; the stencil lets a
   //    floor pixel darken once however many shadows overlap there.
@@ -450,7 +451,7 @@ void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
     gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
     gl.DepthMask(GL_FALSE);
     for (const Impl::Item& it : m.opaque) {
-      if (it.model(2, 3) < -0.01f) continue;  // below the floor: no shadow
+      if (!it.shadow || it.model(2, 3) < -0.01f) continue;  // below the floor: none
       Impl::Item s = it;
       s.model = project * it.model;
       draw(m.shadow, s);

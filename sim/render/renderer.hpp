@@ -53,9 +53,10 @@ class Renderer {
   int AddMesh(const Mesh& mesh);
 
   void Begin(const Camera& camera);
-  // A mesh at pose X_W, scaled along its own axes; alpha < 1 draws it translucent (no shadow).
+  // A mesh at pose X_W, scaled along its own axes; alpha < 1 draws it translucent. Opaque
+  // meshes cast a shadow on the floor unless `shadow` is false (markers, arrows).
   void Draw(int mesh, const Eigen::Isometry3d& X_W, const Rgba& rgba,
-            const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+            const Eigen::Vector3d& scale = Eigen::Vector3d::Ones(), bool shadow = true);
   // A polyline in the world (a trail), one pixel wide.
   void Line(const std::vector<Eigen::Vector3f>& points_W, const Rgba& rgba);
   // 2-D layer, pixel coordinates from the top-left corner: a filled rectangle, and text whose

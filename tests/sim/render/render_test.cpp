@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "sim/render/capture_view.hpp"
 #include "sim/render/frame_io.hpp"
@@ -183,6 +183,12 @@ TEST(Render, ReplayOfARecordedRunDrawsWhatTheLiveTrialDrew) {
     // The log keeps 10 significant digits: sub-micrometre differences, no visible ones.
     ExpectLooksLike(x, y, frame);
   }
+  // A replay may be drawn differently (render.*), not simulated differently.
+  replay.overrides = {"physics.dt_s=0.002"};
+  EXPECT_THROW(Render(replay), std::invalid_argument);
+  replay.overrides = {"render.trails=false", "render.hud=false"};
+  replay.until_s = 0.0;
+  EXPECT_EQ(Render(replay)["frames"], 1);
   fs::remove_all(out);
 }
 
