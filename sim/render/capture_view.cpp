@@ -121,7 +121,7 @@ Camera CaptureView::CameraFor(const std::string& name, const FrameState& f) cons
   const double r = scene_.drone.airframe.cage_radius_m;
   if (name == "follow") {
     c.target_W = f.p_W;
-    c.eye_W = f.p_W + Eigen::Vector3d(0.9, -1.5, 0.55) * (r / 0.18);
+    c.eye_W = f.p_W + Eigen::Vector3d(0.6, -1.05, 0.4) * (r / 0.18);
     c.fov_y_deg = 40.0;
     return c;
   }
