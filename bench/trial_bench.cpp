@@ -5,7 +5,9 @@
 // Each measurement is the best of three runs (the least disturbed by the other core).
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "robot/drone.hpp"
 #include "sim/scene.hpp"
@@ -42,19 +44,35 @@ double BareBulletSeconds(const zerog::SceneSpec& scene, std::int64_t steps) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // Arguments: [--reps N] [SCENE...] (default: three repetitions of every scene below). One
+  // repetition of one scene is what a callgrind profile wants:
+  //   valgrind --tool=callgrind build/bench/zerog_trial_bench --reps 1 capture_tumble
+  int reps = 3;
+  std::vector<std::string> names;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--reps" && i + 1 < argc) {
+      reps = std::max(1, std::atoi(argv[++i]));
+    } else {
+      names.emplace_back(argv[i]);
+    }
+  }
+  if (names.empty()) {
+    names = {"hover",        "cage_rotation",  "free_drift",
+             "probe_impact", "capture_static", "capture_tumble"};
+  }
   std::printf("%-16s %10s %14s %14s %8s %10s\n", "scene", "steps", "trial steps/s",
               "bullet steps/s", "ratio", "x realtime");
-  for (const char* name : {"hover", "cage_rotation", "free_drift", "probe_impact", "capture_static",
-                           "capture_tumble"}) {
+  for (const std::string& name : names) {
     const zerog::SceneSpec scene =
         zerog::LoadScene(std::string(ZEROG_SOURCE_DIR) + "/scenes/" + name + ".yaml");
     std::int64_t steps = 0;
     double trial = 1e300, bare = 1e300;
-    for (int r = 0; r < 3; ++r) trial = std::min(trial, TrialSeconds(scene, &steps));
-    for (int r = 0; r < 3; ++r) bare = std::min(bare, BareBulletSeconds(scene, steps));
-    std::printf("%-16s %10lld %14.0f %14.0f %8.2f %10.0f\n", name, static_cast<long long>(steps),
-                steps / trial, steps / bare, trial / bare, scene.duration_s / trial);
+    for (int r = 0; r < reps; ++r) trial = std::min(trial, TrialSeconds(scene, &steps));
+    for (int r = 0; r < reps; ++r) bare = std::min(bare, BareBulletSeconds(scene, steps));
+    std::printf("%-16s %10lld %14.0f %14.0f %8.2f %10.0f\n", name.c_str(),
+                static_cast<long long>(steps), steps / trial, steps / bare, trial / bare,
+                scene.duration_s / trial);
   }
   return 0;
 }

@@ -1,12 +1,5 @@
 #include "sim/arm_rig.hpp"
 
-#include <BulletCollision/CollisionShapes/btBoxShape.h>
-#include <BulletCollision/CollisionShapes/btCompoundShape.h>
-#include <BulletCollision/CollisionShapes/btCylinderShape.h>
-#include <BulletCollision/CollisionShapes/btSphereShape.h>
-#include <BulletDynamics/Dynamics/btDynamicsWorld.h>
-#include <BulletDynamics/Dynamics/btRigidBody.h>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -77,12 +70,6 @@ bool EnclosureCheck::Enclosed(const Eigen::Isometry3d& X_WT, const Eigen::Isomet
   return query_.Distance(0, 1) <= 0.0;
 }
 
-struct ArmRig::BulletBody {
-  std::unique_ptr<btCompoundShape> shape;
-  std::vector<std::unique_ptr<btCollisionShape>> parts;
-  std::unique_ptr<btRigidBody> body;
-};
-
 namespace {
 CaptureTarget TargetOf(const SceneSpec& scene) {
   CaptureTarget t;
@@ -151,15 +138,7 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
   prev_poses_ = poses_;
 }
 
-ArmRig::~ArmRig() { RemoveFromBullet(); }
-
-void ArmRig::RemoveFromBullet() {
-  if (bullet_world_) {
-    for (auto& b : bullet_) bullet_world_->removeRigidBody(b->body.get());
-  }
-  bullet_world_ = nullptr;
-  bullet_.clear();
-}
+ArmRig::~ArmRig() = default;
 
 void ArmRig::UpdatePoses(double dt) {
   kin_->LinkFrames(q_, X_BL_);
@@ -183,13 +162,6 @@ void ArmRig::UpdatePoses(double dt) {
     const std::size_t tool = X_BL_.size();  // index of the last segment in poses_
     V_WT_.head<3>() = v_W_[tool];
     V_WT_.tail<3>() = w_W_[tool];
-  }
-  for (std::size_t i = 0; i < bullet_.size() && i < poses_.size(); ++i) {
-    btTransform tr;
-    tr.setOrigin(ToBt(Vec3(poses_[i].X_W.translation())));
-    tr.setRotation(ToBt(Quat(poses_[i].X_W.linear())));
-    bullet_[i]->body->setWorldTransform(tr);
-    bullet_[i]->body->setInterpolationWorldTransform(tr);
   }
 }
 
@@ -242,53 +214,6 @@ Eigen::Isometry3d ArmRig::PoseOf(int body) const {
     if (b.body == body) return b.X_W;
   }
   return Eigen::Isometry3d::Identity();
-}
-
-void ArmRig::AddToBullet(btDynamicsWorld* world) {
-  bullet_world_ = world;
-  const ArmModel& m = kin_->model();
-  using Box = std::pair<Vec3, Vec3>;  // half extents, centre
-  auto make = [&](const std::vector<LinkShape>& shapes, const std::vector<Box>& boxes) {
-    auto b = std::make_unique<BulletBody>();
-    b->shape = std::make_unique<btCompoundShape>();
-    auto place = [&](std::unique_ptr<btCollisionShape> part, const Vec3& p, const Quat& q) {
-      btTransform tr;
-      tr.setOrigin(ToBt(p));
-      tr.setRotation(ToBt(q));
-      b->shape->addChildShape(tr, part.get());
-      b->parts.push_back(std::move(part));
-    };
-    for (const LinkShape& s : shapes) {
-      if (s.kind == LinkShape::Kind::kBox) {
-        place(std::make_unique<btBoxShape>(ToBt(s.size)), s.p_L, s.q_L);
-      } else if (s.kind == LinkShape::Kind::kCylinder) {
-        const Vec3 half(s.size.x(), s.size.x(), 0.5 * s.size.y());
-        place(std::make_unique<btCylinderShapeZ>(ToBt(half)), s.p_L, s.q_L);
-      } else {
-        place(std::make_unique<btSphereShape>(s.size.x()), s.p_L, s.q_L);
-      }
-    }
-    for (const auto& [half, centre] : boxes) {
-      place(std::make_unique<btBoxShape>(ToBt(half)), centre, Quat::Identity());
-    }
-    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, b->shape.get());
-    b->body = std::make_unique<btRigidBody>(info);
-    b->body->setCollisionFlags(b->body->getCollisionFlags() |
-                               btCollisionObject::CF_KINEMATIC_OBJECT);
-    b->body->setActivationState(DISABLE_DEACTIVATION);
-    // Contact with the arm is FCL's: Bullet's collision filter leaves these bodies out.
-    world->addRigidBody(b->body.get(), 0, 0);
-    bullet_.push_back(std::move(b));
-  };
-  make(m.base_shapes, {});
-  const int segments = static_cast<int>(m.chain.getNrOfSegments());
-  for (int i = 0; i < segments; ++i) {
-    std::vector<Box> palm;
-    if (i == segments - 1) palm.push_back({gripper_.PalmHalfExtents(), gripper_.PalmCentre_T()});
-    make(m.link_shapes[i], palm);
-  }
-  for (int k = 0; k < 2; ++k) make({}, {{gripper_.FingerHalfExtents(), Vec3::Zero()}});
-  UpdatePoses(0.0);
 }
 
 }  // namespace zerog

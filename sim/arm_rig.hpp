@@ -20,10 +20,6 @@
 #include "sim/contact.hpp"
 #include "sim/scene.hpp"
 
-class btCollisionShape;
-class btRigidBody;
-class btDynamicsWorld;
-
 namespace zerog {
 
 // Geometric capture test: the fixture bar is enclosed when both pads touch it (FCL distance
@@ -79,7 +75,7 @@ class ArmRig {
   double singular_time_s() const { return singular_time_s_; }
   EnclosureCheck& enclosure() { return enclosure_; }
 
-  // World poses of every body (base, links, fingers), for Bullet and rendering.
+  // World poses of every body (base, links, fingers), for contact and rendering.
   struct BodyPose {
     int body;
     Eigen::Isometry3d X_W;
@@ -89,11 +85,6 @@ class ArmRig {
   // Puts the arm at joint angles q with the gripper at `opening_m` (replaying a recorded run;
   // no planning, no velocities).
   void SetConfiguration(const Eigen::VectorXd& q, double opening_m);
-
-  // Kinematic Bullet bodies mirroring the links (collision filtered out: FCL does contact).
-  void AddToBullet(btDynamicsWorld* world);
-  // Takes them out again (before that world is destroyed).
-  void RemoveFromBullet();
 
  private:
   void UpdatePoses(double dt_s);
@@ -121,9 +112,6 @@ class ArmRig {
   std::vector<Eigen::Isometry3d> X_BL_;
   std::vector<BodyPose> poses_, prev_poses_;
   std::vector<Vec3> v_W_, w_W_;  // per body (index: body − kBase)
-  struct BulletBody;
-  std::vector<std::unique_ptr<BulletBody>> bullet_;
-  btDynamicsWorld* bullet_world_{nullptr};
 };
 
 }  // namespace zerog

@@ -73,6 +73,7 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
   Vec3 f_arm = Vec3::Zero(), tau_arm = Vec3::Zero();
   const Vec3 p_T = arm_ ? Vec3(arm_->X_WT().translation()) : Vec3::Zero();
   double pad[2] = {0.0, 0.0};
+  bool pad_touches[2] = {false, false};  // a finger's shape overlaps the fixture this step
   // Far apart (only the arm, and every arm body's sphere clear of the target's): no contact.
   bool far = arm_ && !probe_;
   if (far) {
@@ -117,7 +118,10 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
       f_arm += f.force_on_b_W;
       tau_arm += (c.point_W - p_T).cross(f.force_on_b_W);
       for (int k = 0; k < 2; ++k) {
-        if (c.body_b == arm_->finger_body(k) && c.body_a == kFixture) pad[k] += f.normal_N;
+        if (c.body_b == arm_->finger_body(k) && c.body_a == kFixture) {
+          pad[k] += f.normal_N;
+          pad_touches[k] = true;
+        }
       }
     }
   }
@@ -132,7 +136,11 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
   enclosed_ = false;
   if (phase >= CapturePhase::kGrasp && phase <= CapturePhase::kRest) {
     double d[2];
-    for (int k = 0; k < 2; ++k) d[k] = world_.Distance(arm_->finger_body(k), kFixture);
+    // Overlapping shapes are at distance ≤ 0, within any tolerance: the distance query (GJK,
+    // a sixth of a held step's time) only for a finger that does not touch.
+    for (int k = 0; k < 2; ++k) {
+      d[k] = pad_touches[k] ? 0.0 : world_.Distance(arm_->finger_body(k), kFixture);
+    }
     enclosed_ =
         arm_->enclosure().Enclosed(arm_->X_WT(), X_WF, d, arm_spec_.gripper.touch_tolerance_m);
   }

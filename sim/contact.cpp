@@ -1,11 +1,11 @@
 #include "sim/contact.hpp"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -22,17 +22,17 @@ struct ContactWorld::Shape {
   std::unique_ptr<fcl::CollisionObject<double>> object;
 };
 
-ContactWorld::ContactWorld()
-    : manager_(std::make_unique<fcl::DynamicAABBTreeCollisionManager<double>>()) {}
+ContactWorld::ContactWorld() = default;
 ContactWorld::~ContactWorld() = default;
 
 int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
   shape->body = body;
   shape->index = static_cast<int>(shapes_.size());
   shape->object->setUserData(shape.get());
-  manager_->registerObject(shape->object.get());
+  shape->object->computeAABB();
+  if (body >= static_cast<int>(by_body_.size())) by_body_.resize(body + 1);
+  by_body_[body].push_back(shape.get());
   shapes_.push_back(std::move(shape));
-  dirty_ = true;
   return static_cast<int>(shapes_.size()) - 1;
 }
 
@@ -103,40 +103,20 @@ int ContactWorld::GroupOf(int body) const {
 
 void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
   const Eigen::Isometry3d X_W_body = Isometry(p_W, q_W);
-  for (auto& s : shapes_) {
-    if (s->body != body) continue;
+  if (body < 0 || body >= static_cast<int>(by_body_.size())) return;
+  for (Shape* s : by_body_[body]) {
     s->object->setTransform(X_W_body * s->X_body_shape);
-    s->object->computeAABB();  // before the manager's update (FCL requires it)
+    s->object->computeAABB();  // the world box the broadphase tests
   }
-  dirty_ = true;
 }
 
 const std::vector<ContactPoint>& ContactWorld::Collide() {
-  if (dirty_) {
-    manager_->setup();
-    manager_->update();
-    dirty_ = false;
-  }
   contacts_.clear();
-  struct Data {
-    std::vector<ContactPoint>* out;
-    const ContactWorld* world;
-  } data{&contacts_, this};
-  auto callback = [](fcl::CollisionObject<double>* o1, fcl::CollisionObject<double>* o2,
-                     void* raw) -> bool {
-    auto* d = static_cast<Data*>(raw);
-    const auto* s1 = static_cast<const Shape*>(o1->getUserData());
-    const auto* s2 = static_cast<const Shape*>(o2->getUserData());
-    if (s1->body == s2->body || d->world->GroupOf(s1->body) == d->world->GroupOf(s2->body)) {
-      return false;
-    }
-    // The narrowphase in a fixed order (lower shape index first), whatever order the tree hands
-    // the pair over in: GJK/EPA are not exactly symmetric, and the tree's shape depends on the
-    // history of updates, so results would otherwise depend on it at round-off level.
-    if (s1->index > s2->index) {
-      std::swap(o1, o2);
-      std::swap(s1, s2);
-    }
+  // The narrowphase in a fixed order (lower shape index first): GJK/EPA are not exactly
+  // symmetric, so the order must not depend on anything but the shapes.
+  auto narrow = [&](const Shape* s1, const Shape* s2) {
+    fcl::CollisionObject<double>* o1 = s1->object.get();
+    fcl::CollisionObject<double>* o2 = s2->object.get();
     fcl::CollisionRequest<double> request(4, true);
     fcl::CollisionResult<double> result;
     fcl::collide(o1, o2, request, result);
@@ -159,11 +139,19 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
         std::swap(p.shape_a, p.shape_b);
         p.normal_W = -p.normal_W;
       }
-      d->out->push_back(p);
+      contacts_.push_back(p);
     }
-    return false;
   };
-  manager_->collide(&data, callback);
+  for (std::size_t i = 0; i < shapes_.size(); ++i) {
+    const Shape* s1 = shapes_[i].get();
+    const int g1 = GroupOf(s1->body);
+    for (std::size_t j = i + 1; j < shapes_.size(); ++j) {
+      const Shape* s2 = shapes_[j].get();
+      if (s1->body == s2->body || g1 == GroupOf(s2->body)) continue;
+      if (!s1->object->getAABB().overlap(s2->object->getAABB())) continue;
+      narrow(s1, s2);
+    }
+  }
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPoint& x, const ContactPoint& y) {
     if (x.body_a != y.body_a) return x.body_a < y.body_a;
     if (x.body_b != y.body_b) return x.body_b < y.body_b;

@@ -2,9 +2,12 @@
 // contact into forces.
 //
 // Geometry is convex primitives only (spheres, boxes, capsules, cylinders): FCL's mesh–mesh
-// penetration depth is not meaningful. Objects live in one FCL dynamic AABB tree
-// (broadphase); pairs of objects of different bodies whose boxes overlap go to the narrowphase
-// (libccd GJK/EPA, or FCL's closed forms for sphere pairs), which gives point, normal and depth.
+// penetration depth is not meaningful. Broadphase: every pair of shapes of different bodies and
+// groups, in shape-index order, whose world AABBs overlap goes to the narrowphase (libccd
+// GJK/EPA, or FCL's closed forms for sphere pairs), which gives point, normal and depth. A scene
+// has a few dozen shapes, and only target–other pairs survive the groups: a pair loop over
+// cached boxes costs less than refitting and rebalancing FCL's dynamic AABB tree every step (a
+// third of a capture trial's time went there), and its order is fixed by construction.
 //
 // Contact law, per contact, with penetration δ ≥ 0 and its rate δ̇:
 //   F_n = max(0, k δ + c s(δ) δ̇),  s(δ) = min(1, δ / δ_ramp)
@@ -32,8 +35,6 @@
 namespace fcl {
 template <typename S>
 class CollisionObject;
-template <typename S>
-class DynamicAABBTreeCollisionManager;
 }  // namespace fcl
 
 namespace zerog {
@@ -116,9 +117,8 @@ class ContactWorld {
   int GroupOf(int body) const;
   std::vector<int> group_;  // by body id; -1: the body's own
   std::vector<std::unique_ptr<Shape>> shapes_;
-  std::unique_ptr<fcl::DynamicAABBTreeCollisionManager<double>> manager_;
+  std::vector<std::vector<Shape*>> by_body_;  // shapes of each body id
   std::vector<ContactPoint> contacts_;
-  bool dirty_{true};
 };
 
 // The force on body b at one contact (equal and opposite on a), from the relative velocity of

@@ -44,7 +44,6 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   body_->setFlags(body_->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body_->setActivationState(DISABLE_DEACTIVATION);
   world_->bullet()->addRigidBody(body_.get());
-  if (contacts_.arm()) contacts_.arm()->AddToBullet(world_->bullet());
 
   if (out) {
     writer_ = std::make_unique<RunWriter>(*out);
@@ -53,10 +52,7 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   Log();
 }
 
-IdealTrial::~IdealTrial() {
-  if (contacts_.arm()) contacts_.arm()->RemoveFromBullet();
-  world_->bullet()->removeRigidBody(body_.get());
-}
+IdealTrial::~IdealTrial() { world_->bullet()->removeRigidBody(body_.get()); }
 
 FreeBodyState IdealTrial::state() const {
   FreeBodyState x;

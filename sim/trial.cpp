@@ -85,7 +85,6 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       ft_(scene.sensors.force_torque, scene.sensors.enabled, scene.seed, scene.physics.dt_s) {
   wall_start_ = std::chrono::steady_clock::now();
   drone_ = std::make_unique<DroneBody>(scene.drone, world_->bullet());
-  if (contacts_.arm()) contacts_.arm()->AddToBullet(world_->bullet());
   sensors_ =
       std::make_unique<Sensors>(scene.sensors, scene.seed, dt_s_, scene.physics.gravity_m_s2);
   controller_ = std::make_unique<FlightController>(scene.control, scene.drone, rotors_, dt_s_,

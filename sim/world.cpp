@@ -11,6 +11,24 @@
 
 namespace zerog {
 
+namespace {
+
+// The floor plane z = 0 with a finite bounding box, 1 km square and 1 m deep. Bullet's plane
+// reports an unbounded box, so every body overlapped it in the broadphase at any height and the
+// drone's compound collider went through the plane's narrowphase on every step of a hover (a
+// tenth of a capture trial's time). Contact with the floor is unchanged: still the plane
+// algorithm, once a body's box reaches down to z = 0.
+class FloorShape final : public btStaticPlaneShape {
+ public:
+  FloorShape() : btStaticPlaneShape(btVector3(0, 0, 1), 0.0) {}
+  void getAabb(const btTransform&, btVector3& aabb_min, btVector3& aabb_max) const override {
+    aabb_min.setValue(-500.0, -500.0, -1.0);
+    aabb_max.setValue(500.0, 500.0, 0.0);
+  }
+};
+
+}  // namespace
+
 World::World(const PhysicsSpec& physics, Kind kind) : dt_s_(physics.dt_s) {
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
@@ -21,7 +39,7 @@ World::World(const PhysicsSpec& physics, Kind kind) : dt_s_(physics.dt_s) {
   world_->setGravity(btVector3(0, 0, kind == Kind::kLab ? -physics.gravity_m_s2 : 0.0));
   if (kind == Kind::kSpace) return;
 
-  floor_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
+  floor_shape_ = std::make_unique<FloorShape>();
   floor_motion_ = std::make_unique<btDefaultMotionState>();
   btRigidBody::btRigidBodyConstructionInfo info(0.0, floor_motion_.get(), floor_shape_.get());
   info.m_friction = physics.floor_friction;
