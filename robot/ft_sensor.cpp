@@ -28,15 +28,23 @@ void ForceTorqueSensor::Update(std::int64_t step, const Vec3& f, const Vec3& t) 
   hist_f_[static_cast<std::size_t>(count_ % n)] = f;
   hist_t_[static_cast<std::size_t>(count_ % n)] = t;
   ++count_;
-  if (step % every_ != 0) return;
+  if (step % every_ != 0 || held_) return;
   if (!enabled_) {
     force_ = f;
     torque_ = t;
+    if (has_fault_bias_) {
+      force_ += fault_bias_f_;
+      torque_ += fault_bias_t_;
+    }
     return;
   }
   const std::int64_t back = std::min<std::int64_t>(delay_steps_, count_ - 1);
   const auto idx = static_cast<std::size_t>((count_ - 1 - back) % n);
   Vec3 fm = hist_f_[idx] + bias_f_, tm = hist_t_[idx] + bias_t_;
+  if (has_fault_bias_) {
+    fm += fault_bias_f_;
+    tm += fault_bias_t_;
+  }
   for (int i = 0; i < 3; ++i) {
     fm[i] += spec_.noise_N * rng_.Normal();
     tm[i] += spec_.noise_Nm * rng_.Normal();

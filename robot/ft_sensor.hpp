@@ -47,6 +47,15 @@ class ForceTorqueSensor {
   void Update(std::int64_t step, const Vec3& force_C, const Vec3& torque_C);
   const Vec3& force_C() const { return force_; }
   const Vec3& torque_C() const { return torque_; }
+  // Injected faults (sim/faults.hpp). Held: no new samples, the output keeps its last value
+  // (a dropout or a frozen reading look the same here). Bias: a constant wrench (cage frame)
+  // added to the raw reading, before filter and deadband, as a drifted tare would be.
+  void SetHeld(bool held) { held_ = held; }
+  void SetFaultBias(const Vec3& force_C, const Vec3& torque_C) {
+    fault_bias_f_ = force_C;
+    fault_bias_t_ = torque_C;
+    has_fault_bias_ = !force_C.isZero(0.0) || !torque_C.isZero(0.0);
+  }
 
  private:
   ForceTorqueSpec spec_;
@@ -59,6 +68,8 @@ class ForceTorqueSensor {
   std::vector<Vec3> hist_f_, hist_t_;
   std::int64_t count_{0};
   Vec3 force_{Vec3::Zero()}, torque_{Vec3::Zero()};
+  bool held_{false}, has_fault_bias_{false};
+  Vec3 fault_bias_f_{Vec3::Zero()}, fault_bias_t_{Vec3::Zero()};
 };
 
 }  // namespace zerog

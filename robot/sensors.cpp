@@ -61,7 +61,8 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
                                         static_cast<std::int64_t>(n))];
   };
 
-  if (step % imu_every_ == 0) {
+  const auto fault = [&](SensorChannel c) { return fault_[static_cast<std::size_t>(c)]; };
+  if (step % imu_every_ == 0 && fault(SensorChannel::kImu) == SensorFault::kNone) {
     const double dt_imu = imu_every_ * dt_s_;
     const Vec3 f_B = truth.R_WB.transpose() * (accel_W + Vec3(0, 0, gravity_));
     m_.gyro_B = truth.w_B;
@@ -76,7 +77,9 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
         m_.accel_B[i] += accel_bias_[i] + sa * accel_rng_.Normal();
       }
     }
-
+  }
+  if (step % imu_every_ == 0 && fault(SensorChannel::kAttitude) == SensorFault::kNone) {
+    const double dt_imu = imu_every_ * dt_s_;
     Euler att = past(attitude_delay_steps_).attitude;
     if (on) {
       // x ← a x + √(1 − a²) σ w keeps the stationary deviation at σ for any sample rate.
@@ -90,17 +93,23 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
       att.yaw_rad = WrapAngle(att.yaw_rad + attitude_error_rad_[2]);
     }
     m_.attitude = att;
+  }
 
-    // Servo encoders, read with the IMU.
+  // Servo encoders, read with the IMU.
+  const SensorFault encoder_fault = fault(SensorChannel::kEncoder);
+  if (step % imu_every_ == 0 && encoder_fault != SensorFault::kDropout) {
+    const double dt_imu = imu_every_ * dt_s_;
+    const bool frozen = encoder_fault == SensorFault::kFreeze;
     const std::array<double, 2> q = {truth.alpha_rad, truth.beta_rad};
     const std::array<double, 2> qd = {truth.alpha_rate_rad_s, truth.beta_rate_rad_s};
     for (int j = 0; j < 2; ++j) {
       if (!on) {
-        m_.servo_rad[j] = q[j];
-        m_.servo_rate_rad_s[j] = qd[j];
+        m_.servo_rad[j] = frozen ? frozen_encoder_[j] : q[j];
+        m_.servo_rate_rad_s[j] = frozen ? 0.0 : qd[j];
         continue;
       }
-      const double meas = Quantize(q[j], DegToRad(spec_.encoder.resolution_deg));
+      const double meas =
+          frozen ? frozen_encoder_[j] : Quantize(q[j], DegToRad(spec_.encoder.resolution_deg));
       if (have_encoder_) {
         const double raw = (meas - last_encoder_[j]) / dt_imu;
         m_.servo_rate_rad_s[j] +=
@@ -112,14 +121,17 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
     have_encoder_ = true;
   }
 
-  if (step % mocap_every_ == 0) {
+  const SensorFault mocap_fault = fault(SensorChannel::kMocap);
+  if (step % mocap_every_ == 0 && mocap_fault != SensorFault::kDropout) {
+    const bool frozen = mocap_fault == SensorFault::kFreeze;
     if (!on) {
-      m_.p_W = truth.p_W;
-      m_.v_W = truth.v_W;
+      m_.p_W = frozen ? frozen_p_W_ : truth.p_W;
+      m_.v_W = frozen ? Vec3::Zero() : truth.v_W;
     } else {
       const double dt_mocap = mocap_every_ * dt_s_;
       Vec3 p = past(mocap_delay_steps_).p_W;
       for (int i = 0; i < 3; ++i) p[i] += spec_.mocap.noise_m * mocap_rng_.Normal();
+      if (frozen) p = frozen_p_W_;
       if (have_mocap_) {
         const Vec3 raw = (p - last_mocap_p_) / dt_mocap;
         m_.v_W += LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap) * (raw - m_.v_W);
@@ -129,6 +141,21 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
       m_.p_W = p;
     }
   }
+}
+
+void Sensors::SetFault(SensorChannel channel, SensorFault fault) {
+  if (channel == SensorChannel::kForceTorque) return;
+  SensorFault& f = fault_[static_cast<std::size_t>(channel)];
+  if (fault == SensorFault::kFreeze && f != SensorFault::kFreeze) {
+    frozen_p_W_ = m_.p_W;  // stuck at the last reading
+    frozen_encoder_ = m_.servo_rad;
+  }
+  // After a dropout the differencing filters start again from the first new sample.
+  if (f == SensorFault::kDropout && fault != SensorFault::kDropout) {
+    if (channel == SensorChannel::kMocap) have_mocap_ = false;
+    if (channel == SensorChannel::kEncoder) have_encoder_ = false;
+  }
+  f = fault;
 }
 
 }  // namespace zerog

@@ -100,6 +100,21 @@ struct Measurements {
   std::array<double, 2> servo_rate_rad_s{};
 };
 
+// Injected sensor faults (sim/faults.hpp), per channel. A dropout delivers no new samples: the
+// controller keeps the last measurement, and the channel's differencing filters re-acquire
+// afterwards (no derivative across the gap). A freeze keeps sampling a stuck value: what the
+// channel derives from it (mocap velocity, encoder rate) decays to zero through its low-pass,
+// and the jump when the value unsticks goes through the same filters. For the IMU and the
+// attitude estimate, which the controller reads directly, both hold the last value.
+enum class SensorChannel { kImu, kAttitude, kMocap, kEncoder, kForceTorque };
+inline const EnumNames<SensorChannel> kSensorChannelNames = {
+    {"imu", SensorChannel::kImu},
+    {"attitude", SensorChannel::kAttitude},
+    {"mocap", SensorChannel::kMocap},
+    {"encoder", SensorChannel::kEncoder},
+    {"force_torque", SensorChannel::kForceTorque}};
+enum class SensorFault { kNone, kDropout, kFreeze };
+
 // Number of physics steps per sample of a rate; throws std::invalid_argument unless the rate
 // divides the physics rate exactly.
 int StepsPerSample(double rate_hz, double dt_s, const char* what);
@@ -116,6 +131,8 @@ class Sensors {
   // acceleration over the step. Sensors sample at their own rates.
   void Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W);
   const Measurements& measured() const { return m_; }
+  // From the next Update on (kForceTorque belongs to ForceTorqueSensor and is ignored here).
+  void SetFault(SensorChannel channel, SensorFault fault);
 
  private:
   struct Sample {
@@ -135,6 +152,9 @@ class Sensors {
   Vec3 last_mocap_p_{Vec3::Zero()};
   std::array<double, 2> last_encoder_{};
   bool have_encoder_{false};
+  std::array<SensorFault, 4> fault_{};  // by SensorChannel, kImu … kEncoder
+  Vec3 frozen_p_W_{Vec3::Zero()};       // what a frozen mocap keeps reporting
+  std::array<double, 2> frozen_encoder_{};
   Measurements m_;
 };
 
