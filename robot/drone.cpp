@@ -184,4 +184,18 @@ Vec3 DroneBody::AngularMomentum_W() const {
          spin(R_WC, split_.cage_inertia_kg_m2, w_C_W);
 }
 
+double DroneBody::KineticEnergy_J(const DroneState& s) const {
+  // All COMs coincide: ½ m v² of the whole plus ½ ωᵀ J ω of each body about it.
+  const Mat3 R_WI = s.R_WB * RotY(s.alpha_rad);
+  const Vec3 w_I_W = s.w_W + s.R_WB * Vec3(0, s.alpha_rate_rad_s, 0);
+  auto spin = [](const Mat3& R, const Vec3& J, const Vec3& w_W) {
+    const Vec3 w = R.transpose() * w_W;
+    return 0.5 * w.dot(J.cwiseProduct(w));
+  };
+  return 0.5 * spec_.airframe.mass_kg * s.v_W.squaredNorm() +
+         spin(s.R_WB, split_.base_inertia_kg_m2, s.w_W) +
+         spin(R_WI, split_.inner_inertia_kg_m2, w_I_W) +
+         spin(s.R_WC(), split_.cage_inertia_kg_m2, s.w_cage_W());
+}
+
 }  // namespace zerog

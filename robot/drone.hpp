@@ -158,6 +158,9 @@ class DroneBody {
   Vec3 AngularMomentum_W() const;
   // Angular momentum of the fuselage alone, world frame.
   Vec3 BaseAngularMomentum_W() const;
+  // Kinetic energy of the three bodies in state s (translation of the common COM plus each
+  // body's spin), J.
+  double KineticEnergy_J(const DroneState& s) const;
 
   const MassSplit& mass_split() const { return split_; }
   btMultiBody* multibody() { return mb_.get(); }
