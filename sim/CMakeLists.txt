@@ -3,6 +3,7 @@ add_library(zerog_sim
   batch.cpp
   cage_contacts.cpp
   contact.cpp
+  faults.cpp
   ideal.cpp
   probe.cpp
   run.cpp

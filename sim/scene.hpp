@@ -15,6 +15,7 @@
 #include "robot/sensors.hpp"
 #include "robot/settings.hpp"
 #include "sim/contact.hpp"
+#include "sim/faults.hpp"
 #include "sim/probe.hpp"
 #include "sim/scene_error.hpp"
 
@@ -77,6 +78,8 @@ struct SceneSpec {
   LogSpec log;
   MetricsSpec metrics;
   std::vector<ScriptEntry> script;
+  std::vector<FaultSpec> faults;  // injected faults (sim/faults.hpp); none: the nominal trial
+  FaultRecoverySpec fault_recovery;
 };
 
 template <class A>
@@ -139,6 +142,8 @@ void Visit(A& a, SceneSpec& s) {
   for (std::size_t i = 1; i < s.script.size(); ++i)
     sorted &= s.script[i - 1].t_s <= s.script[i].t_s;
   a.Require(sorted, "script", "entries must be in order of t_s");
+  a.List("faults", s.faults);
+  a.Section("fault_recovery", s.fault_recovery);
 }
 
 // Loads and validates a scene; `overrides` are "dotted.key=value" strings applied first.
