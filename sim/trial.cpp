@@ -2,6 +2,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -99,12 +100,23 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
   refs_.yaw_rad = DegToRad(scene.drone.initial_yaw_deg);
   prev_v_W_ = s0.v_W;
   sensors_->Update(0, s0, Vec3::Zero());
+  energy0_J_ = MechanicalEnergy_J(s0);
+  for (const FaultSpec& f : scene.faults) {
+    FaultRun r;
+    r.spec = f;
+    r.end_s = f.duration_s ? *f.t_s + *f.duration_s : std::numeric_limits<double>::infinity();
+    faults_.push_back(r);
+  }
+  // Faults start in order of t_s whatever their order in the scene.
+  std::stable_sort(faults_.begin(), faults_.end(),
+                   [](const FaultRun& a, const FaultRun& b) { return *a.spec.t_s < *b.spec.t_s; });
 
   if (out_dir) {
     writer_ = std::make_unique<RunWriter>(*out_dir);
     writer_->WriteSceneEcho(SceneToYaml(scene_));
   }
   ApplyScript();
+  if (!faults_.empty()) ApplyFaults();
   Log(s0);
 }
 
@@ -112,7 +124,7 @@ Trial::~Trial() = default;
 
 double Trial::total_thrust_N() const {
   double f = 0.0;
-  for (double w : omega_) f += rotors_.Thrust(w);
+  for (int i = 0; i < 4; ++i) f += rotors_.Thrust(omega_[i]) * rotor_gain_[i];
   return f;
 }
 
@@ -250,11 +262,12 @@ void Trial::ApplyScript() {
 }
 
 bool Trial::Step() {
-  if (diverged_ || aborted_ || step_ >= total_steps_) return false;
+  if (diverged_ || aborted_ || crashed_ || step_ >= total_steps_) return false;
   const double t = time_s();
 
-  // 1–2. Script and references.
+  // 1–2. Script, faults and references.
   ApplyScript();
+  if (!faults_.empty()) ApplyFaults();
   if (refs_.mode == FlightMode::kEmulate && virtual_) {
     const FreeBodyState& vb = virtual_->state();
     refs_.p_W = vb.p_W;
@@ -290,11 +303,23 @@ bool Trial::Step() {
   applied_torque_W_ = contacts_.torque_W();
   if (contacts_.in_contact()) drone_->AddCageWrench_W(applied_force_W_, applied_torque_W_);
   for (int i = 0; i < 4; ++i) {
-    drone_->AddForceAtPoint_B(Vec3(0, 0, rotors_.Thrust(omega_[i])), rotors_.position_B(i));
-    drone_->AddTorque_B(Vec3(0, 0, -rotors_.spin(i) * rotors_.DragTorque(omega_[i])));
+    // A damaged or failed rotor keeps rotor_gain_ of its thrust and of its drag torque (both
+    // scale with the blade's lift); its speed Ω is the motor's, as the controller commands it.
+    const Vec3 f_B(0, 0, rotors_.Thrust(omega_[i]) * rotor_gain_[i]);
+    const Vec3 tau_B(0, 0, -rotors_.spin(i) * rotors_.DragTorque(omega_[i]) * rotor_gain_[i]);
+    drone_->AddForceAtPoint_B(f_B, rotors_.position_B(i));
+    drone_->AddTorque_B(tau_B);
+    rotor_force_W_[i] = s.R_WB * f_B;
+    rotor_torque_W_[i] = s.R_WB * tau_B;
   }
-  servo_torque_[0] = servos_[0].Update(refs_.servo_rad[0], s.alpha_rad, s.alpha_rate_rad_s, dt_s_);
-  servo_torque_[1] = servos_[1].Update(refs_.servo_rad[1], s.beta_rad, s.beta_rate_rad_s, dt_s_);
+  // A stalled servo holds the angle it stalled at, whatever the command; a limp one gives none.
+  const double cmd1 = servo_hold_rad_[0] ? *servo_hold_rad_[0] : refs_.servo_rad[0];
+  const double cmd2 = servo_hold_rad_[1] ? *servo_hold_rad_[1] : refs_.servo_rad[1];
+  servo_torque_[0] = servos_[0].Update(cmd1, s.alpha_rad, s.alpha_rate_rad_s, dt_s_);
+  servo_torque_[1] = servos_[1].Update(cmd2, s.beta_rad, s.beta_rate_rad_s, dt_s_);
+  for (int j = 0; j < 2; ++j) {
+    if (servo_limp_[j]) servo_torque_[j] = 0.0;
+  }
   drone_->AddServoTorques(servo_torque_[0], servo_torque_[1]);
   for (int i = 0; i < 4; ++i) omega_[i] = rotors_.StepOmega(omega_[i], u.throttle[i], dt_s_);
 
@@ -316,41 +341,331 @@ bool Trial::Step() {
 
   // 6. After the step.
   const DroneState s1 = drone_->State();
-  CheckDivergence(s1);
-  if (diverged_) {
+  CheckDivergence(s, s1);
+  if (!diverged_) CheckCrash(s1, s.v_W);
+  if (diverged_ || crashed_) {
     Log(s1);
     return false;
   }
   const Vec3 accel_W = (s1.v_W - prev_v_W_) / dt_s_;
   prev_v_W_ = s1.v_W;
   sensors_->Update(step_, s1, accel_W);
+  if (!faults_.empty()) TrackFaults(s1);
   UpdateMetrics(s1);
   if (refs_.mode == FlightMode::kEmulate && virtual_) UpdateEmulation(s1);
   if (step_ % log_every_ == 0 || aborted_) Log(s1);
   return !aborted_ && step_ < total_steps_;
 }
 
-void Trial::CheckDivergence(const DroneState& s) {
-  auto fail = [&](const std::string& body, const std::string& what) {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+std::string Num(const Vec3& v) {
+  // A stream, not "(" + …: GCC 12 reports a false -Wrestrict on the concatenation.
+  std::ostringstream os;
+  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+double Trial::MechanicalEnergy_J(const DroneState& s) const {
+  return drone_->KineticEnergy_J(s) +
+         drone_->total_mass_kg() * scene_.physics.gravity_m_s2 * s.p_W.z();
+}
+
+std::array<double, 3> Trial::InputPower_W(const DroneState& x) const {
+  double rotors = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 v_point = x.v_W + x.w_W.cross(x.R_WB * rotors_.position_B(i));
+    rotors += std::max(0.0, rotor_force_W_[i].dot(v_point)) +
+              std::max(0.0, rotor_torque_W_[i].dot(x.w_W));
+  }
+  const double servos = std::max(0.0, servo_torque_[0] * x.alpha_rate_rad_s) +
+                        std::max(0.0, servo_torque_[1] * x.beta_rate_rad_s);
+  const double contact =
+      std::max(0.0, applied_force_W_.dot(x.v_W) + applied_torque_W_.dot(x.w_cage_W()));
+  return {rotors, servos, contact};
+}
+
+// Divergence guard (DESIGN §11), every step, on every simulated body. Each check names the
+// step, the body and the quantity; the first that fails ends the trial as "diverged: …".
+void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
+  auto fail = [&](const std::string& body, const std::string& quantity, const std::string& value,
+                  const std::string& why) {
     diverged_ = true;
-    status_ = "diverged: step " + std::to_string(step_) + " (t = " + std::to_string(time_s()) +
-              " s), " + body + ": " + what;
-    Event({{"t_s", time_s()}, {"type", "diverged"}, {"reason", status_}});
+    status_ = "diverged: step " + std::to_string(step_) + " (t = " + Num(time_s()) + " s), " +
+              body + ": " + quantity + " = " + value + " " + why;
+    Event({{"t_s", time_s()},
+           {"type", "diverged"},
+           {"body", body},
+           {"quantity", quantity},
+           {"reason", status_}});
   };
-  const bool finite = s.p_W.allFinite() && s.v_W.allFinite() && s.w_W.allFinite() &&
-                      s.R_WB.allFinite() && std::isfinite(s.alpha_rad) &&
-                      std::isfinite(s.beta_rad) && std::isfinite(s.alpha_rate_rad_s) &&
-                      std::isfinite(s.beta_rate_rad_s);
-  if (!finite) return fail("fuselage", "state is NaN or Inf");
-  // Runaway: speeds no lab flight reaches (the vehicle's own limits are far below these).
-  if (s.v_W.norm() > 100.0)
-    return fail("fuselage", "speed " + std::to_string(s.v_W.norm()) + " m/s exceeds 100 m/s");
-  if (s.w_W.norm() > 500.0)
-    return fail("fuselage",
-                "angular speed " + std::to_string(s.w_W.norm()) + " rad/s exceeds 500 rad/s");
-  if (std::abs(s.alpha_rate_rad_s) > 500.0)
-    return fail("inner ring", "joint rate exceeds 500 rad/s");
-  if (std::abs(s.beta_rate_rad_s) > 500.0) return fail("cage", "joint rate exceeds 500 rad/s");
+  // Finite, and below a runaway speed no lab flight reaches: the vehicle's own limits (thrust
+  // to weight 3.4, servos ≤ 10 rad/s) are orders of magnitude below these.
+  constexpr double kMaxSpeed_m_s = 100.0, kMaxRate_rad_s = 500.0;
+  auto vec = [&](const char* body, const char* quantity, const Vec3& v, const char* unit,
+                 double limit) {
+    if (diverged_) return;
+    if (!v.allFinite()) return fail(body, quantity, Num(v) + " " + unit, "is not finite");
+    if (v.norm() > limit) {
+      std::ostringstream q;
+      q << "|" << quantity << "|";
+      fail(body, q.str(), Num(v.norm()) + " " + unit, "exceeds " + Num(limit) + " " + unit);
+    }
+  };
+  auto scalar = [&](const char* body, const char* quantity, double v, const char* unit,
+                    double limit) {
+    if (diverged_) return;
+    if (!std::isfinite(v)) return fail(body, quantity, Num(v) + " " + unit, "is not finite");
+    if (std::abs(v) > limit) {
+      fail(body, quantity, Num(v) + " " + unit, "exceeds " + Num(limit) + " " + unit);
+    }
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  vec("contact", "force_W", applied_force_W_, "N", 1e5);
+  vec("contact", "torque_W", applied_torque_W_, "N m", 1e4);
+  vec("fuselage", "p_W", s.p_W, "m", inf);
+  vec("fuselage", "v_W", s.v_W, "m/s", kMaxSpeed_m_s);
+  vec("fuselage", "w_W", s.w_W, "rad/s", kMaxRate_rad_s);
+  if (!diverged_ && !s.R_WB.allFinite()) fail("fuselage", "R_WB", "NaN/Inf", "is not finite");
+  scalar("inner ring", "servo1 angle", s.alpha_rad, "rad", inf);
+  scalar("inner ring", "servo1 rate", s.alpha_rate_rad_s, "rad/s", kMaxRate_rad_s);
+  scalar("cage", "servo2 angle", s.beta_rad, "rad", inf);
+  scalar("cage", "servo2 rate", s.beta_rate_rad_s, "rad/s", kMaxRate_rad_s);
+  vec("cage", "w_W", s.w_cage_W(), "rad/s", kMaxRate_rad_s);
+  static const char* kRotor[4] = {"rotor 1", "rotor 2", "rotor 3", "rotor 4"};
+  for (int i = 0; i < 4; ++i) scalar(kRotor[i], "omega", omega_[i], "rad/s", inf);
+  // Contact: a force no lab contact with a 0.9 kg target reaches (the stiffest shipped contact,
+  // 1e4 N/m, gives 100 N at 1 cm).
+  vec("force/torque sensor", "force_C", ft_.force_C(), "N", inf);
+  vec("force/torque sensor", "torque_C", ft_.torque_C(), "N m", inf);
+  if (virtual_) {
+    const FreeBodyState& vb = virtual_->state();
+    vec("virtual body", "p_W", vb.p_W, "m", inf);
+    vec("virtual body", "v_W", vb.v_W, "m/s", kMaxSpeed_m_s);
+    vec("virtual body", "w_C", vb.w_C, "rad/s", kMaxRate_rad_s);
+    if (!diverged_ && !vb.q_WC.coeffs().allFinite())
+      fail("virtual body", "q_WC", Num(Vec3(vb.q_WC.vec())), "is not finite");
+  }
+  if (diverged_) return;
+
+  // Runaway energy. The vehicle's mechanical energy E = T + m g z can grow only by the work of
+  // what acts on it: rotor thrust and drag torque, servo torques (internal, but they work on the
+  // joint rates), and the contact wrench; the floor, friction and Bullet's body damping only
+  // take energy out. energy_in_J_ sums the positive part of each source's power (trapezoid over
+  // the step, with the forces applied during it), so E − E0 ≤ energy_in_J_ is a bound that
+  // ignores every loss. Slack: the trapezoid's error (O(dt³) per step: below 1e-6 J per step
+  // at the vehicle's forces and accelerations), Bullet's floor contact pushing a resting
+  // vehicle out of a millimetre of penetration (m g · 1 mm ≈ 0.01 J), the explicit work of the
+  // contact law: 1 J plus 5 % of the input. A blow-up grows exponentially and passes it within
+  // a few steps. summary.json's guard.energy_excess_max_J, the largest E − E0 − energy_in_J_ of
+  // the trial, shows how far from the slack a trial stayed (shipped scenes: below 0.01 J).
+  const auto p0 = InputPower_W(before), p1 = InputPower_W(s);
+  for (int k = 0; k < 3; ++k) energy_in_J_ += 0.5 * (p0[k] + p1[k]) * dt_s_;
+  const double E = MechanicalEnergy_J(s);
+  const double bound = energy0_J_ + energy_in_J_ + 1.0 + 0.05 * energy_in_J_;
+  energy_excess_max_J_ = std::max(energy_excess_max_J_, E - energy0_J_ - energy_in_J_);
+  if (!std::isfinite(E)) return fail("drone", "mechanical energy", Num(E) + " J", "is not finite");
+  if (E > bound) {
+    fail("drone", "mechanical energy", Num(E) + " J",
+         "exceeds what the rotors, servos and contact put in (bound " + Num(bound) + " J)");
+  }
+}
+
+// Crashed: after it has flown, the vehicle meets the floor (the cage sphere, which encloses
+// every other part, within 2 cm of it) descending faster than 0.5 m/s or tilted past 60°: a
+// touch-down no controller or pilot would make on purpose. The 2 cm band is wider than what
+// the vehicle travels in a step at the speeds of a fall (5 m/s: 5 mm).
+void Trial::CheckCrash(const DroneState& s, const Vec3& v_before_W) {
+  if (scene_.drone.fixed_base) return;
+  const double r = scene_.drone.airframe.cage_radius_m;
+  if (s.p_W.z() > r + 0.05) airborne_ = true;
+  if (!airborne_ || s.p_W.z() > r + 0.02) return;
+  const double descent = std::max(-v_before_W.z(), -s.v_W.z());
+  const double tilt_deg = RadToDeg(std::acos(std::clamp(s.R_WB(2, 2), -1.0, 1.0)));
+  if (descent <= 0.5 && tilt_deg <= 60.0) return;
+  crashed_ = true;
+  std::string after;
+  for (const FaultRun& f : faults_) {
+    if (f.started)
+      after = " after " + f.spec.TypeName() + " " + f.spec.Target() +
+              " at t = " + Num(*f.spec.t_s) + " s";
+  }
+  status_ = "crashed: the cage hit the floor at t = " + Num(time_s()) + " s (step " +
+            std::to_string(step_) + "), descending at " + Num(descent) + " m/s, tilted " +
+            Num(tilt_deg) + " deg" + after;
+  Event({{"t_s", time_s()},
+         {"type", "crashed"},
+         {"descent_m_s", descent},
+         {"tilt_deg", tilt_deg},
+         {"reason", status_}});
+}
+
+void Trial::ApplyFaults() {
+  const double t = time_s();
+  bool changed = false;
+  for (FaultRun& f : faults_) {
+    if (!f.started && *f.spec.t_s <= t + 0.5 * dt_s_) {
+      f.started = f.active = changed = true;
+      f.phantom_v0_W = phantom_v_W_;
+      Json e = {
+          {"t_s", t}, {"type", "fault"}, {"fault", f.spec.TypeName()}, {"target", f.spec.Target()}};
+      if (f.spec.duration_s) e["duration_s"] = *f.spec.duration_s;
+      if (f.spec.thrust_fraction) e["thrust_fraction"] = *f.spec.thrust_fraction;
+      if (f.spec.type == FaultType::kServoStall) {
+        const DroneState s = drone_->State();
+        const int j = *f.spec.servo - 1;
+        const bool limp = f.spec.mode == StallMode::kLimp;
+        e["mode"] = limp ? "limp" : "hold";
+        if (!limp) {
+          servo_hold_rad_[j] = j == 0 ? s.alpha_rad : s.beta_rad;
+          e["hold_deg"] = RadToDeg(*servo_hold_rad_[j]);
+        }
+      }
+      if (f.spec.force_N) e["force_N"] = *f.spec.force_N;
+      if (f.spec.torque_Nm) e["torque_Nm"] = *f.spec.torque_Nm;
+      Event(std::move(e));
+    }
+    if (f.active && f.end_s <= t + 0.5 * dt_s_) {
+      f.active = false;
+      f.ended = changed = true;
+      if (f.spec.type == FaultType::kServoStall) servo_hold_rad_[*f.spec.servo - 1].reset();
+      Event({{"t_s", t},
+             {"type", "fault_end"},
+             {"fault", f.spec.TypeName()},
+             {"target", f.spec.Target()}});
+    }
+  }
+  if (!changed) return;
+  // The combined effect of the faults active now.
+  rotor_gain_.fill(1.0);
+  servo_limp_.fill(false);
+  std::array<SensorFault, 5> sensor{};
+  Vec3 bias_f = Vec3::Zero(), bias_t = Vec3::Zero();
+  for (const FaultRun& f : faults_) {
+    if (!f.active) continue;
+    const FaultSpec& x = f.spec;
+    switch (*x.type) {
+      case FaultType::kRotorLoss:
+        rotor_gain_[*x.rotor - 1] *= *x.thrust_fraction;
+        break;
+      case FaultType::kRotorFailure:
+        rotor_gain_[*x.rotor - 1] = 0.0;
+        break;
+      case FaultType::kServoStall:
+        if (x.mode == StallMode::kLimp) servo_limp_[*x.servo - 1] = true;
+        break;
+      case FaultType::kSensorDropout:
+        sensor[static_cast<std::size_t>(*x.sensor)] = SensorFault::kDropout;  // wins over freeze
+        break;
+      case FaultType::kSensorFreeze: {
+        SensorFault& c = sensor[static_cast<std::size_t>(*x.sensor)];
+        if (c == SensorFault::kNone) c = SensorFault::kFreeze;
+        break;
+      }
+      case FaultType::kFtBias:
+        if (x.force_N) bias_f += Vec3((*x.force_N)[0], (*x.force_N)[1], (*x.force_N)[2]);
+        if (x.torque_Nm) bias_t += Vec3((*x.torque_Nm)[0], (*x.torque_Nm)[1], (*x.torque_Nm)[2]);
+        break;
+    }
+  }
+  for (std::size_t c = 0; c < 4; ++c) sensors_->SetFault(static_cast<SensorChannel>(c), sensor[c]);
+  ft_.SetHeld(sensor[static_cast<std::size_t>(SensorChannel::kForceTorque)] != SensorFault::kNone);
+  ft_.SetFaultBias(bias_f, bias_t);
+}
+
+void Trial::TrackFaults(const DroneState& s) {
+  const double t = time_s();
+  const FaultRecoverySpec& rc = scene_.fault_recovery;
+  const bool has_ref = refs_.mode == FlightMode::kPosition || refs_.mode == FlightMode::kEmulate;
+  const double pos_err = (s.p_W - refs_.p_W).norm();
+  for (FaultRun& f : faults_) {
+    if (!f.started || f.recovered_s) continue;
+    if (has_ref) {
+      f.peak_pos_err_m = std::max(f.peak_pos_err_m, pos_err);
+      f.last_pos_err_m = pos_err;
+    }
+    double servo_err_deg = 0.0;
+    if (f.spec.type == FaultType::kServoStall) {
+      const int j = *f.spec.servo - 1;
+      servo_err_deg = RadToDeg(std::abs((j == 0 ? s.alpha_rad : s.beta_rad) - refs_.servo_rad[j]));
+      f.peak_servo_err_deg = std::max(f.peak_servo_err_deg, servo_err_deg);
+    }
+    if (f.active && std::isfinite(f.end_s)) continue;  // recovery counts once it is over
+    if (!has_ref) {
+      f.within_since_s.reset();
+      continue;
+    }
+    f.assessed = true;
+    const double phantom = (phantom_v_W_ - f.phantom_v0_W).norm();
+    const bool within = pos_err <= rc.pos_err_m && servo_err_deg <= rc.servo_err_deg &&
+                        (f.spec.type != FaultType::kFtBias || phantom <= rc.phantom_dv_m_s);
+    if (!within) {
+      f.within_since_s.reset();
+      continue;
+    }
+    if (!f.within_since_s) f.within_since_s = t;
+    if (t - *f.within_since_s >= rc.hold_s - 0.5 * dt_s_) {
+      f.recovered_s = *f.within_since_s;
+      Event({{"t_s", t},
+             {"type", "fault_recovered"},
+             {"fault", f.spec.TypeName()},
+             {"target", f.spec.Target()},
+             {"within_s", *f.recovered_s}});
+    }
+  }
+}
+
+Json Trial::FaultsSummary() const {
+  Json list = Json::array();
+  for (const FaultRun& f : faults_) {
+    const FaultSpec& x = f.spec;
+    Json j;
+    j["type"] = x.TypeName();
+    j["target"] = x.Target();
+    j["t_s"] = *x.t_s;
+    j["duration_s"] = x.duration_s ? Json(*x.duration_s) : Json(nullptr);
+    if (x.thrust_fraction) j["thrust_fraction"] = *x.thrust_fraction;
+    if (x.type == FaultType::kServoStall) j["mode"] = x.mode == StallMode::kLimp ? "limp" : "hold";
+    if (x.force_N) j["force_N"] = *x.force_N;
+    if (x.torque_Nm) j["torque_Nm"] = *x.torque_Nm;
+    j["took_effect"] = f.started;
+    j["peak_pos_err_m"] = f.started && f.assessed ? Json(f.peak_pos_err_m) : Json(nullptr);
+    j["final_pos_err_m"] = f.started && f.assessed ? Json(f.last_pos_err_m) : Json(nullptr);
+    j["peak_servo_err_deg"] =
+        x.type == FaultType::kServoStall && f.started ? Json(f.peak_servo_err_deg) : Json(nullptr);
+    j["phantom_dv_m_s"] = x.type == FaultType::kFtBias && f.started && virtual_
+                              ? Json((phantom_v_W_ - f.phantom_v0_W).norm())
+                              : Json(nullptr);
+    j["recovered"] = f.started && f.assessed ? Json(f.recovered_s.has_value()) : Json(nullptr);
+    j["recovered_s"] = f.recovered_s ? Json(*f.recovered_s) : Json(nullptr);
+    // What followed, in one word: how the trial ended matters more than the fault's own figure.
+    std::string outcome;
+    if (!f.started) {
+      outcome = "not reached";
+    } else if (diverged_) {
+      outcome = "diverged";
+    } else if (crashed_) {
+      outcome = "crashed";
+    } else if (f.recovered_s) {
+      outcome = "recovered";
+    } else if (aborted_) {
+      outcome = "aborted";
+    } else if (!f.assessed) {
+      outcome = "not assessed";
+    } else {
+      outcome = "not recovered";
+    }
+    j["outcome"] = outcome;
+    list.push_back(j);
+  }
+  return list;
 }
 
 void Trial::UpdateMetrics(const DroneState& s) {
@@ -469,6 +784,10 @@ void Trial::AdmittanceStep() {
     tau_pc = -alpha * l2 * vb.w_C;
     observer_J_ -= alpha * v2 * dt_s_;
     dissipated_J_ += alpha * v2 * dt_s_;
+  }
+  // What the sensor pushes the virtual body with while nothing touches the cage (a bias).
+  if (!faults_.empty() && applied_force_W_.isZero(0.0) && applied_torque_W_.isZero(0.0)) {
+    phantom_v_W_ += F_W * dt_s_ / virtual_->mass_kg();
   }
   virtual_->Step(dt_s_, F_W + F_pc, tau_C + tau_pc);
 }
@@ -634,7 +953,21 @@ Json Trial::Run() {
   CloseTrackers(roll_steps_, roll_settle_);
   CloseTrackers(pitch_steps_, pitch_settle_);
   CloseOpenLoopSegment();
-  if (!diverged_ && !aborted_ && !violations_.empty()) {
+  if (!diverged_ && !aborted_ && !crashed_) {
+    // A fault the vehicle did not recover from names the trial's outcome before any envelope
+    // violation (which it most likely caused).
+    for (const FaultRun& f : faults_) {
+      if (!f.started || !f.assessed || f.recovered_s) continue;
+      std::ostringstream os;
+      os << "faulted: " << f.spec.TypeName() << " " << f.spec.Target() << " at t = " << *f.spec.t_s
+         << " s not recovered (position error " << f.last_pos_err_m << " m at the end, "
+         << "peak " << f.peak_pos_err_m << " m; recovered means within "
+         << scene_.fault_recovery.pos_err_m << " m for " << scene_.fault_recovery.hold_s << " s)";
+      status_ = os.str();
+      break;
+    }
+  }
+  if (!diverged_ && !aborted_ && !crashed_ && status_ == "ok" && !violations_.empty()) {
     const Violation& v = violations_.front();
     std::ostringstream os;
     os << "envelope: " << v.what << " from t = " << v.first_s << " s (worst " << v.worst << " "
@@ -738,6 +1071,16 @@ Json Trial::Summary() const {
     j["envelope"] = {{"ok", nullptr}, {"violations", nullptr}};
   }
   j["fidelity"] = nullptr;
+  j["faults"] = FaultsSummary();
+  j["fault_recovery"] = {{"pos_err_m", scene_.fault_recovery.pos_err_m},
+                         {"servo_err_deg", scene_.fault_recovery.servo_err_deg},
+                         {"hold_s", scene_.fault_recovery.hold_s},
+                         {"phantom_dv_m_s", scene_.fault_recovery.phantom_dv_m_s}};
+  // How close the runaway-energy check came to firing: the largest excess of the vehicle's
+  // mechanical energy over its initial value plus the work put in (≤ 0 but for round-off when
+  // the accounting is right; the check fires at 1 J + 5 % of the input), and that input.
+  j["guard"] = {{"energy_excess_max_J", step_ > 0 ? Json(energy_excess_max_J_) : Json(nullptr)},
+                {"energy_input_J", energy_in_J_}};
   return j;
 }
 

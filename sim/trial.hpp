@@ -7,8 +7,12 @@
 //   4. actuators   rotor thrust and drag torque from the current Ω at the rotor positions;
 //                  servo torques from the servos' PID on their joints; Ω advanced by eq. (10)
 //   5. physics     one Bullet step
-//   6. after       t += dt; the virtual free body advances (emulate mode); sensors sample the
-//                  new state; divergence guard; envelope checks and metrics; log row
+//   6. after       t += dt; the virtual free body advances (emulate mode); divergence guard
+//                  (every body, contact wrench, runaway energy); crash check; sensors sample
+//                  the new state; fault outcomes; envelope checks and metrics; log row
+// Faults (sim/faults.hpp) take effect at step 1, after the script, and act where the real
+// fault would: rotor thrust at step 4, servo commands and torques at step 4, sensors at step 6.
+// Without faults none of these paths changes a bit of the nominal trial.
 // In emulate mode step 2 takes position, velocity and acceleration from the virtual free body
 // and the yaw and servo commands from the attitude allocator, on the measured tilt.
 #pragma once
@@ -17,6 +21,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +55,7 @@ class Trial {
   Json Run();
 
   bool diverged() const { return diverged_; }
+  bool crashed() const { return crashed_; }
   const std::string& status() const { return status_; }
   Json Summary() const;
 
@@ -94,9 +100,30 @@ class Trial {
     std::vector<double> omega1, thrust;
   };
 
+  // One injected fault while the trial runs, and what followed it.
+  struct FaultRun {
+    FaultSpec spec;
+    double end_s;  // t_s + duration_s, or +inf
+    bool active{false}, started{false}, ended{false};
+    double peak_pos_err_m{0.0}, last_pos_err_m{0.0}, peak_servo_err_deg{0.0};
+    std::optional<double> within_since_s, recovered_s;
+    bool assessed{false};  // a position reference was in force after the fault ended
+    Vec3 phantom_v0_W{Vec3::Zero()};
+  };
+
   void ApplyScript();
+  // Starts and ends faults whose time has come, then sets every actuator and sensor they touch.
+  void ApplyFaults();
+  void TrackFaults(const DroneState& s);
+  Json FaultsSummary() const;
   void Event(Json e);
-  void CheckDivergence(const DroneState& s);
+  void CheckDivergence(const DroneState& before, const DroneState& after);
+  // Mechanical energy of the vehicle: kinetic plus m g z, J.
+  double MechanicalEnergy_J(const DroneState& s) const;
+  // Power of the rotors, servos and contact wrench applied this step, at state x, each term's
+  // sum over its sources, W (rotors, servos, contact).
+  std::array<double, 3> InputPower_W(const DroneState& x) const;
+  void CheckCrash(const DroneState& s, const Vec3& v_before_W);
   void UpdateMetrics(const DroneState& s);
   void CloseTrackers(std::vector<StepTracker>& trackers, std::vector<std::optional<double>>& out);
   void CloseOpenLoopSegment();
@@ -155,6 +182,21 @@ class Trial {
   Vec3 prev_v_W_{Vec3::Zero()};
   Quat prev_q_log_{Quat::Identity()};
 
+  // Faults: each one's state; their combined effect on rotors, servos and the F/T sensor.
+  std::vector<FaultRun> faults_;
+  std::size_t next_fault_{0};
+  std::array<double, 4> rotor_gain_{1.0, 1.0, 1.0, 1.0};  // thrust and drag kept per rotor
+  std::array<std::optional<double>, 2> servo_hold_rad_;   // stalled servo: angle it holds
+  std::array<bool, 2> servo_limp_{};
+  Vec3 phantom_v_W_{Vec3::Zero()};  // velocity the F/T reading gave the virtual body, no contact
+
+  // Divergence guard: what was applied this step (for the work), the energy bound.
+  std::array<Vec3, 4> rotor_force_W_{}, rotor_torque_W_{};
+  double energy0_J_{0.0}, energy_in_J_{0.0};
+  double energy_excess_max_J_{-std::numeric_limits<double>::infinity()};
+
+  bool airborne_{false};  // the vehicle has left the floor
+  bool crashed_{false};
   bool diverged_{false};
   bool aborted_{false};  // the capture planner gave up: the trial ends with its reason
   std::string status_{"ok"};
