@@ -5,6 +5,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "robot/bullet_eigen.hpp"
 
@@ -79,8 +80,38 @@ double IdealTrial::KineticEnergy_J() const {
          0.5 * x.w_C.dot(inertia_kg_m2_.cwiseProduct(x.w_C));
 }
 
+void IdealTrial::CheckDivergence() {
+  const FreeBodyState x = state();
+  const Vec3 w_W = x.q_WC * x.w_C;
+  auto num = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  auto vec = [](const Vec3& v) {
+    std::ostringstream os;
+    os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+    return os.str();
+  };
+  std::string what;
+  // The same limits as the emulated trial's guard (sim/trial.cpp).
+  if (!x.p_W.allFinite()) {
+    what = "ideal body: p_W = " + vec(x.p_W) + " m is not finite";
+  } else if (!x.v_W.allFinite() || x.v_W.norm() > 100.0) {
+    what = "ideal body: v_W = " + vec(x.v_W) + " m/s is not finite or exceeds 100 m/s";
+  } else if (!w_W.allFinite() || w_W.norm() > 500.0) {
+    what = "ideal body: w_W = " + vec(w_W) + " rad/s is not finite or exceeds 500 rad/s";
+  } else if (!contacts_.force_W().allFinite() || contacts_.force_W().norm() > 1e5) {
+    what = "contact: force_W = " + vec(contacts_.force_W()) + " N is not finite or exceeds 1e5 N";
+  }
+  if (what.empty()) return;
+  diverged_ = true;
+  status_ = "diverged: step " + std::to_string(step_) + " (t = " + num(time_s()) + " s), " + what;
+  if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "diverged"}, {"reason", status_}});
+}
+
 bool IdealTrial::Step() {
-  if (aborted_ || step_ >= total_steps_) return false;
+  if (aborted_ || diverged_ || step_ >= total_steps_) return false;
   if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
     const FreeBody initial = FreeBody::FromSpec(scene_.target);
     body_->setLinearVelocity(ToBt(initial.state().v_W));
@@ -113,6 +144,11 @@ bool IdealTrial::Step() {
     for (auto& e : events) {
       if (writer_) writer_->WriteEvent(e);
     }
+  }
+  CheckDivergence();
+  if (diverged_) {
+    Log();
+    return false;
   }
   if (!contacts_.abort_reason().empty()) {
     aborted_ = true;

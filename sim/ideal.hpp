@@ -41,9 +41,12 @@ class IdealTrial {
   const std::vector<Trial::CageSample>& cage_log() const { return cage_log_; }
   const CageContacts& contacts() const { return contacts_; }
   const std::string& status() const { return status_; }
+  bool diverged() const { return diverged_; }
 
  private:
   void Log();
+  // The free body's state and the contact wrench finite and below runaway speeds, every step.
+  void CheckDivergence();
 
   SceneSpec scene_;
   double dt_s_;
@@ -64,6 +67,7 @@ class IdealTrial {
   std::vector<double> log_row_;
   bool header_written_{false};
   bool aborted_{false};
+  bool diverged_{false};
   std::string status_{"ok"};
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};

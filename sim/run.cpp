@@ -87,6 +87,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     IdealTrial ideal(scene, out_dir);
     r.summary = ideal.Run();
     r.status = ideal.status();
+    r.diverged = ideal.diverged();
     return r;
   }
 
@@ -106,8 +107,12 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   const ContactOutcome oi = Outcome(ideal.cage_log(), ideal.contacts(), scene);
   const bool after = oe.valid && oi.valid;
   auto num = [](bool ok, double v) { return ok ? Json(v) : Json(nullptr); };
+  // The emulated trial's status names the outcome, unless the ideal reference diverged and it
+  // did not: then the run as a whole has diverged.
+  const bool ideal_only_diverged = ideal.diverged() && !trial.diverged();
+  const std::string status = ideal_only_diverged ? ideal.status() : trial.status();
   Json j;
-  j["status"] = trial.status();
+  j["status"] = status;
   j["mode"] = "both";
   j["scene"] = scene.name;
   j["seed"] = scene.seed;
@@ -163,14 +168,15 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
         (oe.episodes || oi.episodes) ? Json(oe.episodes == oi.episodes) : Json(nullptr);
   }
   j["fidelity"] = f;
+  j["faults"] = emulated["faults"];  // faults act on the emulated trial only
   j["emulated"] = emulated;
   j["ideal"] = ideal_summary;
   if (out_dir) {
     RunWriter::WriteJson(*out_dir / "summary.json", j);
   }
   r.summary = j;
-  r.diverged = trial.diverged();
-  r.status = trial.status();
+  r.diverged = trial.diverged() || ideal.diverged();
+  r.status = status;
   return r;
 }
 
