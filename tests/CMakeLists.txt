@@ -30,6 +30,7 @@ zerog_test_executable(sim_tests
   sim/capture_test.cpp
   sim/contact_test.cpp
   sim/determinism_test.cpp
+  sim/faults_test.cpp
   sim/ideal_test.cpp
   sim/scene_test.cpp
   sim/trial_test.cpp)
@@ -51,6 +52,17 @@ add_test(NAME cli.bad_set_message
          COMMAND sh -c "$<TARGET_FILE:zerog> check ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --set drone.airframe.mass_kg=-1 2>&1; test $? -eq 2")
 set_tests_properties(cli.bad_set_message PROPERTIES PASS_REGULAR_EXPRESSION
                      "--set drone.airframe.mass_kg=-1: drone.airframe.mass_kg: '-1' must be > 0")
+add_test(NAME cli.bad_fault_message
+         COMMAND sh -c "$<TARGET_FILE:zerog> check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_fault.yaml 2>&1; test $? -eq 2")
+set_tests_properties(cli.bad_fault_message PROPERTIES PASS_REGULAR_EXPRESSION
+                     "bad_fault.yaml:6: faults.0.rotor: '5' must be in \\[1, 4\\]")
+# A diverged run (a contact law 1e6 times too stiff for the 1 ms step blows up at the strike)
+# exits 1 with its one-line reason on stderr, and a batch records the diverged trial and goes on.
+set(stiff "--set contact.stiffness_N_m=1e9 --set probe.start_s=4.2 --set probe.speed_m_s=1 --set duration_s=5")
+add_test(NAME cli.diverged_run_exits_1_with_its_reason
+         COMMAND sh -c "rm -rf cdiv && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/probe_impact.yaml ${stiff} --out cdiv 2>cdiv.err >/dev/null; rc=$?; cat cdiv.err; test $rc -eq 1 && test $(wc -l < cdiv.err) -eq 1")
+set_tests_properties(cli.diverged_run_exits_1_with_its_reason PROPERTIES PASS_REGULAR_EXPRESSION
+                     "^zerog: diverged: step [0-9]+ \\(t = [0-9.]+ s\\), [a-z /]+: [^=]+ = ")
 add_test(NAME cli.run_writes_outputs
          COMMAND sh -c "rm -rf cli_run && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/thrust_stand.yaml --out cli_run && test -s cli_run/summary.json && test -s cli_run/timeseries.csv && test -s cli_run/events.jsonl && $<TARGET_FILE:zerog> check cli_run/scene.yaml")
 

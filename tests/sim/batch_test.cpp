@@ -202,5 +202,30 @@ TEST(Batch, AFailedTrialIsRecordedAndTheBatchGoesOn) {
   EXPECT_EQ(Json::parse(Read(d / "summary.json"))["by_status"]["aborted"], 1);
 }
 
+// A trial that blows up (a contact law 1e6 times too stiff for the 1 ms step, struck at 1 m/s)
+// is recorded with its "diverged: …" reason and the batch runs the next trial.
+TEST(Batch, RecordsADivergedTrialAndGoesOn) {
+  const Sweep sweep = FromText(
+      "base: probe_impact.yaml\nmode: emulated\nseed: 2\n"
+      "set: [\"duration_s=5\", \"probe.start_s=4.2\", \"probe.speed_m_s=1\"]\n"
+      "grid:\n  - {key: contact.stiffness_N_m, values: [1.0e9, 1.0e3]}\n");
+  const fs::path dir = Fresh("diverged");
+  BatchOptions options;
+  options.progress = false;
+  RunBatch(sweep, dir, options);
+  std::ifstream lines(dir / "results.jsonl");
+  std::vector<Json> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(Json::parse(line));
+  ASSERT_EQ(rows.size(), 2u);
+  const std::string first = rows[0]["status"];
+  EXPECT_EQ(first.rfind("diverged: step ", 0), 0u) << first;
+  EXPECT_NE(first.find("contact: |force_W| = "), std::string::npos) << first;
+  EXPECT_EQ(rows[1]["status"], "ok");
+  const Json summary = Json::parse(Read(dir / "summary.json"));
+  EXPECT_EQ(summary["by_status"]["diverged"], 1);
+  EXPECT_EQ(summary["by_status"]["ok"], 1);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace zerog

@@ -1,7 +1,9 @@
 #include "sim/trial.hpp"
 
+#include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -156,8 +158,55 @@ TEST(Trial, RunawayStopsWithAReason) {
   const Json s = trial.Run();
   EXPECT_TRUE(trial.diverged());
   EXPECT_EQ(s["status"].get<std::string>().rfind("diverged: step ", 0), 0u) << s["status"];
-  EXPECT_NE(s["status"].get<std::string>().find("fuselage: speed"), std::string::npos);
+  EXPECT_NE(s["status"].get<std::string>().find("fuselage: |v_W| = "), std::string::npos)
+      << s["status"];
+  EXPECT_NE(s["status"].get<std::string>().find("m/s exceeds 100 m/s"), std::string::npos);
   EXPECT_LT(s["sim_time_s"].get<double>(), 60.0);
+  // The rotors did all that work (4.5 kJ at 100 m/s): the energy bound is not what stopped it.
+  EXPECT_LT(s["guard"]["energy_excess_max_J"].get<double>(), 1.0);
+}
+
+// The guard on purpose: a NaN written into the fuselage's velocity between two steps is caught
+// on the very next step, which names step, body and quantity.
+TEST(Trial, DivergenceGuardNamesTheStepBodyAndQuantityOfANaN) {
+  Trial trial(LoadScene(test::ScenePath("hover.yaml"), {"duration_s=3", "sensors.enabled=false"}));
+  for (int i = 0; i < 1000; ++i) ASSERT_TRUE(trial.Step());
+  trial.drone().multibody()->setBaseVel(btVector3(std::nan(""), 0.0, 0.0));
+  EXPECT_FALSE(trial.Step());
+  EXPECT_TRUE(trial.diverged());
+  const std::string& status = trial.status();
+  EXPECT_EQ(status.rfind("diverged: step 1001 (t = 1.001 s), fuselage: p_W = (nan, ", 0), 0u)
+      << status;
+  EXPECT_NE(status.find("m is not finite"), std::string::npos) << status;
+}
+
+// Runaway energy: a 20 m/s kick that nothing applied (180 J in one step, where the rotors can
+// give a hovering vehicle well under 1 J per step) trips the energy bound, though the speed
+// stays far below the 100 m/s speed limit.
+TEST(Trial, EnergyThatNothingPutInIsARunaway) {
+  Trial trial(LoadScene(test::ScenePath("hover.yaml"), {"duration_s=3", "sensors.enabled=false"}));
+  for (int i = 0; i < 1500; ++i) ASSERT_TRUE(trial.Step());
+  trial.drone().multibody()->setBaseVel(btVector3(0.0, 0.0, 20.0));
+  EXPECT_FALSE(trial.Step());
+  const std::string& status = trial.status();
+  EXPECT_EQ(status.rfind("diverged: step 1501 (t = 1.501 s), drone: mechanical energy = ", 0), 0u)
+      << status;
+  EXPECT_NE(status.find("exceeds what the rotors, servos and contact put in (bound "),
+            std::string::npos)
+      << status;
+}
+
+// The energy accounting behind the runaway check: through take-off, 1 m steps and the cage
+// rotation the vehicle's energy never exceeds its initial value plus the work put in by more
+// than 0.05 J (round-off and the trapezoid's error; losses make it negative), far inside the
+// 1 J slack of the check.
+TEST(Trial, NominalFlightsStayInsideTheEnergyBound) {
+  for (const char* scene : {"hover.yaml", "cage_rotation.yaml"}) {
+    const Json s = RunScene(scene);
+    EXPECT_EQ(s["status"], "ok") << scene;
+    EXPECT_LT(s["guard"]["energy_excess_max_J"].get<double>(), 0.05) << scene;
+    EXPECT_GT(s["guard"]["energy_input_J"].get<double>(), 5.0) << scene;  // it did work
+  }
 }
 
 }  // namespace
