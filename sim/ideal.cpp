@@ -5,6 +5,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "robot/bullet_eigen.hpp"
@@ -82,28 +83,33 @@ double IdealTrial::KineticEnergy_J() const {
 
 void IdealTrial::CheckDivergence() {
   const FreeBodyState x = state();
-  const Vec3 w_W = x.q_WC * x.w_C;
   auto num = [](double v) {
     std::ostringstream os;
     os << v;
     return os.str();
   };
-  auto vec = [](const Vec3& v) {
-    std::ostringstream os;
-    os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-    return os.str();
-  };
   std::string what;
-  // The same limits as the emulated trial's guard (sim/trial.cpp).
-  if (!x.p_W.allFinite()) {
-    what = "ideal body: p_W = " + vec(x.p_W) + " m is not finite";
-  } else if (!x.v_W.allFinite() || x.v_W.norm() > 100.0) {
-    what = "ideal body: v_W = " + vec(x.v_W) + " m/s is not finite or exceeds 100 m/s";
-  } else if (!w_W.allFinite() || w_W.norm() > 500.0) {
-    what = "ideal body: w_W = " + vec(w_W) + " rad/s is not finite or exceeds 500 rad/s";
-  } else if (!contacts_.force_W().allFinite() || contacts_.force_W().norm() > 1e5) {
-    what = "contact: force_W = " + vec(contacts_.force_W()) + " N is not finite or exceeds 1e5 N";
-  }
+  // The same limits and wording as the emulated trial's guard (sim/trial.cpp), the contact (the
+  // step's input) before the body it drove.
+  auto vec = [&](const char* body, const char* quantity, const Vec3& v, const char* unit,
+                 double limit) {
+    if (!what.empty()) return;
+    std::ostringstream os;
+    if (!v.allFinite()) {
+      os << body << ": " << quantity << " = (" << v.x() << ", " << v.y() << ", " << v.z() << ") "
+         << unit << " is not finite";
+    } else if (v.norm() > limit) {
+      os << body << ": |" << quantity << "| = " << v.norm() << " " << unit << " exceeds " << limit
+         << " " << unit;
+    }
+    what = os.str();
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  vec("contact", "force_W", contacts_.force_W(), "N", 1e5);
+  vec("contact", "torque_W", contacts_.torque_W(), "N m", 1e4);
+  vec("ideal body", "p_W", x.p_W, "m", inf);
+  vec("ideal body", "v_W", x.v_W, "m/s", 100.0);
+  vec("ideal body", "w_C", x.w_C, "rad/s", 500.0);
   if (what.empty()) return;
   diverged_ = true;
   status_ = "diverged: step " + std::to_string(step_) + " (t = " + num(time_s()) + " s), " + what;

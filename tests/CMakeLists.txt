@@ -16,6 +16,7 @@ zerog_test_executable(robot_tests
   robot/free_body_test.cpp
   robot/controller_test.cpp
   robot/drone_test.cpp
+  robot/ft_sensor_test.cpp
   robot/mixer_test.cpp
   robot/rotation_test.cpp
   robot/rotors_test.cpp

@@ -100,5 +100,69 @@ TEST(Sensors, RateMustDivideThePhysicsRate) {
   EXPECT_THROW(StepsPerSample(120.0, 0.001, "x"), std::invalid_argument);
 }
 
+// Injected faults. Truth moves at 1 m/s along x; with noise and latency off the mocap's
+// differenced velocity is exact once its 8 Hz low-pass has settled (time constant 20 ms).
+DroneState Moving(double t) {
+  DroneState s = Truth(0.0);
+  s.p_W = Vec3(t, 0.0, 1.0);
+  s.v_W = Vec3(1.0, 0.0, 0.0);
+  return s;
+}
+
+SensorsSpec Quiet() {
+  SensorsSpec spec;
+  spec.mocap.noise_m = 0.0;
+  spec.mocap.latency_s = 0.0;
+  return spec;
+}
+
+TEST(SensorFaults, ADropoutHoldsTheLastMocapSampleAndItsVelocity) {
+  const double dt = 0.001;
+  Sensors s(Quiet(), 1, dt, 9.81);
+  int k = 0;
+  for (; k <= 1000; ++k) s.Update(k, Moving(k * dt), Vec3::Zero());
+  const Measurements before = s.measured();
+  EXPECT_NEAR(before.v_W.x(), 1.0, 1e-9);  // e^(−2π·8·1 s) of the start transient is left
+  s.SetFault(SensorChannel::kMocap, SensorFault::kDropout);
+  for (; k <= 1300; ++k) s.Update(k, Moving(k * dt), Vec3::Zero());
+  EXPECT_EQ(s.measured().p_W, before.p_W);  // no new samples for 0.3 s
+  EXPECT_EQ(s.measured().v_W, before.v_W);
+  // Back: the first new sample re-acquires. Differencing across the gap (0.3 m over one 5 ms
+  // sample: 60 m/s) would kick the velocity; instead it stays held until the next difference.
+  s.SetFault(SensorChannel::kMocap, SensorFault::kNone);
+  for (; k <= 1305; ++k) s.Update(k, Moving(k * dt), Vec3::Zero());
+  EXPECT_NEAR(s.measured().p_W.x(), 1.305, 1e-12);
+  EXPECT_NEAR(s.measured().v_W.x(), 1.0, 1e-9);
+}
+
+TEST(SensorFaults, AFrozenMocapKeepsSamplingAStuckValue) {
+  const double dt = 0.001;
+  Sensors s(Quiet(), 1, dt, 9.81);
+  int k = 0;
+  for (; k <= 1000; ++k) s.Update(k, Moving(k * dt), Vec3::Zero());
+  const Vec3 stuck = s.measured().p_W;
+  s.SetFault(SensorChannel::kMocap, SensorFault::kFreeze);
+  for (; k <= 1300; ++k) s.Update(k, Moving(k * dt), Vec3::Zero());
+  EXPECT_EQ(s.measured().p_W, stuck);
+  // The velocity differenced from a stuck position decays through the 8 Hz low-pass:
+  // e^(−2π·8·0.3) ≈ 3e-7 of the 1 m/s is left after 0.3 s.
+  EXPECT_LT(std::abs(s.measured().v_W.x()), 1e-6);
+}
+
+TEST(SensorFaults, ImuAndAttitudeHoldTheirLastValue) {
+  SensorsSpec spec;
+  spec.enabled = false;
+  const double dt = 0.001;
+  Sensors s(spec, 1, dt, 9.81);
+  s.Update(0, Truth(0.0), Vec3::Zero());
+  const Measurements before = s.measured();
+  s.SetFault(SensorChannel::kImu, SensorFault::kFreeze);
+  s.SetFault(SensorChannel::kAttitude, SensorFault::kDropout);
+  for (int k = 1; k <= 100; ++k) s.Update(k, Truth(k * dt), Vec3::Zero());
+  EXPECT_EQ(s.measured().gyro_B, before.gyro_B);
+  EXPECT_EQ(s.measured().attitude.yaw_rad, before.attitude.yaw_rad);
+  EXPECT_NE(s.measured().servo_rad[0], before.servo_rad[0]);  // the encoders still read
+}
+
 }  // namespace
 }  // namespace zerog

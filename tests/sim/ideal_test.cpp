@@ -97,5 +97,18 @@ TEST(Ideal, YawFasterThanTheVehicleIsAnEnvelopeViolation) {
   EXPECT_TRUE(yaw) << r.summary["envelope"].dump();
 }
 
+// The ideal reference's guard: a contact law 1e6 times too stiff for the 1 ms step, struck at
+// 1 m/s, pushes the free body with a force no lab contact reaches; the run stops and says where.
+TEST(Ideal, DivergenceNamesStepBodyAndQuantity) {
+  const RunResult r = RunScene(LoadScene(test::ScenePath("probe_impact.yaml"),
+                                         {"contact.stiffness_N_m=1e9", "probe.start_s=4.2",
+                                          "probe.speed_m_s=1", "duration_s=5"}),
+                               RunMode::kIdeal);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_EQ(r.status.rfind("diverged: step ", 0), 0u) << r.status;
+  EXPECT_NE(r.status.find("s), contact: |force_W| = "), std::string::npos) << r.status;
+  EXPECT_NE(r.status.find(" N exceeds 100000 N"), std::string::npos) << r.status;
+}
+
 }  // namespace
 }  // namespace zerog
