@@ -586,7 +586,8 @@ void Trial::TrackFaults(const DroneState& s) {
   const bool has_ref = refs_.mode == FlightMode::kPosition || refs_.mode == FlightMode::kEmulate;
   const double pos_err = (s.p_W - refs_.p_W).norm();
   for (FaultRun& f : faults_) {
-    if (!f.started || f.recovered_s) continue;
+    if (!f.started) continue;
+    // Peak and final figures run from the fault to the end of the trial.
     if (has_ref) {
       f.peak_pos_err_m = std::max(f.peak_pos_err_m, pos_err);
       f.last_pos_err_m = pos_err;
@@ -597,6 +598,7 @@ void Trial::TrackFaults(const DroneState& s) {
       servo_err_deg = RadToDeg(std::abs((j == 0 ? s.alpha_rad : s.beta_rad) - refs_.servo_rad[j]));
       f.peak_servo_err_deg = std::max(f.peak_servo_err_deg, servo_err_deg);
     }
+    if (f.recovered_s) continue;
     if (f.active && std::isfinite(f.end_s)) continue;  // recovery counts once it is over
     if (!has_ref) {
       f.within_since_s.reset();

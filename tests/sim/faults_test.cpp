@@ -181,13 +181,22 @@ TEST(Faults, AShortMocapDropoutIsRiddenOut) {
   EXPECT_LT(f["peak_pos_err_m"].get<double>(), 0.1);
 }
 
-TEST(Faults, AFrozenImuScene) {
+// A stuck gyro leaves the rate loop blind while the attitude loop still sees the tilt: the
+// rate integrator winds up an oscillation that grows over the freeze. 0.5 s is caught in time
+// (a few cm); after 1 s it has reached tens of degrees and dropped the vehicle by more than
+// half a metre, and 2 s are not enough to come back within 10 cm.
+TEST(Faults, AShortImuFreezeIsRiddenOutALongOneIsNot) {
   const Json s = RunFaultScene("fault_sensor_freeze.yaml");
   const Json& f = OnlyFault(s);
   EXPECT_EQ(f["type"], "sensor_freeze");
   EXPECT_EQ(f["target"], "imu");
   EXPECT_EQ(s["status"], "ok");
   EXPECT_EQ(f["outcome"], "recovered");
+  EXPECT_LT(f["peak_pos_err_m"].get<double>(), 0.1);
+  const Json long_freeze = RunFaultScene("fault_sensor_freeze.yaml", {"faults.0.duration_s=1"});
+  const std::string status = long_freeze["status"];
+  EXPECT_EQ(status.rfind("faulted: sensor_freeze imu at t = 4 s not recovered", 0), 0u) << status;
+  EXPECT_GT(OnlyFault(long_freeze)["peak_pos_err_m"].get<double>(), 0.5);
 }
 
 // Below the F/T deadband (0.15 N) a 0.1 N bias hardly reaches the virtual body (only where
