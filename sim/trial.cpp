@@ -428,6 +428,9 @@ void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
     }
   };
   const double inf = std::numeric_limits<double>::infinity();
+  // The step's inputs first, so that a cause is named before its effect on the bodies. Contact:
+  // a force no lab contact with a 0.9 kg target reaches (the stiffest shipped contact, 1e4 N/m,
+  // gives 100 N at 1 cm).
   vec("contact", "force_W", applied_force_W_, "N", 1e5);
   vec("contact", "torque_W", applied_torque_W_, "N m", 1e4);
   vec("fuselage", "p_W", s.p_W, "m", inf);
@@ -441,8 +444,6 @@ void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
   vec("cage", "w_W", s.w_cage_W(), "rad/s", kMaxRate_rad_s);
   static const char* kRotor[4] = {"rotor 1", "rotor 2", "rotor 3", "rotor 4"};
   for (int i = 0; i < 4; ++i) scalar(kRotor[i], "omega", omega_[i], "rad/s", inf);
-  // Contact: a force no lab contact with a 0.9 kg target reaches (the stiffest shipped contact,
-  // 1e4 N/m, gives 100 N at 1 cm).
   vec("force/torque sensor", "force_C", ft_.force_C(), "N", inf);
   vec("force/torque sensor", "torque_C", ft_.torque_C(), "N m", inf);
   if (virtual_) {
@@ -597,6 +598,7 @@ void Trial::TrackFaults(const DroneState& s) {
       const int j = *f.spec.servo - 1;
       servo_err_deg = RadToDeg(std::abs((j == 0 ? s.alpha_rad : s.beta_rad) - refs_.servo_rad[j]));
       f.peak_servo_err_deg = std::max(f.peak_servo_err_deg, servo_err_deg);
+      f.last_servo_err_deg = servo_err_deg;
     }
     if (f.recovered_s) continue;
     if (f.active && std::isfinite(f.end_s)) continue;  // recovery counts once it is over
@@ -960,11 +962,23 @@ Json Trial::Run() {
     // violation (which it most likely caused).
     for (const FaultRun& f : faults_) {
       if (!f.started || !f.assessed || f.recovered_s) continue;
+      const FaultRecoverySpec& rc = scene_.fault_recovery;
       std::ostringstream os;
       os << "faulted: " << f.spec.TypeName() << " " << f.spec.Target() << " at t = " << *f.spec.t_s
-         << " s not recovered (position error " << f.last_pos_err_m << " m at the end, "
-         << "peak " << f.peak_pos_err_m << " m; recovered means within "
-         << scene_.fault_recovery.pos_err_m << " m for " << scene_.fault_recovery.hold_s << " s)";
+         << " s not recovered (position error " << f.last_pos_err_m << " m at the end, peak "
+         << f.peak_pos_err_m << " m";
+      if (f.spec.type == FaultType::kServoStall) {
+        os << "; joint error " << f.last_servo_err_deg << " deg";
+      }
+      if (f.spec.type == FaultType::kFtBias && virtual_) {
+        os << "; phantom velocity " << (phantom_v_W_ - f.phantom_v0_W).norm() << " m/s";
+      }
+      os << "; recovered means within " << rc.pos_err_m << " m";
+      if (f.spec.type == FaultType::kServoStall) os << " and " << rc.servo_err_deg << " deg";
+      if (f.spec.type == FaultType::kFtBias && virtual_) {
+        os << " and " << rc.phantom_dv_m_s << " m/s of phantom velocity";
+      }
+      os << " for " << rc.hold_s << " s)";
       status_ = os.str();
       break;
     }

@@ -105,7 +105,8 @@ class Trial {
     FaultSpec spec;
     double end_s;  // t_s + duration_s, or +inf
     bool active{false}, started{false}, ended{false};
-    double peak_pos_err_m{0.0}, last_pos_err_m{0.0}, peak_servo_err_deg{0.0};
+    double peak_pos_err_m{0.0}, last_pos_err_m{0.0};
+    double peak_servo_err_deg{0.0}, last_servo_err_deg{0.0};
     std::optional<double> within_since_s, recovered_s;
     bool assessed{false};  // a position reference was in force after the fault ended
     Vec3 phantom_v0_W{Vec3::Zero()};

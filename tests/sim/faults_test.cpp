@@ -160,6 +160,23 @@ TEST(Faults, AStalledServoHoldsItsAngleThenCatchesUp) {
   EXPECT_GE(f["recovered_s"].get<double>(), 4.3);  // only once the stall is over
 }
 
+// Stalled for good (no duration_s): the joint stays ~76° short of the 90° it was sent to, and
+// the trial says so, with the joint error. The position does not come back either: eq. (20)'s
+// feedforward estimates the servo torque from the servo's own PID on the encoder error, so it
+// keeps cancelling a stall torque (0.25 N·m) the held servo does not exert, a constant pitch
+// disturbance the rate loop's clamped integrator only partly takes out.
+TEST(Faults, APermanentStallIsNotRecoveredAndTheStatusSaysWhy) {
+  const Json s = RunFaultScene("fault_servo_stall.yaml", {"faults.0.duration_s=null"});
+  const std::string status = s["status"];
+  EXPECT_EQ(status.rfind("faulted: servo_stall servo 1 at t = 3.3 s not recovered (", 0), 0u)
+      << status;
+  EXPECT_NE(status.find("; joint error 7"), std::string::npos) << status;
+  EXPECT_NE(status.find("recovered means within 0.1 m and 2 deg for 1 s)"), std::string::npos)
+      << status;
+  EXPECT_TRUE(OnlyFault(s)["duration_s"].is_null());
+  EXPECT_GT(OnlyFault(s)["final_pos_err_m"].get<double>(), 0.1);
+}
+
 TEST(Faults, ALimpServoLetsTheCageSwing) {
   // Limp from the start of the move: the servo gives no torque, so the joint does not follow
   // the 90° command at all and the fault is not recovered until it ends.
