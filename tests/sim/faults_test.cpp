@@ -232,6 +232,23 @@ TEST(Faults, AnFtBiasBelowTheDeadbandIsRiddenOutOneAboveIsNot) {
   EXPECT_GT(OnlyFault(big)["phantom_dv_m_s"].get<double>(), 0.5);
 }
 
+// The divergence guard on the virtual body: a 10 N·m torque bias (the sensor's full range)
+// spins the emulated target up at τ/J ≈ 1e3 rad/s² with nothing to stop it; past 500 rad/s,
+// which no lab target reaches, the trial stops and names the virtual body.
+TEST(Faults, AWildTorqueBiasSpinsTheVirtualBodyIntoTheGuard) {
+  Trial trial(
+      LoadScene(test::ScenePath("free_drift.yaml"),
+                {"duration_s=8", "faults=[{type: ft_bias, t_s: 5.0, torque_Nm: [0, 0, 10]}]"}));
+  const Json s = trial.Run();
+  EXPECT_TRUE(trial.diverged());
+  const std::string status = s["status"];
+  EXPECT_EQ(status.rfind("diverged: step ", 0), 0u) << status;
+  EXPECT_NE(status.find("virtual body: |w_C| = "), std::string::npos) << status;
+  EXPECT_NE(status.find("rad/s exceeds 500 rad/s"), std::string::npos) << status;
+  EXPECT_EQ(OnlyFault(s)["outcome"], "diverged");
+  EXPECT_LT(s["sim_time_s"].get<double>(), 6.0);  // within a second of the bias
+}
+
 TEST(Faults, EventsMarkWhenEachFaultTakesEffect) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_fault_events";
   std::filesystem::remove_all(dir);
