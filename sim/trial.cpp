@@ -107,9 +107,6 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
     r.end_s = f.duration_s ? *f.t_s + *f.duration_s : std::numeric_limits<double>::infinity();
     faults_.push_back(r);
   }
-  // Faults start in order of t_s whatever their order in the scene.
-  std::stable_sort(faults_.begin(), faults_.end(),
-                   [](const FaultRun& a, const FaultRun& b) { return *a.spec.t_s < *b.spec.t_s; });
 
   if (out_dir) {
     writer_ = std::make_unique<RunWriter>(*out_dir);
@@ -492,12 +489,14 @@ void Trial::CheckCrash(const DroneState& s, const Vec3& v_before_W) {
   const double tilt_deg = RadToDeg(std::acos(std::clamp(s.R_WB(2, 2), -1.0, 1.0)));
   if (descent <= 0.5 && tilt_deg <= 60.0) return;
   crashed_ = true;
-  std::string after;
+  // Name the latest fault before the crash (faults keep the scene's order, not time order).
+  const FaultRun* last = nullptr;
   for (const FaultRun& f : faults_) {
-    if (f.started)
-      after = " after " + f.spec.TypeName() + " " + f.spec.Target() +
-              " at t = " + Num(*f.spec.t_s) + " s";
+    if (f.started && (!last || *f.spec.t_s >= *last->spec.t_s)) last = &f;
   }
+  const std::string after = last ? " after " + last->spec.TypeName() + " " + last->spec.Target() +
+                                       " at t = " + Num(*last->spec.t_s) + " s"
+                                 : std::string();
   status_ = "crashed: the cage hit the floor at t = " + Num(time_s()) + " s (step " +
             std::to_string(step_) + "), descending at " + Num(descent) + " m/s, tilted " +
             Num(tilt_deg) + " deg" + after;
@@ -536,7 +535,15 @@ void Trial::ApplyFaults() {
     if (f.active && f.end_s <= t + 0.5 * dt_s_) {
       f.active = false;
       f.ended = changed = true;
-      if (f.spec.type == FaultType::kServoStall) servo_hold_rad_[*f.spec.servo - 1].reset();
+      if (f.spec.type == FaultType::kServoStall) {
+        // The servo is released unless another stall of it that holds is still on.
+        bool held = false;
+        for (const FaultRun& g : faults_) {
+          held |= &g != &f && g.active && g.spec.type == FaultType::kServoStall &&
+                  g.spec.servo == f.spec.servo && g.spec.mode != StallMode::kLimp;
+        }
+        if (!held) servo_hold_rad_[*f.spec.servo - 1].reset();
+      }
       Event({{"t_s", t},
              {"type", "fault_end"},
              {"fault", f.spec.TypeName()},

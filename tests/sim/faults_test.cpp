@@ -249,6 +249,31 @@ TEST(Faults, AWildTorqueBiasSpinsTheVirtualBodyIntoTheGuard) {
   EXPECT_LT(s["sim_time_s"].get<double>(), 6.0);  // within a second of the bias
 }
 
+// Several faults: each acts at its own time whatever the list order, and the summary keeps
+// the scene's order so that faults[i] is the scene's faults[i].
+TEST(Faults, SeveralFaultsKeepTheScenesOrderAndActAtTheirTimes) {
+  const auto dir = std::filesystem::temp_directory_path() / "zerog_fault_several";
+  std::filesystem::remove_all(dir);
+  const SceneSpec scene =
+      LoadScene(test::ScenePath("fault_sensor_dropout.yaml"),
+                {"faults=[{type: rotor_loss, rotor: 3, t_s: 5.0, thrust_fraction: 0.9}, "
+                 "{type: sensor_dropout, sensor: encoder, t_s: 4.0, duration_s: 0.2}]"});
+  const RunResult r = RunScene(scene, RunMode::kEmulated, dir);
+  ASSERT_EQ(r.summary["faults"].size(), 2u);
+  EXPECT_EQ(r.summary["faults"][0]["type"], "rotor_loss");
+  EXPECT_EQ(r.summary["faults"][1]["type"], "sensor_dropout");
+  std::ifstream in(dir / "events.jsonl");
+  std::vector<double> starts;
+  for (std::string line; std::getline(in, line);) {
+    const Json e = Json::parse(line);
+    if (e["type"] == "fault") starts.push_back(e["t_s"].get<double>());
+  }
+  ASSERT_EQ(starts.size(), 2u);
+  EXPECT_NEAR(starts[0], 4.0, 1e-9);
+  EXPECT_NEAR(starts[1], 5.0, 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Faults, EventsMarkWhenEachFaultTakesEffect) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_fault_events";
   std::filesystem::remove_all(dir);
