@@ -463,7 +463,8 @@ void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
   // vehicle out of a millimetre of penetration (m g · 1 mm ≈ 0.01 J), the explicit work of the
   // contact law: 1 J plus 5 % of the input. A blow-up grows exponentially and passes it within
   // a few steps. summary.json's guard.energy_excess_max_J, the largest E − E0 − energy_in_J_ of
-  // the trial, shows how far from the slack a trial stayed (shipped scenes: below 0.01 J).
+  // the trial, shows how far from the slack a trial stayed (shipped scenes: 0.002 J, during
+  // the take-off from the floor).
   const auto p0 = InputPower_W(before), p1 = InputPower_W(s);
   for (int k = 0; k < 3; ++k) energy_in_J_ += 0.5 * (p0[k] + p1[k]) * dt_s_;
   const double E = MechanicalEnergy_J(s);
