@@ -5,6 +5,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <cmath>
+#include <limits>
+#include <sstream>
 
 #include "robot/bullet_eigen.hpp"
 
@@ -75,8 +77,43 @@ double IdealTrial::KineticEnergy_J() const {
          0.5 * x.w_C.dot(inertia_kg_m2_.cwiseProduct(x.w_C));
 }
 
+void IdealTrial::CheckDivergence() {
+  const FreeBodyState x = state();
+  auto num = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  std::string what;
+  // The same limits and wording as the emulated trial's guard (sim/trial.cpp), the contact (the
+  // step's input) before the body it drove.
+  auto vec = [&](const char* body, const char* quantity, const Vec3& v, const char* unit,
+                 double limit) {
+    if (!what.empty()) return;
+    std::ostringstream os;
+    if (!v.allFinite()) {
+      os << body << ": " << quantity << " = (" << v.x() << ", " << v.y() << ", " << v.z() << ") "
+         << unit << " is not finite";
+    } else if (v.norm() > limit) {
+      os << body << ": |" << quantity << "| = " << v.norm() << " " << unit << " exceeds " << limit
+         << " " << unit;
+    }
+    what = os.str();
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  vec("contact", "force_W", contacts_.force_W(), "N", 1e5);
+  vec("contact", "torque_W", contacts_.torque_W(), "N m", 1e4);
+  vec("ideal body", "p_W", x.p_W, "m", inf);
+  vec("ideal body", "v_W", x.v_W, "m/s", 100.0);
+  vec("ideal body", "w_C", x.w_C, "rad/s", 500.0);
+  if (what.empty()) return;
+  diverged_ = true;
+  status_ = "diverged: step " + std::to_string(step_) + " (t = " + num(time_s()) + " s), " + what;
+  if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "diverged"}, {"reason", status_}});
+}
+
 bool IdealTrial::Step() {
-  if (aborted_ || step_ >= total_steps_) return false;
+  if (aborted_ || diverged_ || step_ >= total_steps_) return false;
   if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
     const FreeBody initial = FreeBody::FromSpec(scene_.target);
     body_->setLinearVelocity(ToBt(initial.state().v_W));
@@ -109,6 +146,11 @@ bool IdealTrial::Step() {
     for (auto& e : events) {
       if (writer_) writer_->WriteEvent(e);
     }
+  }
+  CheckDivergence();
+  if (diverged_) {
+    Log();
+    return false;
   }
   if (!contacts_.abort_reason().empty()) {
     aborted_ = true;
