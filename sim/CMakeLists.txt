@@ -1,3 +1,13 @@
+# The scene and sweep parsers on their own: what `zerog check` needs, and all that the fuzz
+# targets (tests/fuzz/) link, so their sanitizer build stays small.
+add_library(zerog_scene
+  scene.cpp
+  sweep.cpp
+  yaml_archive.cpp)
+add_library(zerog::scene ALIAS zerog_scene)
+target_link_libraries(zerog_scene PUBLIC zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json)
+zerog_warnings(zerog_scene)
+
 add_library(zerog_sim
   arm_rig.cpp
   batch.cpp
@@ -7,13 +17,10 @@ add_library(zerog_sim
   probe.cpp
   run.cpp
   run_writer.cpp
-  scene.cpp
-  sweep.cpp
   trial.cpp
-  world.cpp
-  yaml_archive.cpp)
+  world.cpp)
 add_library(zerog::sim ALIAS zerog_sim)
-target_link_libraries(zerog_sim PUBLIC zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json fcl)
+target_link_libraries(zerog_sim PUBLIC zerog::scene zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json fcl)
 zerog_warnings(zerog_sim)
 if(MPI_CXX_FOUND)
   target_link_libraries(zerog_sim PUBLIC MPI::MPI_CXX)
