@@ -1,8 +1,6 @@
 #include "sim/scene.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "arm/arm_model.hpp"
 #include "robot/sensors.hpp"
@@ -34,14 +32,11 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
     std::filesystem::path p(arm.urdf);
     if (p.is_relative()) p = std::filesystem::absolute(scene_dir / p);
     arm.urdf = p.lexically_normal().string();
-    std::ifstream in(p);
-    if (!in) {
+    std::string why;
+    if (!ReadTextFile(arm.urdf, &xml, &why)) {
       throw SceneError(Where(root, {"arm", "urdf"}, source) + ": arm.urdf: '" + arm.urdf +
-                       "': cannot open the file");
+                       "': " + why);
     }
-    std::stringstream text;
-    text << in.rdbuf();
-    xml = text.str();
   }
   try {
     const ArmModel model =
@@ -104,7 +99,11 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& child) {
   if (!base.IsMap() || !child.IsMap()) return child;
   YAML::Node out = YAML::Clone(base);
   for (const auto& kv : child) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {  // not a key of any scene: kept for the reader to report
+      out.force_insert(kv.first, kv.second);
+      continue;
+    }
+    const std::string k = kv.first.Scalar();
     if (out[k] && out[k].IsMap() && kv.second.IsMap()) {
       out[k] = Merge(out[k], kv.second);
     } else {
@@ -123,8 +122,12 @@ YAML::Node ParseText(const std::string& yaml, const std::string& name) {
   }
 }
 
+SceneSpec LoadSceneText(const std::string& yaml, const std::string& name,
+                        const std::vector<std::string>& overrides, int depth);
+
 // `extends: base.yaml` (relative to the scene file): the base must be a valid scene on its own
 // (its errors name its own file and lines), and the scene is the base with these keys over it.
+// `depth` counts the files above this one, so that a cycle is an error, not endless recursion.
 YAML::Node ResolveExtends(YAML::Node root, const std::string& name, int depth) {
   if (!root.IsMap() || !root["extends"]) return root;
   const YAML::Node ext = root["extends"];
@@ -133,35 +136,40 @@ YAML::Node ResolveExtends(YAML::Node root, const std::string& name, int depth) {
   if (depth > 8) throw SceneError(where + ": more than 8 levels of extends (a cycle?)");
   std::filesystem::path base(ext.as<std::string>());
   if (base.is_relative()) base = std::filesystem::path(name).parent_path() / base;
-  std::ifstream in(base);
-  if (!in) throw SceneError(where + ": '" + ext.as<std::string>() + "' cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text, why;
+  if (!ReadTextFile(base.string(), &text, &why))
+    throw SceneError(where + ": '" + ext.as<std::string>() + "' " + why);
   const std::string base_name = base.lexically_normal().string();
-  LoadSceneFromString(text.str(), base_name);  // the base is valid by itself
-  YAML::Node base_root = ResolveExtends(ParseText(text.str(), base_name), base_name, depth + 1);
+  LoadSceneText(text, base_name, {}, depth + 1);  // the base is valid by itself
+  YAML::Node base_root = ResolveExtends(ParseText(text, base_name), base_name, depth + 1);
   root.remove("extends");
   if (!root["name"]) root["name"] = std::filesystem::path(name).stem().string();
   return Merge(base_root, root);
+}
+
+SceneSpec LoadSceneText(const std::string& yaml, const std::string& name,
+                        const std::vector<std::string>& overrides, int depth) {
+  YAML::Node root = ResolveExtends(ParseText(yaml, name), name, depth);
+  SceneSpec s =
+      Parse(root, YamlSource{name, {}}, overrides, std::filesystem::path(name).parent_path());
+  if (s.name.empty()) s.name = std::filesystem::path(name).stem().string();
+  return s;
 }
 
 }  // namespace
 
 SceneSpec LoadSceneFromString(const std::string& yaml, const std::string& name_for_errors,
                               const std::vector<std::string>& overrides) {
-  YAML::Node root = ResolveExtends(ParseText(yaml, name_for_errors), name_for_errors, 0);
-  SceneSpec s = Parse(root, YamlSource{name_for_errors, {}}, overrides,
-                      std::filesystem::path(name_for_errors).parent_path());
-  if (s.name.empty()) s.name = std::filesystem::path(name_for_errors).stem().string();
-  return s;
+  return LoadSceneText(yaml, name_for_errors, overrides, 0);
 }
 
 SceneSpec LoadScene(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot open scene file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadSceneFromString(text.str(), path, overrides);
+  std::string text, why;
+  if (!ReadTextFile(path, &text, &why)) {
+    throw SceneError(path + ": " +
+                     (why == "cannot open the file" ? std::string("cannot open scene file") : why));
+  }
+  return LoadSceneFromString(text, path, overrides);
 }
 
 std::string SceneToYaml(const SceneSpec& scene) {

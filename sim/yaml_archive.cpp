@@ -2,8 +2,40 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 namespace zerog {
+
+bool ReadTextFile(const std::string& path, std::string* text, std::string* why) {
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    *why = std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open the file";
+    return false;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxBytes) {
+    *why = ec ? "cannot open the file" : "larger than 16 MiB";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *why = "cannot open the file";
+    return false;
+  }
+  // Read up to the limit only: a file can grow, and /proc files report size 0.
+  text->clear();
+  char buf[1 << 14];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text->append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text->size() > kMaxBytes) {
+      *why = "larger than 16 MiB";
+      return false;
+    }
+  }
+  return true;
+}
 
 std::string YamlWriter::Num(double v) {
   char buf[64];
@@ -54,7 +86,12 @@ void YamlReader::Fail(const YAML::Node& n, const std::string& path, const std::s
 void YamlReader::Finish() const {
   if (!node_ || !node_.IsMap()) return;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    // A list, mapping or null as a key (`? [a]: 1`, `{a}: 1`): as<std::string>() would throw
+    // yaml-cpp's own exception.
+    if (!it->first.IsScalar()) {
+      Fail(it->first, prefix_.empty() ? "(top level)" : prefix_, Show(it->first) + " is not a key");
+    }
+    const std::string key = it->first.Scalar();
     if (!seen_.count(key)) Fail(it->first, Path(key.c_str()), "unknown key");
   }
 }

@@ -27,6 +27,11 @@ struct YamlSource {
   std::map<std::string, std::string> overrides;  // dotted key → "--set key=value"
 };
 
+// The whole text of a file a scene or sweep names (a scene, `extends:`, `arm.urdf`, `base:`):
+// false, with `why`, for a file that cannot be opened, that is not a regular file (a FIFO,
+// /dev/zero: read, they would hang) or that is larger than 16 MiB.
+bool ReadTextFile(const std::string& path, std::string* text, std::string* why);
+
 // Sets `dotted_key` (e.g. "drone.airframe.mass_kg" or "script.2.t_s") in `root` to the YAML value
 // `value_text`, creating maps on the way. Throws SceneError for malformed input.
 void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource* source);

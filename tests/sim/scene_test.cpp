@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "test_util.hpp"
 
 namespace zerog {
@@ -114,6 +117,52 @@ TEST(SceneExtends, ErrorsNameTheFileTheyAreIn) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(Scene, AListOrMappingAsAKeyIsAnError) {
+  // From the fuzz target tests/fuzz/set_fuzz.cpp (corpus/set/crash_map_as_key.txt): a key that
+  // is not a plain name escaped as yaml-cpp's "bad conversion", without file, line or key.
+  EXPECT_EQ(ErrorOf("? [a, b]\n: 1\n"), "s.yaml:1: (top level): '[a, b]' is not a key");
+  EXPECT_NE(ErrorOf("", {"target={mass_kg^ue}: 2}"}).find("target: '{mass_kg^ue: ~}' is not a key"),
+            std::string::npos)
+      << ErrorOf("", {"target={mass_kg^ue}: 2}"});
+  // The same below an `extends:`, where the child's keys are merged over the base's.
+  const std::string dir = std::string(ZEROG_SOURCE_DIR) + "/scenes/";
+  try {
+    LoadSceneFromString("extends: hover.yaml\ndrone:\n  ? [x]\n  : 1\n", dir + "child.yaml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("drone: '[x]' is not a key"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SceneExtends, ACycleIsAnErrorNotEndlessRecursion) {
+  // Found by reading the code for the fuzz target: the base's own check restarted the depth
+  // count at 0, so a scene that extends itself recursed until the stack ran out.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "zerog_extends_cycle";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "a.yaml") << "extends: b.yaml\n";
+    std::ofstream(dir / "b.yaml") << "extends: a.yaml\n";
+  }
+  try {
+    LoadScene((dir / "a.yaml").string());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 8 levels of extends (a cycle?)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Scene, AFileThatIsNotARegularFileIsAnErrorNotAHang) {
+  // /dev/zero never ends: reading it as a base scene, an arm's URDF or a scene filled memory.
+  EXPECT_EQ(ErrorOf("extends: /dev/zero\n"), "s.yaml:1: extends: '/dev/zero' not a regular file");
+  EXPECT_NE(ErrorOf("", {"drone.fixture.enabled=true", "arm.enabled=true", "arm.urdf=/dev/zero"})
+                .find("arm.urdf: '/dev/zero': not a regular file"),
+            std::string::npos);
+  EXPECT_THROW(LoadScene("/dev/zero"), SceneError);
 }
 
 }  // namespace
