@@ -3,14 +3,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "robot/random.hpp"
+#include "sim/yaml_archive.hpp"
 
 namespace zerog {
 
@@ -34,7 +34,9 @@ struct Ctx {
   void Keys(const YAML::Node& n, const std::string& where, std::set<std::string> allowed) const {
     if (!n.IsMap()) Fail(n, where, "expected a mapping");
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())
+        Fail(kv.first, where.empty() ? "(key)" : where, "keys must be names");
+      const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -42,6 +44,19 @@ struct Ctx {
              "unknown key (expected one of: " + list + ")", false);
       }
     }
+  }
+  // yaml-cpp's as<std::string>() and as<bool>() throw their own exceptions for a list or a
+  // mapping; these report it as the key's error.
+  std::string String(const YAML::Node& n, const std::string& key) const {
+    if (!n || !n.IsScalar()) Fail(n, key, "expected a string");
+    return n.Scalar();
+  }
+  bool Bool(const YAML::Node& n, const std::string& key) const {
+    bool b = false;
+    if (!n || !n.IsScalar() || !YAML::convert<bool>::decode(n, b)) {
+      Fail(n, key, "expected true or false");
+    }
+    return b;
   }
   double Number(const YAML::Node& n, const std::string& key) const {
     if (!n || !n.IsScalar()) Fail(n, key, "expected a number");
@@ -127,7 +142,8 @@ SceneSpec Sweep::SceneOf(const SweepTrial& t) const {
   }
 }
 
-Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
+Sweep LoadSweepFromString(const std::string& yaml, const std::string& path,
+                          std::int64_t max_trials) {
   Ctx ctx{path};
   YAML::Node root;
   try {
@@ -141,16 +157,17 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
   Sweep s;
   s.path = path;
   s.name =
-      root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
+      root["name"] ? ctx.String(root["name"], "name") : std::filesystem::path(path).stem().string();
   if (!root["base"] || !root["base"].IsScalar())
     ctx.Fail(root["base"], "base", "a base scene file is required");
-  std::filesystem::path base(root["base"].as<std::string>());
+  std::filesystem::path base(root["base"].Scalar());
   if (base.is_relative()) base = std::filesystem::path(path).parent_path() / base;
   s.base_path = base.lexically_normal().string();
-  if (!std::filesystem::exists(base))
+  std::error_code ec;  // the throwing form fails on a name too long, for one
+  if (!std::filesystem::is_regular_file(base, ec))
     ctx.Fail(root["base"], "base", "no such scene file (" + s.base_path + ")");
   if (root["mode"]) {
-    const std::string m = root["mode"].as<std::string>();
+    const std::string m = ctx.String(root["mode"], "mode");
     bool found = false;
     for (const auto& [name, mode] : kRunModeNames) {
       if (m == name) {
@@ -161,10 +178,17 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
     if (!found) ctx.Fail(root["mode"], "mode", "expected emulated, ideal or both");
   }
   if (root["seed"]) {
-    const double v = ctx.Number(root["seed"], "seed");
-    if (v < 0 || v != std::floor(v))
-      ctx.Fail(root["seed"], "seed", "must be a non-negative integer");
-    s.seed = static_cast<std::uint64_t>(v);
+    // Digits exactly (a double would round seeds above 2^53); else a number with an integer
+    // value that a double holds exactly.
+    const YAML::Node n = root["seed"];
+    const std::string& t = n.IsScalar() ? n.Scalar() : std::string();
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), s.seed);
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size()) {
+      const double v = ctx.Number(n, "seed");
+      if (v < 0 || v != std::floor(v) || v > 9007199254740992.0)
+        ctx.Fail(n, "seed", "must be a non-negative integer");
+      s.seed = static_cast<std::uint64_t>(v);
+    }
   }
   if (root["repeats"]) {
     const double v = ctx.Number(root["repeats"], "repeats");
@@ -175,7 +199,7 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
   if (root["set"]) {
     if (!root["set"].IsSequence()) ctx.Fail(root["set"], "set", "expected a list of \"key=value\"");
     for (const auto& n : root["set"]) {
-      const std::string a = n.as<std::string>();
+      const std::string a = ctx.String(n, "set");
       if (a.find('=') == std::string::npos) ctx.Fail(n, "set", "expected key=value");
       s.set.push_back(a);
     }
@@ -191,7 +215,7 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
       const std::string where = "grid." + std::to_string(i);
       ctx.Keys(ax, where, {"key", "values", "range"});
       if (!ax["key"]) ctx.Fail(ax, where, "an axis needs a key");
-      const std::string key = ax["key"].as<std::string>();
+      const std::string key = ctx.String(ax["key"], where + ".key");
       std::vector<std::string> values;
       if (ax["values"] && ax["range"]) ctx.Fail(ax, where, "give values or range, not both");
       if (ax["values"]) {
@@ -205,9 +229,10 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
         const double from = ctx.Number(r["from"], where + ".range.from");
         const double to = ctx.Number(r["to"], where + ".range.to");
         const double steps = ctx.Number(r["steps"], where + ".range.steps");
-        const bool log = r["log"] && r["log"].as<bool>();
-        if (steps < 1 || steps != std::floor(steps))
-          ctx.Fail(r["steps"], where + ".range.steps", "must be an integer >= 1");
+        const bool log = r["log"] && ctx.Bool(r["log"], where + ".range.log");
+        if (steps < 1 || steps != std::floor(steps) || steps > max_trials)
+          ctx.Fail(r["steps"], where + ".range.steps",
+                   "must be an integer from 1 to " + std::to_string(max_trials));
         if (log && (from <= 0 || to <= 0))
           ctx.Fail(r, where + ".range", "a log range needs positive ends");
         const int n = static_cast<int>(steps);
@@ -219,6 +244,8 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
         ctx.Fail(ax, where, "an axis needs values or a range");
       }
       s.axis_keys.push_back(key);
+      if (points.size() * values.size() > static_cast<std::size_t>(max_trials))
+        ctx.Fail(ax, where, "the grid has more than " + std::to_string(max_trials) + " points");
       std::vector<Point> next;
       for (const Point& p : points) {
         for (const std::string& v : values) {
@@ -237,10 +264,11 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
     const YAML::Node r = root["random"];
     ctx.Keys(r, "random", {"count", "method", "axes"});
     const double count_d = ctx.Number(r["count"], "random.count");
-    if (count_d < 1 || count_d != std::floor(count_d) || count_d > 1e6)
-      ctx.Fail(r["count"], "random.count", "must be an integer >= 1");
+    if (count_d < 1 || count_d != std::floor(count_d) || count_d > max_trials)
+      ctx.Fail(r["count"], "random.count",
+               "must be an integer from 1 to " + std::to_string(max_trials));
     const int count = static_cast<int>(count_d);
-    const std::string method = r["method"] ? r["method"].as<std::string>() : "uniform";
+    const std::string method = r["method"] ? ctx.String(r["method"], "random.method") : "uniform";
     if (method != "uniform" && method != "normal" && method != "latin_hypercube") {
       ctx.Fail(r["method"], "random.method", "expected uniform, normal or latin_hypercube");
     }
@@ -256,7 +284,7 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
                normal ? std::set<std::string>{"key", "mean", "std"}
                       : std::set<std::string>{"key", "low", "high"});
       if (!ax["key"]) ctx.Fail(ax, where, "an axis needs a key");
-      const std::string key = ax["key"].as<std::string>();
+      const std::string key = ctx.String(ax["key"], where + ".key");
       const YAML::Node a = ax[normal ? "mean" : "low"], b = ax[normal ? "std" : "high"];
       if (!a || !b) ctx.Fail(ax, where, normal ? "needs mean and std" : "needs low and high");
       const std::vector<double> lo = ctx.Numbers(a, where), hi = ctx.Numbers(b, where);
@@ -286,6 +314,10 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
       for (int k = 0; k < count; ++k) sampled[k].emplace_back(key, Text(values[k], vector));
     }
     if (root["grid"]) {
+      if (points.size() * sampled.size() > static_cast<std::size_t>(max_trials)) {
+        ctx.Fail(r, "random",
+                 "grid times random has more than " + std::to_string(max_trials) + " points");
+      }
       std::vector<Point> next;
       for (const Point& p : points) {
         for (const Point& q : sampled) {
@@ -300,6 +332,11 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
     }
   }
 
+  if (points.size() * static_cast<std::size_t>(s.repeats) > static_cast<std::size_t>(max_trials)) {
+    ctx.Fail(root["repeats"] ? root["repeats"] : root, "repeats",
+             std::to_string(points.size()) + " points times " + std::to_string(s.repeats) +
+                 " repeats is more than " + std::to_string(max_trials) + " trials");
+  }
   std::int64_t k = 0;
   std::string all = s.base_path + "|" + std::to_string(static_cast<int>(s.mode));
   for (const auto& o : s.set) all += "|" + o;
@@ -314,14 +351,18 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path) {
   char fp[20];
   std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(Fnv(all)));
   s.fingerprint = fp;
-  // Every trial's scene must load: a bad axis key or value is an error now, not mid-batch.
-  for (const SweepTrial& t : s.trials) s.SceneOf(t);
+  // Every trial's scene must load: a bad axis key or value is an error now, not mid-batch. The
+  // repeats of a design point differ only in the seed, which is always valid: one load each.
+  for (std::size_t i = 0; i < s.trials.size(); i += static_cast<std::size_t>(s.repeats))
+    s.SceneOf(s.trials[i]);
   return s;
 }
 
 bool IsSweepFile(const std::string& path) {
+  std::string text, why;
+  if (!ReadTextFile(path, &text, &why)) return false;  // LoadScene reports why
   try {
-    const YAML::Node n = YAML::LoadFile(path);
+    const YAML::Node n = YAML::Load(text);
     return n.IsMap() && n["base"];
   } catch (const YAML::Exception&) {
     return false;
@@ -329,11 +370,12 @@ bool IsSweepFile(const std::string& path) {
 }
 
 Sweep LoadSweep(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot open sweep file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadSweepFromString(text.str(), path);
+  std::string text, why;
+  if (!ReadTextFile(path, &text, &why)) {
+    throw SceneError(path + ": " +
+                     (why == "cannot open the file" ? std::string("cannot open sweep file") : why));
+  }
+  return LoadSweepFromString(text, path);
 }
 
 }  // namespace zerog

@@ -56,9 +56,12 @@ struct Sweep {
 };
 
 // Loads and expands a sweep file; checks every trial's scene loads. Throws SceneError with
-// "file:line: key: why".
+// "file:line: key: why". A sweep has at most `max_trials` trials (grid points times random
+// points times repeats): beyond that it is an error, before anything is expanded.
+inline constexpr std::int64_t kMaxSweepTrials = 1000000;
 Sweep LoadSweep(const std::string& path);
-Sweep LoadSweepFromString(const std::string& yaml, const std::string& path);
+Sweep LoadSweepFromString(const std::string& yaml, const std::string& path,
+                          std::int64_t max_trials = kMaxSweepTrials);
 
 // Whether a YAML file is a sweep (it names a base scene) rather than a scene.
 bool IsSweepFile(const std::string& path);

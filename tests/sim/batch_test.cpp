@@ -99,6 +99,47 @@ TEST(Sweep, ErrorsNameFileLineAndKey) {
             std::string::npos);
 }
 
+// Inputs from the fuzz target tests/fuzz/sweep_fuzz.cpp (corpus/sweep/crash_*): each used to
+// escape as yaml-cpp's or std::filesystem's own exception, or was undefined behaviour.
+TEST(Sweep, MalformedInputIsASceneErrorNamingTheKey) {
+  auto message = [](const std::string& yaml) {
+    try {
+      FromText(yaml);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string base = "base: probe_impact.yaml\n";
+  EXPECT_NE(message(base + "grid:\n  - {key: probe.speed_m_s, range: {from: 0.1, to: 0.2, "
+                           "steps: 2, log: tstdrue}}\n")
+                .find("inline_sweep.yaml:3: grid.0.range.log: 'tstdrue' expected true or false"),
+            std::string::npos);
+  EXPECT_NE(message(base + "name: [a]\n").find("inline_sweep.yaml:2: name: expected a string"),
+            std::string::npos);
+  EXPECT_NE(message(base + "mode: {a: 1}\n").find("mode: expected a string"), std::string::npos);
+  EXPECT_NE(message(base + "set: [[duration_s=1]]\n").find("set: expected a string"),
+            std::string::npos);
+  EXPECT_NE(message(base + "grid:\n  - {key: [a], values: [1]}\n").find("grid.0.key: expected"),
+            std::string::npos);
+  EXPECT_NE(message(base + "? [a]\n: 1\n").find("keys must be names"), std::string::npos);
+  EXPECT_NE(message("base: " + std::string(5000, 'x') + "\n").find("no such scene file"),
+            std::string::npos);
+  // A seed past 2^64 was a float-to-integer overflow; one past 2^53 was silently rounded.
+  EXPECT_NE(message(base + "seed: 1e30\n").find("seed: '1e30' must be a non-negative integer"),
+            std::string::npos);
+  EXPECT_EQ(FromText(base + "seed: 18446744073709551615\n").seed, 18446744073709551615ULL);
+  // Sizes are bounded before anything is expanded (a range of 1e12 steps was an int overflow).
+  EXPECT_NE(message(base + "grid:\n  - {key: probe.speed_m_s, range: {from: 0.1, to: 0.2, "
+                           "steps: 1e12}}\n")
+                .find("grid.0.range.steps: '1e12' must be an integer from 1 to 1000000"),
+            std::string::npos);
+  EXPECT_NE(message(base + "repeats: 1000\ngrid:\n  - {key: probe.speed_m_s, range: {from: 0.1, "
+                           "to: 0.2, steps: 2000}}\n")
+                .find("2000 points times 1000 repeats is more than 1000000 trials"),
+            std::string::npos);
+}
+
 BatchOptions Quiet(int jobs) {
   BatchOptions o;
   o.jobs = jobs;
