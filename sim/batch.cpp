@@ -306,6 +306,11 @@ Plan Prepare(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
       pending.push_back(&t);
     }
   }
+  // Longest first (by the sweep's cost estimate, ties in index order): the short trials fill in
+  // at the end, so the jobs finish together instead of one running a long trial alone. Results
+  // are recorded by index whatever the order they finish in.
+  std::stable_sort(pending.begin(), pending.end(),
+                   [](const SweepTrial* a, const SweepTrial* b) { return a->cost > b->cost; });
   if (opt.stop_after >= 0 && static_cast<std::int64_t>(pending.size()) > opt.stop_after) {
     pending.resize(opt.stop_after);
   }

@@ -353,8 +353,12 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path,
   s.fingerprint = fp;
   // Every trial's scene must load: a bad axis key or value is an error now, not mid-batch. The
   // repeats of a design point differ only in the seed, which is always valid: one load each.
-  for (std::size_t i = 0; i < s.trials.size(); i += static_cast<std::size_t>(s.repeats))
-    s.SceneOf(s.trials[i]);
+  for (std::size_t i = 0; i < s.trials.size(); i += static_cast<std::size_t>(s.repeats)) {
+    const SceneSpec scene = s.SceneOf(s.trials[i]);
+    const double cost =
+        scene.duration_s / scene.physics.dt_s * (s.mode == RunMode::kBoth ? 2.0 : 1.0);
+    for (int r = 0; r < s.repeats; ++r) s.trials[i + r].cost = cost;
+  }
   return s;
 }
 

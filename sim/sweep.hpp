@@ -35,6 +35,10 @@ struct SweepTrial {
   std::int64_t index{0};
   std::uint64_t seed{0};
   std::vector<std::pair<std::string, std::string>> params;  // axis key → YAML value text
+  // Estimated cost, for handing out the longest trials first: physics steps (duration_s /
+  // physics.dt_s), twice that in mode both (an emulated and an ideal run). Only the order of
+  // hand-out depends on it, never a result.
+  double cost{0.0};
   Json ParamsJson() const;
 };
 

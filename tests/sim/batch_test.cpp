@@ -210,6 +210,33 @@ TEST(Batch, ResumeRefusesADifferentSweep) {
   EXPECT_THROW(RunBatch(other, d, o), std::runtime_error);
 }
 
+TEST(Batch, HandsOutTheLongestTrialsFirst) {
+  // Costs: duration_s / dt_s physics steps (1 ms steps here). One job, stopped after two trials:
+  // those run are the two longest, and the finished batch is still in index order.
+  const Sweep s = FromText(
+      "base: probe_impact.yaml\nmode: ideal\ngrid:\n"
+      "  - {key: duration_s, values: [1.0, 3.0, 2.0]}\n");
+  ASSERT_EQ(s.trials.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.trials[1].cost, 3.0 / s.SceneOf(s.trials[1]).physics.dt_s);
+  const fs::path d = Fresh("longest");
+  BatchOptions o = Quiet(1);
+  o.stop_after = 2;
+  RunBatch(s, d, o);
+  std::istringstream lines(Read(d / "results.jsonl"));
+  std::vector<std::int64_t> order;
+  for (std::string line; std::getline(lines, line);)
+    order.push_back(Json::parse(line)["trial"].get<std::int64_t>());
+  EXPECT_EQ(order, (std::vector<std::int64_t>{1, 2}));
+  o.stop_after = -1;
+  o.resume = true;
+  RunBatch(s, d, o);
+  std::istringstream all(Read(d / "results.jsonl"));
+  order.clear();
+  for (std::string line; std::getline(all, line);)
+    order.push_back(Json::parse(line)["trial"].get<std::int64_t>());
+  EXPECT_EQ(order, (std::vector<std::int64_t>{0, 1, 2}));
+}
+
 TEST(Batch, ShardsMergeToTheWholeBatch) {
   const Sweep s = LoadSweep(Data("sweep_small.yaml"));
   const fs::path full = Fresh("whole"), s0 = Fresh("shard0"), s1 = Fresh("shard1"),
