@@ -12,6 +12,9 @@ option(ZEROG_WERROR "Treat compiler warnings as errors" OFF)
 option(ZEROG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ZEROG_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(ZEROG_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# libFuzzer targets over the scene, sweep and --set parsers (tests/fuzz/, scripts/fuzz.sh);
+# clang only. Every library is instrumented for the fuzzer, AddressSanitizer and UBSan.
+option(ZEROG_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ZerogWarnings)
@@ -34,6 +37,14 @@ if(ZEROG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(ZEROG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ZEROG_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Bit-identical results across builds of the same source: no fused multiply-add contraction.
 add_compile_options(-ffp-contract=off)
 
@@ -48,4 +59,8 @@ endif()
 if(ZEROG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(ZEROG_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

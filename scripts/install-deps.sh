@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev     # kernel benchmarks (bench/)
   libopenmpi-dev openmpi-bin  # zerog batch under mpirun, across cluster nodes
   python3-matplotlib   # zerog plot (figures and report.html), headless
+  clang libclang-rt-14-dev  # scripts/fuzz.sh: clang 14 with the libFuzzer and sanitizer runtimes
 )
 
 missing=()

@@ -1,0 +1,1 @@
+extends: no_such_base.yaml

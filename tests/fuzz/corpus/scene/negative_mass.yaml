@@ -1,0 +1,1 @@
+drone: {airframe: {mass_kg: -1}}

@@ -1,0 +1,32 @@
+# The probe_impact strike 5 cm above the centre of mass: friction at the tilted contact spins
+# the cage up as well (the cage is a sphere, so the normal force itself passes through its
+# centre). The probe starts 0.29 m short of contact.
+name: probe_offset
+duration_s: 14.0
+seed: 1
+control:
+  position:
+    ki_z_1_s3: 2.0     # altitude integral, as in free_drift
+target:
+  mass_kg: 0.9
+  inertia_kg_m2: [4.0e-3, 6.0e-3, 8.0e-3]
+  position_m: [0.0, 0.0, 1.0]
+contact:
+  stiffness_N_m: 1.0e3
+  damping_Ns_m: 2.0
+  friction: 0.3
+  friction_model: regularized   # the model these strikes were characterised with (README)
+probe:
+  enabled: true
+  radius_m: 0.03
+  start_m: [0.5, 0.0, 1.05]   # 5 cm above the centre of mass
+  direction: [-1.0, 0.0, 0.0]
+  speed_m_s: 0.1
+  start_s: 6.0
+  travel_m: 0.33
+  hold_s: 0.5
+metrics:
+  from_s: 6.0
+script:
+  - {t_s: 0.0, label: take-off, mode: position, position_m: [0.0, 0.0, 1.0], position_move_s: 2.0}
+  - {t_s: 4.0, label: release, mode: emulate}

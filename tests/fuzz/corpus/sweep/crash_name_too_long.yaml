@@ -1,0 +1,1 @@
+base: hover.yamdrone~~~~~~~~~~~~~~~~~~HHHHHHHHHHHHHHHHHHHHHHH1HHHHHHHHHHHHHHHHHHHHHHHHHHHHHHHHHHHHH~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~HHHHHHHH~~~~~~~~~~~~~~~~~~~~~~~~~~北北北北北北北北北北北北北北北北北北北北北北北北眫~~~~~~~~~~~~~~~HHHHHHHH~~~~~~~~~~~~~~~~~~~~~~~~~~~5}]}
