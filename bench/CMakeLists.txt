@@ -11,3 +11,10 @@ add_executable(zerog_trial_bench trial_bench.cpp)
 target_link_libraries(zerog_trial_bench PRIVATE zerog::sim)
 target_compile_definitions(zerog_trial_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zerog_warnings(zerog_trial_bench)
+
+# Batches: trials/s with 1 and 2 jobs, and how a trial's cost grows with its duration and with
+# the primitives in the cage's contact world.
+add_executable(zerog_batch_bench batch_bench.cpp)
+target_link_libraries(zerog_batch_bench PRIVATE zerog::sim)
+target_compile_definitions(zerog_batch_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+zerog_warnings(zerog_batch_bench)

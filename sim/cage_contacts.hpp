@@ -42,6 +42,8 @@ class CageContacts {
   const Vec3& probe_p_W() const { return probe_p_; }
   const Vec3& probe_v_W() const { return probe_v_; }
   bool has_probe() const { return probe_.has_value(); }
+  // Primitives in the contact world: the cage's sphere, the probe, the fixture's, the arm's.
+  int shape_count() const { return world_.shape_count(); }
   bool has_arm() const { return arm_ != nullptr; }
   const ArmRig* arm() const { return arm_.get(); }
   ArmRig* arm() { return arm_.get(); }

@@ -94,6 +94,7 @@ class ContactWorld {
 
   // All contacts between shapes of different bodies.
   const std::vector<ContactPoint>& Collide();
+  int shape_count() const { return static_cast<int>(shapes_.size()); }
   // Radius about the body's origin of a sphere holding all its shapes (0 for no shapes).
   double BoundingRadius(int body) const;
   // Smallest distance between two bodies and the nearest points; ≤ 0 when they touch or overlap
