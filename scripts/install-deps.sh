@@ -22,6 +22,7 @@ packages=(
   libfreetype-dev fonts-dejavu-core  # zerog render: real text in the HUD
   libpng-dev           # zerog render: PNG frames
   ffmpeg               # zerog render: H.264 MP4 from the frames (optional at run time)
+  clang libclang-rt-14-dev  # scripts/fuzz.sh: clang 14 with the libFuzzer and sanitizer runtimes
 )
 
 missing=()

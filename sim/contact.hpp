@@ -105,6 +105,7 @@ class ContactWorld {
     Eigen::Isometry3d X_body_shape;
   };
   std::vector<ShapeInfo> Shapes() const;
+  int shape_count() const { return static_cast<int>(shapes_.size()); }
   // Radius about the body's origin of a sphere holding all its shapes (0 for no shapes).
   double BoundingRadius(int body) const;
   // Smallest distance between two bodies and the nearest points; ≤ 0 when they touch or overlap

@@ -35,6 +35,10 @@ struct SweepTrial {
   std::int64_t index{0};
   std::uint64_t seed{0};
   std::vector<std::pair<std::string, std::string>> params;  // axis key → YAML value text
+  // Estimated cost, for handing out the longest trials first: physics steps (duration_s /
+  // physics.dt_s), twice that in mode both (an emulated and an ideal run). Only the order of
+  // hand-out depends on it, never a result.
+  double cost{0.0};
   Json ParamsJson() const;
 };
 
@@ -56,9 +60,12 @@ struct Sweep {
 };
 
 // Loads and expands a sweep file; checks every trial's scene loads. Throws SceneError with
-// "file:line: key: why".
+// "file:line: key: why". A sweep has at most `max_trials` trials (grid points times random
+// points times repeats): beyond that it is an error, before anything is expanded.
+inline constexpr std::int64_t kMaxSweepTrials = 1000000;
 Sweep LoadSweep(const std::string& path);
-Sweep LoadSweepFromString(const std::string& yaml, const std::string& path);
+Sweep LoadSweepFromString(const std::string& yaml, const std::string& path,
+                          std::int64_t max_trials = kMaxSweepTrials);
 
 // Whether a YAML file is a sweep (it names a base scene) rather than a scene.
 bool IsSweepFile(const std::string& path);
