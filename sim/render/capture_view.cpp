@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 namespace zerog::render {
@@ -154,7 +155,7 @@ Camera CaptureView::CameraFor(const std::string& name, const FrameState& f) cons
     centre = 0.5 * (centre + base);
   }
   c.fov_y_deg = 40.0;
-  const double dist = 0.55 * extent / std::tan(0.5 * c.fov_y_deg * M_PI / 180.0);
+  const double dist = 0.55 * extent / std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180.0);
   c.target_W = centre;
   c.eye_W = centre + dist * Eigen::Vector3d(0.45, -0.85, 0.30).normalized();
   return c;

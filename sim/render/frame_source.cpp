@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -47,6 +48,8 @@ bool LiveFrames::At(double t, FrameState& f) {
       for (int i = 0; i < 4; ++i) rotor_angle_rad_[i] += trial_->omega_rad_s()[i] * dt;
     }
   }
+  // A trial that ended early (aborted, crashed, diverged) has no frames after its last step.
+  if (ended_ && now() < t - 0.5 * dt) return false;
   f = FrameState{};
   f.t_s = now();
   f.mode = mode_;
@@ -59,7 +62,8 @@ bool LiveFrames::At(double t, FrameState& f) {
     f.beta_rad = s.beta_rad;
     f.q_WC = Quat(s.R_WC()).normalized();
     f.v_W = s.v_W;
-    for (int i = 0; i < 4; ++i) f.rotor_angle_rad[i] = std::fmod(rotor_angle_rad_[i], 2 * M_PI);
+    for (int i = 0; i < 4; ++i)
+      f.rotor_angle_rad[i] = std::fmod(rotor_angle_rad_[i], 2 * std::numbers::pi);
     if (const FreeBody* vb = trial_->virtual_body()) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() = vb->state().q_WC.toRotationMatrix();
@@ -194,7 +198,8 @@ bool ReplayFrames::At(double t, FrameState& f) {
         {DegToRad(Get(k, "roll_deg")), DegToRad(Get(k, "pitch_deg")), DegToRad(Get(k, "yaw_deg"))});
     f.alpha_rad = DegToRad(Get(k, "servo1_deg"));
     f.beta_rad = DegToRad(Get(k, "servo2_deg"));
-    for (int i = 0; i < 4; ++i) f.rotor_angle_rad[i] = std::fmod(rotor_angle_rad_[k][i], 2 * M_PI);
+    for (int i = 0; i < 4; ++i)
+      f.rotor_angle_rad[i] = std::fmod(rotor_angle_rad_[k][i], 2 * std::numbers::pi);
     const Vec3 p(Get(k, "cage_ref_x_m"), Get(k, "cage_ref_y_m"), Get(k, "cage_ref_z_m"));
     const Quat q(Get(k, "cage_ref_qw"), Get(k, "cage_ref_qx"), Get(k, "cage_ref_qy"),
                  Get(k, "cage_ref_qz"));

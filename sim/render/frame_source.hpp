@@ -21,7 +21,8 @@ class FrameSource {
  public:
   virtual ~FrameSource() = default;
   // The state at time t (the latest simulated or logged instant not after t + half a tick).
-  // Returns false once t is past the end of the trial or of the recording.
+  // Returns false once t is past the end of the trial (also one that ended early) or of the
+  // recording.
   virtual bool At(double t_s, FrameState& frame) = 0;
   // End time of the trial or the recording.
   virtual double end_s() const = 0;

@@ -25,7 +25,10 @@ void DefaultRasterizerThreads() {
 
 class Library {
  public:
-  explicit Library(const char* name) : name_(name), handle_(dlopen(name, RTLD_NOW | RTLD_LOCAL)) {
+  // RTLD_NODELETE: Mesa stays mapped until the process exits (it keeps state and threads
+  // behind a destroyed context, and leak reports at exit can then name it).
+  explicit Library(const char* name)
+      : name_(name), handle_(dlopen(name, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE)) {
     if (handle_ == nullptr) {
       const char* e = dlerror();
       error_ = e ? e : "cannot be opened";

@@ -219,6 +219,26 @@ TEST(Render, EveryShippedSceneRenders) {
   fs::remove_all(out);
 }
 
+TEST(Render, ATrialThatEndsEarlyEndsItsFrames) {
+  // fault_rotor_failure crashes at about 4.8 s of its 6 s: frames stop there, the status says so.
+  const fs::path out = fs::temp_directory_path() / "zerog_render_crash";
+  fs::remove_all(out);
+  RenderRequest r;
+  r.input = test::ScenePath("fault_rotor_failure.yaml");
+  r.out = out;
+  r.fps = 10.0;
+  r.width = 96;
+  r.height = 72;
+  r.video = false;
+  r.quiet = true;
+  const Json j = Render(r);
+  EXPECT_EQ(j["trial_status"].get<std::string>().rfind("crashed:", 0), 0u) << j.dump();
+  EXPECT_GT(j["frames"].get<int>(), 40);
+  EXPECT_LT(j["frames"].get<int>(), 60);  // 61 for the whole 6 s
+  EXPECT_LT(j["sim_time_s"].get<double>(), 5.5);
+  fs::remove_all(out);
+}
+
 TEST(Render, VideoWithFfmpegAndFramesOnlyWithout) {
   const fs::path out = fs::temp_directory_path() / "zerog_render_video";
   fs::remove_all(out);
