@@ -94,6 +94,18 @@ std::vector<std::uint8_t> Draw(const SceneSpec& scene, const FrameState& f,
   return rgb;
 }
 
+// A quick render request: a small frame, no progress output.
+RenderRequest SmallRequest(const std::string& input, const fs::path& out, double fps) {
+  RenderRequest r;
+  r.input = input;
+  r.out = out;
+  r.fps = fps;
+  r.width = 96;
+  r.height = 72;
+  r.quiet = true;
+  return r;
+}
+
 TEST(Render, ContextIsCoreProfileOnAFastRasterizer) {
   GlContext& c = Context();
   EXPECT_NE(c.version().find("Core Profile"), std::string::npos) << c.version();
@@ -197,15 +209,9 @@ TEST(Render, EveryShippedSceneRenders) {
   for (const auto& entry : fs::directory_iterator(fs::path(ZEROG_SOURCE_DIR) / "scenes")) {
     if (entry.path().extension() != ".yaml" || IsSweepFile(entry.path().string())) continue;
     fs::remove_all(out);
-    RenderRequest r;
-    r.input = entry.path().string();
-    r.out = out;
-    r.fps = 2.0;
-    r.width = 96;
-    r.height = 72;
+    RenderRequest r = SmallRequest(entry.path().string(), out, 2.0);
     r.until_s = 1.0;
     r.video = false;
-    r.quiet = true;
     const Json j = Render(r);
     EXPECT_EQ(j["frames"], 3) << entry.path();
     int w = 0, h = 0;
@@ -223,14 +229,8 @@ TEST(Render, ATrialThatEndsEarlyEndsItsFrames) {
   // fault_rotor_failure crashes at about 4.8 s of its 6 s: frames stop there, the status says so.
   const fs::path out = fs::temp_directory_path() / "zerog_render_crash";
   fs::remove_all(out);
-  RenderRequest r;
-  r.input = test::ScenePath("fault_rotor_failure.yaml");
-  r.out = out;
-  r.fps = 10.0;
-  r.width = 96;
-  r.height = 72;
+  RenderRequest r = SmallRequest(test::ScenePath("fault_rotor_failure.yaml"), out, 10.0);
   r.video = false;
-  r.quiet = true;
   const Json j = Render(r);
   EXPECT_EQ(j["trial_status"].get<std::string>().rfind("crashed:", 0), 0u) << j.dump();
   EXPECT_GT(j["frames"].get<int>(), 40);
@@ -242,14 +242,8 @@ TEST(Render, ATrialThatEndsEarlyEndsItsFrames) {
 TEST(Render, VideoWithFfmpegAndFramesOnlyWithout) {
   const fs::path out = fs::temp_directory_path() / "zerog_render_video";
   fs::remove_all(out);
-  RenderRequest r;
-  r.input = test::ScenePath("hover.yaml");
-  r.out = out / "with";
-  r.fps = 10.0;
-  r.width = 96;
-  r.height = 72;
+  RenderRequest r = SmallRequest(test::ScenePath("hover.yaml"), out / "with", 10.0);
   r.until_s = 1.0;
-  r.quiet = true;
   if (!FindFfmpeg().empty()) {
     const Json j = Render(r);
     ASSERT_TRUE(j["video"].is_string());
