@@ -257,7 +257,7 @@ void CaptureView::Render(const FrameState& f, const std::string& camera,
   }
 
   r_.Begin(CameraFor(camera, f));
-  const Eigen::Isometry3d X_WC = Pose(f.p_W, f.q_WC.toRotationMatrix());
+  const Eigen::Isometry3d X_WC = Isometry(f.p_W, f.q_WC);
   if (f.has_drone) DrawDrone(f);
   DrawCage(X_WC, kResin, true);
   if (f.ghost_W && scene_.render.ghost) DrawCage(*f.ghost_W, kGhost, false);

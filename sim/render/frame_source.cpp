@@ -65,10 +65,7 @@ bool LiveFrames::At(double t, FrameState& f) {
     for (int i = 0; i < 4; ++i)
       f.rotor_angle_rad[i] = std::fmod(rotor_angle_rad_[i], 2 * std::numbers::pi);
     if (const FreeBody* vb = trial_->virtual_body()) {
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.linear() = vb->state().q_WC.toRotationMatrix();
-      X.translation() = vb->state().p_W;
-      f.ghost_W = X;
+      f.ghost_W = Isometry(vb->state().p_W, vb->state().q_WC);
     }
   } else {
     const FreeBodyState x = ideal_->state();
@@ -204,10 +201,7 @@ bool ReplayFrames::At(double t, FrameState& f) {
     const Quat q(Get(k, "cage_ref_qw"), Get(k, "cage_ref_qx"), Get(k, "cage_ref_qy"),
                  Get(k, "cage_ref_qz"));
     if (p.allFinite() && q.coeffs().allFinite()) {
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.linear() = q.normalized().toRotationMatrix();
-      X.translation() = p;
-      f.ghost_W = X;
+      f.ghost_W = Isometry(p, q);
     }
   }
   if (arm_dof_ > 0) {
