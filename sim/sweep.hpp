@@ -17,6 +17,8 @@
 //       - {key: target.velocity_m_s.0, low: 0.0, high: 0.05}
 //       - {key: target.mass_kg, mean: 0.9, std: 0.05}   # normal only
 //
+// The keys and their rules: SweepSpec (sim/sweep_spec.hpp), read by the scenes' archive.
+//
 // Trial k (0-based) is design point k / repeats, repeat k % repeats; its seed is derived from
 // (sweep seed, k) alone and its random samples from the sweep seed, so a trial's scene never
 // depends on how many jobs run it or in which order.

@@ -92,7 +92,11 @@ void YamlReader::Finish() const {
       Fail(it->first, prefix_.empty() ? "(top level)" : prefix_, Show(it->first) + " is not a key");
     }
     const std::string key = it->first.Scalar();
-    if (!seen_.count(key)) Fail(it->first, Path(key.c_str()), "unknown key");
+    if (seen_.count(key)) continue;
+    std::string known;
+    for (const std::string& k : seen_) known += (known.empty() ? "" : ", ") + k;
+    Fail(it->first, Path(key),
+         list_known_keys_ ? "unknown key (expected one of: " + known + ")" : "unknown key");
   }
 }
 
@@ -145,6 +149,92 @@ void YamlReader::Convert(const YAML::Node& n, const std::string& path, int& v,
   }
   if (!c.Admits(x)) Fail(n, path, Show(n) + " must be " + c.Describe());
   v = x;
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string&, YamlText& v, const Check&) const {
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  v.text = e.c_str();
+}
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, NumberOrList& v,
+                         const Check& c) const {
+  v.list = n.IsSequence();
+  if (!v.list) {
+    v.values.assign(1, 0.0);
+    Convert(n, path, v.values[0], c);
+    return;
+  }
+  v.values.assign(n.size(), 0.0);
+  for (std::size_t i = 0; i < n.size(); ++i)
+    Convert(n[i], path + "[" + std::to_string(i) + "]", v.values[i], c);
+}
+
+namespace {
+
+// "an integer from 1 to 1000000", "an integer >= 1", "a non-negative integer".
+std::string WholeNumberRule(const Check& c) {
+  auto text = [](double x) { return std::to_string(static_cast<long long>(x)); };
+  const bool lo = std::isfinite(c.lo) && c.lo > 0, hi = std::isfinite(c.hi);
+  if (lo && hi) return "an integer from " + text(c.lo) + " to " + text(c.hi);
+  if (lo) return "an integer >= " + text(c.lo);
+  if (hi) return "an integer from 0 to " + text(c.hi);
+  return "a non-negative integer";
+}
+
+}  // namespace
+
+void YamlReader::Convert(const YAML::Node& n, const std::string& path, WholeNumber& v,
+                         const Check& c) const {
+  const std::string& s = n.IsScalar() ? n.Scalar() : std::string();
+  std::uint64_t x = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    // Not plain digits: a number whose value is an integer a double holds exactly.
+    double d = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, d)) {
+      Fail(n, path, Show(n) + " is not a number");
+    }
+    if (!std::isfinite(d)) Fail(n, path, Show(n) + " must be finite");
+    if (d < 0 || d != std::floor(d) || d > 9007199254740992.0) {
+      Fail(n, path, Show(n) + " must be " + WholeNumberRule(c));
+    }
+    x = static_cast<std::uint64_t>(d);
+  }
+  if (!c.Admits(static_cast<double>(x))) Fail(n, path, Show(n) + " must be " + WholeNumberRule(c));
+  v.value = x;
+}
+
+YAML::Node YamlReader::Find(const std::string& dotted, bool* found) const {
+  // "a.b[2].c" reads as "a.b.2.c".
+  std::string key = dotted;
+  for (char& ch : key) {
+    if (ch == '[') ch = '.';
+  }
+  std::erase(key, ']');
+  // The child of a mapping or a list, or an undefined node; const: looking up must not insert.
+  auto child = [](const YAML::Node& here, const std::string& part) -> YAML::Node {
+    if (here && here.IsMap()) return here[part];
+    std::size_t i = 0;
+    const auto r = std::from_chars(part.data(), part.data() + part.size(), i);
+    if (here && here.IsSequence() && r.ec == std::errc() && r.ptr == part.data() + part.size() &&
+        i < here.size()) {
+      return here[i];
+    }
+    return YAML::Node(YAML::NodeType::Undefined);
+  };
+  YAML::Node cur = node_;
+  *found = false;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    const YAML::Node next = child(cur, key.substr(start, dot - start));
+    if (!next) return cur;
+    cur.reset(next);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  *found = true;
+  return cur;
 }
 
 void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource* source) {

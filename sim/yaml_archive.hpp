@@ -18,6 +18,7 @@
 
 #include "robot/settings.hpp"
 #include "sim/scene_error.hpp"
+#include "sim/spec_values.hpp"
 
 namespace zerog {
 
@@ -76,8 +77,26 @@ class YamlReader {
     seen_.insert(key);
     const YAML::Node n = Child(key);
     YamlReader sub(n ? n : YAML::Node(), Path(key), source_);
+    sub.list_known_keys_ = list_known_keys_;
     Visit(sub, s);
     sub.Finish();
+  }
+  // A section that may be absent (kept as it is) or null (reset).
+  template <class S>
+  void Section(const char* key, std::optional<S>& s) {
+    seen_.insert(key);
+    const YAML::Node n = Child(key);
+    if (!n) return;
+    if (n.IsNull()) {
+      s.reset();
+      return;
+    }
+    S v{};
+    YamlReader sub(n, Path(key), source_);
+    sub.list_known_keys_ = list_known_keys_;
+    Visit(sub, v);
+    sub.Finish();
+    s = std::move(v);
   }
 
   template <class S>
@@ -90,28 +109,53 @@ class YamlReader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       S item{};
       YamlReader sub(n[i], Path(key) + "." + std::to_string(i), source_);
+      sub.list_known_keys_ = list_known_keys_;
       if (!n[i].IsMap()) Fail(n[i], sub.prefix_, "expected a mapping");
       Visit(sub, item);
       sub.Finish();
       v.push_back(std::move(item));
     }
   }
-
-  void Require(bool ok, const char* key, const std::string& why) {
-    if (ok) return;
+  // A list that may be absent (kept as it is) or null (reset): `[]` is then not the same as
+  // no list at all.
+  template <class S>
+  void List(const char* key, std::optional<std::vector<S>>& v) {
+    seen_.insert(key);
     const YAML::Node n = Child(key);
-    Fail(n ? n : node_, Path(key), (n ? Show(n) + " " : std::string()) + why);
+    if (!n) return;
+    if (n.IsNull()) {
+      v.reset();
+      return;
+    }
+    std::vector<S> items;
+    List(key, items);
+    v = std::move(items);
+  }
+
+  // `key` may be a dotted path below this section ("axes.2.low", "set[1]"): the message then
+  // names that node's line, or, where the key is absent, the line of the deepest node on its way.
+  void Require(bool ok, const std::string& key, const std::string& why) {
+    if (ok) return;
+    bool found = false;
+    const YAML::Node n = Find(key, &found);
+    Fail(n, Path(key), (found ? Show(n) + " " : std::string()) + why);
   }
 
   // Unknown keys are errors.
   void Finish() const;
+  // Their messages list the keys of the section ("unknown key (expected one of: a, b)"), here
+  // and below: for small schemas such as a sweep file's.
+  void ListKnownKeys() { list_known_keys_ = true; }
 
  private:
   YAML::Node Child(const char* key) const {
     if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     return node_[key];
   }
-  std::string Path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  YAML::Node Find(const std::string& dotted, bool* found) const;
+  std::string Path(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
   static std::string Show(const YAML::Node& n);
   [[noreturn]] void Fail(const YAML::Node& n, const std::string& path,
                          const std::string& why) const;
@@ -122,6 +166,9 @@ class YamlReader {
   void Convert(const YAML::Node& n, const std::string& path, std::uint64_t& v,
                const Check& c) const;
   void Convert(const YAML::Node& n, const std::string& path, int& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, YamlText& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, NumberOrList& v, const Check& c) const;
+  void Convert(const YAML::Node& n, const std::string& path, WholeNumber& v, const Check& c) const;
   template <std::size_t N>
   void Convert(const YAML::Node& n, const std::string& path, std::array<double, N>& v,
                const Check& c) const {
@@ -135,6 +182,15 @@ class YamlReader {
                const Check& c) const {
     if (!n.IsSequence()) Fail(n, path, Show(n) + " must be a list of numbers");
     v.assign(n.size(), 0.0);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
+  }
+  // A list of strings or of YAML values (a list of numbers is the overload above).
+  template <class T>
+  void Convert(const YAML::Node& n, const std::string& path, std::vector<T>& v,
+               const Check& c) const {
+    if (!n.IsSequence()) Fail(n, path, Show(n) + " must be a list");
+    v.assign(n.size(), T{});
     for (std::size_t i = 0; i < n.size(); ++i)
       Convert(n[i], path + "[" + std::to_string(i) + "]", v[i], c);
   }
@@ -170,6 +226,7 @@ class YamlReader {
   std::string prefix_;
   const YamlSource* source_;
   std::set<std::string> seen_;
+  bool list_known_keys_{false};
 };
 
 class YamlWriter {
@@ -242,7 +299,7 @@ class YamlWriter {
     }
     out_ << YAML::EndSeq;
   }
-  void Require(bool, const char*, const std::string&) {}
+  void Require(bool, const std::string&, const std::string&) {}
 
  private:
   YAML::Emitter& out_;

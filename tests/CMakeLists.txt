@@ -36,6 +36,14 @@ zerog_test_executable(sim_tests
   sim/scene_test.cpp
   sim/trial_test.cpp)
 
+# Sweep files and the generated key reference (docs/scene_keys.md): the parsers alone.
+add_executable(spec_tests sim/keys_test.cpp sim/sweep_test.cpp)
+target_link_libraries(spec_tests PRIVATE zerog::scene GTest::gtest_main)
+target_compile_definitions(spec_tests PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(spec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+zerog_warnings(spec_tests)
+gtest_discover_tests(spec_tests DISCOVERY_TIMEOUT 60)
+
 # Rendering (sim/render/). Mesa's own allocations left at exit (LLVM's JIT, the driver) are not
 # ours to report: LeakSanitizer suppresses leaks whose stack is entirely inside those libraries.
 add_executable(render_tests sim/render/mesh_test.cpp sim/render/render_test.cpp)

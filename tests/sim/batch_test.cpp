@@ -95,7 +95,7 @@ TEST(Sweep, ErrorsNameFileLineAndKey) {
   EXPECT_NE(unknown.find("probe.sped_m_s: unknown key"), std::string::npos) << unknown;
   EXPECT_NE(message("base: probe_impact.yaml\nrandom: {count: 3, axes: [{key: probe.speed_m_s, "
                     "low: 1, high: 0}]}\n")
-                .find("low must not exceed high"),
+                .find("random.axes.0.low: '1' must not exceed high"),
             std::string::npos);
 }
 
@@ -111,18 +111,25 @@ TEST(Sweep, MalformedInputIsASceneErrorNamingTheKey) {
     return std::string("no error");
   };
   const std::string base = "base: probe_impact.yaml\n";
-  EXPECT_NE(message(base + "grid:\n  - {key: probe.speed_m_s, range: {from: 0.1, to: 0.2, "
-                           "steps: 2, log: tstdrue}}\n")
-                .find("inline_sweep.yaml:3: grid.0.range.log: 'tstdrue' expected true or false"),
+  EXPECT_NE(
+      message(base + "grid:\n  - {key: probe.speed_m_s, range: {from: 0.1, to: 0.2, "
+                     "steps: 2, log: tstdrue}}\n")
+          .find(
+              "inline_sweep.yaml:3: grid.0.range.log: 'tstdrue' is not a boolean (true or false)"),
+      std::string::npos);
+  EXPECT_NE(message(base + "name: [a]\n").find("inline_sweep.yaml:2: name: '[a]' is not a string"),
             std::string::npos);
-  EXPECT_NE(message(base + "name: [a]\n").find("inline_sweep.yaml:2: name: expected a string"),
+  EXPECT_NE(
+      message(base + "mode: {a: 1}\n").find("mode: '{a: 1}' is not one of: emulated, ideal, both"),
+      std::string::npos);
+  EXPECT_NE(
+      message(base + "set: [[duration_s=1]]\n").find("set[0]: '[duration_s=1]' is not a string"),
+      std::string::npos);
+  EXPECT_NE(message(base + "grid:\n  - {key: [a], values: [1]}\n")
+                .find("grid.0.key: '[a]' is not a string"),
             std::string::npos);
-  EXPECT_NE(message(base + "mode: {a: 1}\n").find("mode: expected a string"), std::string::npos);
-  EXPECT_NE(message(base + "set: [[duration_s=1]]\n").find("set: expected a string"),
+  EXPECT_NE(message(base + "? [a]\n: 1\n").find("(top level): '[a]' is not a key"),
             std::string::npos);
-  EXPECT_NE(message(base + "grid:\n  - {key: [a], values: [1]}\n").find("grid.0.key: expected"),
-            std::string::npos);
-  EXPECT_NE(message(base + "? [a]\n: 1\n").find("keys must be names"), std::string::npos);
   EXPECT_NE(message("base: " + std::string(5000, 'x') + "\n").find("no such scene file"),
             std::string::npos);
   // A seed past 2^64 was a float-to-integer overflow; one past 2^53 was silently rounded.

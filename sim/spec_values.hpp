@@ -1,0 +1,31 @@
+// Value types a spec may use besides numbers, integers, booleans, strings, arrays and vectors
+// (robot/settings.hpp): what sweep files need. The archives of sim/yaml_archive.hpp and
+// sim/key_reference.hpp know them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace zerog {
+
+// Any YAML value, kept as its flow text (`0.1`, `[0.0, 2.5, 3.8]`, `"abc"` as written): what a
+// sweep axis passes on to `--set` unchanged.
+struct YamlText {
+  std::string text;
+};
+
+// A number or a list of numbers; `list` says which was written (`0.1` or `[0.1]`).
+struct NumberOrList {
+  std::vector<double> values;
+  bool list{false};
+};
+
+// A non-negative integer that may also be written as a number with an integer value (`3.0`,
+// `1e3`): digits are read exactly (up to 2^64 - 1), other spellings up to 2^53, the largest
+// integer a double holds exactly.
+struct WholeNumber {
+  std::uint64_t value{0};
+};
+
+}  // namespace zerog
