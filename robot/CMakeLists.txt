@@ -9,7 +9,8 @@ add_library(zerog_robot
   rotors.cpp
   sensors.cpp
   servo.cpp
-  settings.cpp)
+  settings.cpp
+  zero_g_emulator.cpp)
 add_library(zerog::robot ALIAS zerog_robot)
 target_include_directories(zerog_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(zerog_robot PUBLIC Eigen3::Eigen zerog::bullet)

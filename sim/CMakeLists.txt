@@ -9,16 +9,23 @@ target_link_libraries(zerog_scene PUBLIC zerog::robot zerog::arm yaml-cpp nlohma
 zerog_warnings(zerog_scene)
 
 add_library(zerog_sim
+  actors.cpp
   arm_rig.cpp
   batch.cpp
   cage_contacts.cpp
   contact.cpp
+  divergence_guard.cpp
+  fault_injector.cpp
   faults.cpp
   ideal.cpp
   probe.cpp
+  recorder.cpp
   run.cpp
   run_writer.cpp
+  script_runner.cpp
   trial.cpp
+  trial_base.cpp
+  trial_metrics.cpp
   world.cpp)
 add_library(zerog::sim ALIAS zerog_sim)
 target_link_libraries(zerog_sim PUBLIC zerog::scene zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json fcl)

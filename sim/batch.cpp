@@ -38,9 +38,9 @@ void Flatten(const Json& j, const std::string& prefix, Json& out) {
   }
 }
 
+// The outcome's name of a result line's status (lines may come from an earlier, resumed run).
 std::string StatusClass(const std::string& status) {
-  const auto colon = status.find(':');
-  return colon == std::string::npos ? status : status.substr(0, colon);
+  return OutcomeName(TrialStatus::FromText(status).outcome);
 }
 
 // One line appended with a single write and made durable before the next trial is recorded.
@@ -262,7 +262,7 @@ std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
     figures.erase("status");
     figures.erase("seed");  // the trial's own, already on the line
   } catch (const std::exception& e) {
-    j["status"] = std::string("failed: ") + e.what();
+    j["status"] = TrialStatus{Outcome::kFailed, e.what()}.Text();
   }
   j["figures"] = figures;
   return j.dump();

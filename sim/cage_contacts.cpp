@@ -5,8 +5,7 @@
 
 namespace zerog {
 
-CageContacts::CageContacts(const SceneSpec& scene)
-    : arm_spec_(scene.arm), spec_(scene.contact), dt_s_(scene.physics.dt_s) {
+CageContacts::CageContacts(const SceneSpec& scene) : spec_(scene.contact) {
   world_.AddSphere(kCage, scene.drone.airframe.cage_radius_m);
   world_.SetGroup(kCage, kTargetGroup);
   const FixtureSpec& f = scene.drone.fixture;
@@ -29,14 +28,10 @@ CageContacts::CageContacts(const SceneSpec& scene)
     }
     world_.SetGroup(kFixture, kTargetGroup);
   }
-  if (scene.probe.enabled) {
-    probe_.emplace(scene.probe);
-    world_.AddSphere(kProbe, scene.probe.radius_m);
-  }
-  if (scene.arm.enabled) arm_ = std::make_unique<ArmRig>(scene, world_);
+  actors_ = std::make_unique<Actors>(scene, world_);
   target_radius_m_ = std::max(world_.BoundingRadius(kCage), world_.BoundingRadius(kFixture));
-  if (arm_) {
-    for (const ArmRig::BodyPose& b : arm_->body_poses()) {
+  if (const ArmRig* arm = actors_->arm()) {
+    for (const ArmRig::BodyPose& b : arm->body_poses()) {
       arm_radii_m_.push_back({b.body, world_.BoundingRadius(b.body)});
     }
   }
@@ -44,40 +39,31 @@ CageContacts::CageContacts(const SceneSpec& scene)
 
 CageContacts::~CageContacts() = default;
 
-const std::string& CageContacts::abort_reason() const {
-  static const std::string none;
-  return arm_ ? arm_->planner().abort_reason() : none;
-}
-
-void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v, const Vec3& w) {
+void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Vec3& w) {
   force_W_.setZero();
   torque_W_.setZero();
   in_contact_ = false;
   points_.clear();
-  if (!probe_ && !arm_) return;
+  if (!actors_->any()) return;
   const Eigen::Isometry3d X_WC = Isometry(p, q);
   const Eigen::Isometry3d X_WF = X_WC * X_CF_;
   world_.SetBodyPose(kCage, p, q);
   world_.SetBodyPose(kFixture, p, q);
-  if (probe_) {
-    probe_->At(t, probe_p_, probe_v_);
-    world_.SetBodyPose(kProbe, probe_p_, Quat::Identity());
-  }
-  if (arm_) {
-    feedback_.envelope_ok = envelope_ok_;
-    feedback_.envelope_what = envelope_what_;
-    arm_->Step(t, dt_s_, X_WF, feedback_);
-  }
+  ArmRig* arm = actors_->arm();
+  const bool has_probe = actors_->has_probe();
+  const Vec3& probe_p = actors_->probe_p_W();
+  const Vec3& probe_v = actors_->probe_v_W();
 
   // Forces: on the cage (about its centre) and, equal and opposite, on the arm (about the tool).
   Vec3 f_arm = Vec3::Zero(), tau_arm = Vec3::Zero();
-  const Vec3 p_T = arm_ ? Vec3(arm_->X_WT().translation()) : Vec3::Zero();
-  double pad[2] = {0.0, 0.0};
-  bool pad_touches[2] = {false, false};  // a finger's shape overlaps the fixture this step
+  const Vec3 p_T = arm ? Vec3(arm->X_WT().translation()) : Vec3::Zero();
+  ContactFindings found;
+  double* pad = found.pad_normal_N;
+  bool* pad_touches = found.pad_touches;  // a finger's shape overlaps the fixture this step
   // Far apart (only the arm, and every arm body's sphere clear of the target's): no contact.
-  bool far = arm_ && !probe_;
+  bool far = arm && !has_probe;
   if (far) {
-    const auto& poses = arm_->body_poses();
+    const auto& poses = arm->body_poses();
     for (std::size_t i = 0; i < poses.size() && far; ++i) {
       const double gap = (poses[i].X_W.translation() - p).norm() - arm_radii_m_[i].second;
       far = gap > target_radius_m_ + 1e-3;
@@ -97,14 +83,14 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
     }
     const Vec3 r = c.point_W - p;
     const Vec3 v_cage_point = v + w.cross(r);
-    const Vec3 v_other = c.body_b == kProbe ? probe_v_ : arm_->PointVelocity(c.body_b, c.point_W);
+    const Vec3 v_other = c.body_b == kProbe ? probe_v : arm->PointVelocity(c.body_b, c.point_W);
     rank = (c.shape_a == prev_a && c.shape_b == prev_b) ? rank + 1 : 0;
     prev_a = c.shape_a;
     prev_b = c.shape_b;
     ContactForce f;
     if (spec_.friction_model == FrictionModel::kAnchored) {
       const Eigen::Isometry3d X_Wb =
-          c.body_b == kProbe ? Isometry(probe_p_, Quat::Identity()) : arm_->PoseOf(c.body_b);
+          c.body_b == kProbe ? Isometry(probe_p, Quat::Identity()) : arm->PoseOf(c.body_b);
       f = anchors_.Force(spec_, c, rank, X_WC, X_Wb, v_cage_point, v_other);
     } else {
       f = ContactLaw(spec_, c, v_cage_point, v_other);
@@ -114,11 +100,11 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
     if (f.normal_N > 0.0) points_.push_back({c.point_W, on_cage});
     torque_W_ += r.cross(on_cage);
     in_contact_ = in_contact_ || f.normal_N > 0.0;
-    if (arm_ && c.body_b != kProbe) {
+    if (arm && c.body_b != kProbe) {
       f_arm += f.force_on_b_W;
       tau_arm += (c.point_W - p_T).cross(f.force_on_b_W);
       for (int k = 0; k < 2; ++k) {
-        if (c.body_b == arm_->finger_body(k) && c.body_a == kFixture) {
+        if (c.body_b == arm->finger_body(k) && c.body_a == kFixture) {
           pad[k] += f.normal_N;
           pad_touches[k] = true;
         }
@@ -126,46 +112,13 @@ void CageContacts::Compute(double t, const Vec3& p, const Quat& q, const Vec3& v
     }
   }
   anchors_.EndStep();
-  last_v_W_ = v;
-  last_w_W_ = w;
-  if (!arm_) return;
-
-  pad_force_N_[0] = pad[0];
-  pad_force_N_[1] = pad[1];
-  const CapturePhase phase = arm_->planner().phase();
-  enclosed_ = false;
-  if (phase >= CapturePhase::kGrasp && phase <= CapturePhase::kRest) {
-    double d[2];
-    // Overlapping shapes are at distance ≤ 0, within any tolerance: the distance query (GJK,
-    // a sixth of a held step's time) only for a finger that does not touch.
-    for (int k = 0; k < 2; ++k) {
-      d[k] = pad_touches[k] ? 0.0 : world_.Distance(arm_->finger_body(k), kFixture);
-    }
-    enclosed_ =
-        arm_->enclosure().Enclosed(arm_->X_WT(), X_WF, d, arm_spec_.gripper.touch_tolerance_m);
-  }
-  feedback_.enclosed = enclosed_;
-  feedback_.pad_force_N = 0.5 * (pad[0] + pad[1]);
-  feedback_.force_on_tool_W = f_arm;
-  feedback_.torque_on_tool_W = tau_arm;
-  feedback_.cage_force_N = force_W_.norm();
-  feedback_.cage_torque_Nm = torque_W_.norm();
-  feedback_.in_contact = in_contact_;
-  peak_grip_N_ = std::max(peak_grip_N_, feedback_.pad_force_N);
-
-  if (phase == CapturePhase::kHold) {
-    // Relative motion of the fixture against the tool while held.
-    const Vec3 v_F = v + w.cross(X_WF.translation() - p);
-    const Vec6& V_T = arm_->V_WT();
-    const Vec3 v_T_at_F = V_T.head<3>() + V_T.tail<3>().cross(X_WF.translation() - p_T);
-    hold_rel_v_sum_ += (v_F - v_T_at_F).norm();
-    hold_rel_w_sum_ += (w - V_T.tail<3>()).norm();
-    ++hold_samples_;
-  }
+  found.force_on_arm_W = f_arm;
+  found.torque_on_arm_W = tau_arm;
+  actors_->AfterContact(found, force_W_, torque_W_, in_contact_, p, v, w, X_WF, world_);
 }
 
 void CageContacts::Account(double t, double dt, std::vector<Json>& events) {
-  const char* with = probe_ ? "probe" : "arm";
+  const char* with = actors_->has_probe() ? "probe" : "arm";
   if (in_contact_ && !was_in_contact_) {
     episodes_.push_back({t - dt, -1.0, 0.0, Vec3::Zero()});
     events.push_back({{"t_s", t - dt}, {"type", "contact_start"}, {"with", with}});
@@ -186,21 +139,12 @@ void CageContacts::Account(double t, double dt, std::vector<Json>& events) {
                       {"impulse_Ns", e.impulse_Ns.norm()}});
   }
   was_in_contact_ = in_contact_;
-  if (!arm_) return;
-  for (const CapturePlanner::Transition& tr : arm_->planner().TakeTransitions()) {
-    Json e{
-        {"t_s", tr.t_s}, {"type", "phase"}, {"from", PhaseName(tr.from)}, {"to", PhaseName(tr.to)}};
-    if (tr.from == tr.to) e["type"] = "planner";
-    if (!tr.note.empty()) e["note"] = tr.note;
-    if (tr.to == CapturePhase::kHold && tr.from == CapturePhase::kGrasp) e["type"] = "capture";
-    if (tr.to == CapturePhase::kAborted) e["type"] = "abort";
-    events.push_back(std::move(e));
-  }
+  actors_->Account(events);
 }
 
 Json CageContacts::Summary() const {
   Json j;
-  if (!probe_ && !arm_) {
+  if (!actors_->any()) {
     return {{"count", nullptr},
             {"peak_force_N", nullptr},
             {"impulse_Ns", nullptr},
@@ -217,9 +161,9 @@ Json CageContacts::Summary() const {
   j["count"] = episodes_.size();
   j["peak_force_N"] = any ? Json(peak) : Json(nullptr);
   j["impulse_Ns"] = any ? Json(impulse.norm()) : Json(nullptr);
-  if (arm_) {
+  if (actors_->has_arm()) {
     // Rebounds: contacts that ended (the target bounced off) before the capture closed on it.
-    const double closed = arm_->planner().captured_s().value_or(1e300);
+    const double closed = actors_->captured_s().value_or(1e300);
     int rebounds = 0;
     for (const Episode& e : episodes_) rebounds += (e.end_s >= 0.0 && e.end_s < closed) ? 1 : 0;
     j["rebounds"] = any ? Json(rebounds) : Json(nullptr);
@@ -228,36 +172,6 @@ Json CageContacts::Summary() const {
     j["rebounds"] = any ? Json(episodes_.size() - 1) : Json(nullptr);
   }
   j["first_s"] = any ? Json(episodes_.front().start_s) : Json(nullptr);
-  return j;
-}
-
-Json CageContacts::CaptureSummary() const {
-  Json j;
-  if (!arm_) {
-    for (const char* k : {"captured", "time_s", "residual_lin_vel_m_s", "residual_ang_vel_deg_s",
-                          "phase", "abort_reason"}) {
-      j[k] = nullptr;
-    }
-    return j;
-  }
-  const CapturePlanner& p = arm_->planner();
-  const auto captured = p.captured_s();
-  j["captured"] = captured.has_value();
-  // From the start of the capture (arm.start_s) to the confirmed grasp.
-  j["time_s"] = captured ? Json(*captured - arm_spec_.start_s) : Json(nullptr);
-  j["captured_at_s"] = captured ? Json(*captured) : Json(nullptr);
-  const bool held = hold_samples_ > 0;
-  j["residual_lin_vel_m_s"] = held ? Json(hold_rel_v_sum_ / hold_samples_) : Json(nullptr);
-  j["residual_ang_vel_deg_s"] =
-      held ? Json(RadToDeg(hold_rel_w_sum_ / hold_samples_)) : Json(nullptr);
-  j["phase"] = PhaseName(p.phase());
-  j["abort_reason"] = p.abort_reason().empty() ? Json(nullptr) : Json(p.abort_reason());
-  j["detumbled"] = captured ? Json(p.rest_s().has_value()) : Json(nullptr);
-  j["rest_at_s"] = p.rest_s() ? Json(*p.rest_s()) : Json(nullptr);
-  j["final_speed_m_s"] = captured ? Json(last_v_W_.norm()) : Json(nullptr);
-  j["final_rate_deg_s"] = captured ? Json(RadToDeg(last_w_W_.norm())) : Json(nullptr);
-  j["peak_grip_N"] = captured ? Json(peak_grip_N_) : Json(nullptr);
-  j["arm_singular_time_s"] = arm_->singular_time_s();
   return j;
 }
 

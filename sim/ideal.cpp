@@ -13,12 +13,7 @@
 namespace zerog {
 
 IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesystem::path>& out)
-    : scene_(scene),
-      dt_s_(scene.physics.dt_s),
-      total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)),
-      log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")),
-      contacts_(scene) {
-  wall_start_ = std::chrono::steady_clock::now();
+    : TrialBase(scene, RunMode::kIdeal, out) {
   for (const ScriptEntry& e : scene.script) {
     if (e.mode == FlightMode::kEmulate) {
       release_s_ = e.t_s;
@@ -47,10 +42,6 @@ IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesyst
   body_->setActivationState(DISABLE_DEACTIVATION);
   world_->bullet()->addRigidBody(body_.get());
 
-  if (out) {
-    writer_ = std::make_unique<RunWriter>(*out);
-    writer_->WriteSceneEcho(SceneToYaml(scene_));
-  }
   Log();
 }
 
@@ -78,42 +69,20 @@ double IdealTrial::KineticEnergy_J() const {
 }
 
 void IdealTrial::CheckDivergence() {
+  using G = DivergenceGuard;
   const FreeBodyState x = state();
-  auto num = [](double v) {
-    std::ostringstream os;
-    os << v;
-    return os.str();
-  };
-  std::string what;
-  // The same limits and wording as the emulated trial's guard (sim/trial.cpp), the contact (the
-  // step's input) before the body it drove.
-  auto vec = [&](const char* body, const char* quantity, const Vec3& v, const char* unit,
-                 double limit) {
-    if (!what.empty()) return;
-    std::ostringstream os;
-    if (!v.allFinite()) {
-      os << body << ": " << quantity << " = (" << v.x() << ", " << v.y() << ", " << v.z() << ") "
-         << unit << " is not finite";
-    } else if (v.norm() > limit) {
-      os << body << ": |" << quantity << "| = " << v.norm() << " " << unit << " exceeds " << limit
-         << " " << unit;
-    }
-    what = os.str();
-  };
-  const double inf = std::numeric_limits<double>::infinity();
-  vec("contact", "force_W", contacts_.force_W(), "N", 1e5);
-  vec("contact", "torque_W", contacts_.torque_W(), "N m", 1e4);
-  vec("ideal body", "p_W", x.p_W, "m", inf);
-  vec("ideal body", "v_W", x.v_W, "m/s", 100.0);
-  vec("ideal body", "w_C", x.w_C, "rad/s", 500.0);
-  if (what.empty()) return;
-  diverged_ = true;
-  status_ = "diverged: step " + std::to_string(step_) + " (t = " + num(time_s()) + " s), " + what;
-  if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "diverged"}, {"reason", status_}});
+  guard_.Begin(step_, time_s());
+  // The contact (the step's input) before the body it drove.
+  guard_.Vector("contact", "force_W", contacts_.force_W(), "N", G::kMaxContactForce_N);
+  guard_.Vector("contact", "torque_W", contacts_.torque_W(), "N m", G::kMaxContactTorque_Nm);
+  guard_.Vector("ideal body", "p_W", x.p_W, "m", G::kUnbounded);
+  guard_.Vector("ideal body", "v_W", x.v_W, "m/s", G::kMaxSpeed_m_s);
+  guard_.Vector("ideal body", "w_C", x.w_C, "rad/s", G::kMaxRate_rad_s);
+  if (guard_.failed()) Diverged();
 }
 
 bool IdealTrial::Step() {
-  if (aborted_ || diverged_ || step_ >= total_steps_) return false;
+  if (!status_.ok() || step_ >= total_steps_) return false;
   if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
     const FreeBody initial = FreeBody::FromSpec(scene_.target);
     body_->setLinearVelocity(ToBt(initial.state().v_W));
@@ -121,13 +90,15 @@ bool IdealTrial::Step() {
     released_ = true;
     H0_W_ = AngularMomentum_W();
     T0_J_ = KineticEnergy_J();
-    if (writer_) writer_->WriteEvent({{"t_s", time_s()}, {"type", "release"}});
+    Event({{"t_s", time_s()}, {"type", "release"}});
   }
   {
     // The arm runs on the same clock as in the emulated trial; before the release the body
     // waits at its initial pose and contact does not move it.
     const FreeBodyState x = state();
-    contacts_.Compute(time_s(), x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C);
+    Actors& actors = contacts_.actors();
+    actors.Step(time_s(), dt_s_, contacts_.X_WF(x.p_W, x.q_WC));
+    contacts_.Compute(x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C);
   }
   if (released_) {
     const FreeBodyState x = state();
@@ -140,21 +111,11 @@ bool IdealTrial::Step() {
     world_->Step();
   }
   ++step_;
-  {
-    std::vector<Json> events;
-    contacts_.Account(time_s(), dt_s_, events);
-    for (auto& e : events) {
-      if (writer_) writer_->WriteEvent(e);
-    }
-  }
+  // Contact events; an abort of the capture ends the trial (after the guard has looked: a
+  // divergence in the same step names the trial's end).
+  AccountContacts();
   CheckDivergence();
-  if (diverged_) {
-    Log();
-    return false;
-  }
-  if (!contacts_.abort_reason().empty()) {
-    aborted_ = true;
-    status_ = "aborted: " + contacts_.abort_reason();
+  if (!status_.ok()) {
     Log();
     return false;
   }
@@ -172,78 +133,57 @@ void IdealTrial::Log() {
   Quat q = x.q_WC;
   if (!cage_log_.empty() && q.coeffs().dot(cage_log_.back().q_WC.coeffs()) < 0) q.coeffs() *= -1;
   const Vec3 w = q * x.w_C;
-  cage_log_.push_back({time_s(), x.p_W, q, x.v_W, w});
-  if (!writer_) return;
+  LogCage(x.p_W, q, x.v_W, w);
+  if (!recorder_.active()) return;
   const Vec3& f = contacts_.force_W();
   const Vec3& tq = contacts_.torque_W();
-  std::size_t n = 0;
-  auto col = [&](const char* name, double value) {
-    if (log_names_.size() <= n) log_names_.emplace_back(name);
-    if (log_row_.size() <= n) log_row_.push_back(0.0);
-    log_row_[n++] = value;
-  };
-  col("t_s", time_s());
-  col("cage_x_m", x.p_W.x());
-  col("cage_y_m", x.p_W.y());
-  col("cage_z_m", x.p_W.z());
-  col("cage_qw", q.w());
-  col("cage_qx", q.x());
-  col("cage_qy", q.y());
-  col("cage_qz", q.z());
-  col("cage_vx_m_s", x.v_W.x());
-  col("cage_vy_m_s", x.v_W.y());
-  col("cage_vz_m_s", x.v_W.z());
-  col("cage_wx_rad_s", w.x());
-  col("cage_wy_rad_s", w.y());
-  col("cage_wz_rad_s", w.z());
-  col("fc_x_N", f.x());
-  col("fc_y_N", f.y());
-  col("fc_z_N", f.z());
-  col("tc_x_Nm", tq.x());
-  col("tc_y_Nm", tq.y());
-  col("tc_z_Nm", tq.z());
-  col("energy_real_J", energy_J_);
-  contacts_.Columns(col);
-  if (!header_written_) {
-    writer_->WriteHeader(log_names_);
-    header_written_ = true;
-  }
-  writer_->WriteRow(log_row_.data(), n);
+  recorder_.Row([&](auto& col) {
+    col("t_s", time_s());
+    col("cage_x_m", x.p_W.x());
+    col("cage_y_m", x.p_W.y());
+    col("cage_z_m", x.p_W.z());
+    col("cage_qw", q.w());
+    col("cage_qx", q.x());
+    col("cage_qy", q.y());
+    col("cage_qz", q.z());
+    col("cage_vx_m_s", x.v_W.x());
+    col("cage_vy_m_s", x.v_W.y());
+    col("cage_vz_m_s", x.v_W.z());
+    col("cage_wx_rad_s", w.x());
+    col("cage_wy_rad_s", w.y());
+    col("cage_wz_rad_s", w.z());
+    col("fc_x_N", f.x());
+    col("fc_y_N", f.y());
+    col("fc_z_N", f.z());
+    col("tc_x_Nm", tq.x());
+    col("tc_y_Nm", tq.y());
+    col("tc_z_Nm", tq.z());
+    col("energy_real_J", energy_J_);
+    actors().Columns(col);
+  });
   for (const CageContacts::PointForce& c : contacts_.points()) {
-    writer_->WriteContact(time_s(), c.point_W.data(), c.force_on_cage_W.data());
+    recorder_.Contact(time_s(), c.point_W.data(), c.force_on_cage_W.data());
   }
 }
 
 Json IdealTrial::Run() {
   while (Step()) {
   }
-  Json j;
-  j["status"] = status_;
-  j["mode"] = "ideal";
-  j["scene"] = scene_.name;
-  j["seed"] = scene_.seed;
-  j["sim_time_s"] = time_s();
-  j["wall_time_s"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-  j["steps"] = step_;
+  Json j = SummaryHead();
   j["release_s"] = release_s_;
   // How well Bullet's integrator keeps the invariants of torque-free motion.
   // Drifts are those of torque-free motion, counted until the first contact.
   j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
                 {"kinetic_energy_drift_rel", max_t_drift_}};
   j["contact"] = contacts_.Summary();
-  if ((contacts_.has_probe() || contacts_.has_arm())) j["contact"]["energy_real_J"] = energy_J_;
-  j["capture"] = contacts_.CaptureSummary();
-  if (writer_) {
-    writer_->WriteEvent({{"t_s", time_s()}, {"type", "end"}, {"status", status_}});
-    writer_->WriteSummary(j);
-  }
+  if (actors().any()) j["contact"]["energy_real_J"] = energy_J_;
+  j["capture"] = actors().CaptureSummary();
+  Finish(j);
   return j;
 }
 
-PoseComparison CompareCageLogs(const std::vector<Trial::CageSample>& a,
-                               const std::vector<Trial::CageSample>& b, double from_s,
-                               double to_s) {
+PoseComparison CompareCageLogs(const std::vector<CageSample>& a, const std::vector<CageSample>& b,
+                               double from_s, double to_s) {
   PoseComparison c;
   double sp = 0.0, sa = 0.0;
   const std::size_t n = std::min(a.size(), b.size());

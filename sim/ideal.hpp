@@ -6,7 +6,6 @@
 // BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY set, which is set here.
 #pragma once
 
-#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -16,7 +15,7 @@
 #include "sim/cage_contacts.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
-#include "sim/trial.hpp"
+#include "sim/trial_base.hpp"
 #include "sim/world.hpp"
 
 class btCollisionShape;
@@ -24,55 +23,35 @@ class btRigidBody;
 
 namespace zerog {
 
-class IdealTrial {
+class IdealTrial : public TrialBase {
  public:
   explicit IdealTrial(const SceneSpec& scene,
                       const std::optional<std::filesystem::path>& out_dir = std::nullopt);
-  ~IdealTrial();
+  ~IdealTrial() override;
 
-  bool Step();
-  Json Run();
+  bool Step() override;
+  Json Run() override;
 
-  double time_s() const { return static_cast<double>(step_) * dt_s_; }
   double release_s() const { return release_s_; }
   FreeBodyState state() const;
   Vec3 AngularMomentum_W() const;
   double KineticEnergy_J() const;
-  const std::vector<Trial::CageSample>& cage_log() const { return cage_log_; }
-  const CageContacts& contacts() const { return contacts_; }
-  const std::string& status() const { return status_; }
-  bool diverged() const { return diverged_; }
 
  private:
   void Log();
   // The free body's state and the contact wrench finite and below runaway speeds, every step.
   void CheckDivergence();
 
-  SceneSpec scene_;
-  double dt_s_;
-  std::int64_t total_steps_;
-  int log_every_;
-  std::int64_t step_{0};
   double release_s_{0.0};
   bool released_{false};
-  CageContacts contacts_;
   double energy_J_{0.0};  // work of the contact on the body
   Vec3 inertia_kg_m2_;
   std::unique_ptr<World> world_;
   std::unique_ptr<btCollisionShape> shape_;
   std::unique_ptr<btRigidBody> body_;
-  std::unique_ptr<RunWriter> writer_;
-  std::vector<Trial::CageSample> cage_log_;
-  std::vector<std::string> log_names_;
-  std::vector<double> log_row_;
-  bool header_written_{false};
-  bool aborted_{false};
-  bool diverged_{false};
-  std::string status_{"ok"};
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};
-  std::chrono::steady_clock::time_point wall_start_;
 };
 
 // Cage pose error between two logs sampled at the same instants, over [from_s, to_s).
@@ -83,7 +62,7 @@ struct PoseComparison {
   double att_err_max_deg{0.0};
   int samples{0};
 };
-PoseComparison CompareCageLogs(const std::vector<Trial::CageSample>& a,
-                               const std::vector<Trial::CageSample>& b, double from_s, double to_s);
+PoseComparison CompareCageLogs(const std::vector<CageSample>& a, const std::vector<CageSample>& b,
+                               double from_s, double to_s);
 
 }  // namespace zerog

@@ -18,8 +18,8 @@ struct ContactOutcome {
   int episodes{0};
 };
 
-ContactOutcome Outcome(const std::vector<Trial::CageSample>& log, const CageContacts& contacts,
-                       const SceneSpec& scene) {
+ContactOutcome ContactChange(const std::vector<CageSample>& log, const CageContacts& contacts,
+                             const SceneSpec& scene) {
   ContactOutcome o;
   const auto& ep = contacts.episodes();
   o.episodes = static_cast<int>(ep.size());
@@ -76,18 +76,12 @@ std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::pa
 RunResult RunScene(const SceneSpec& scene, RunMode mode,
                    const std::optional<std::filesystem::path>& out_dir) {
   RunResult r;
-  if (mode == RunMode::kEmulated) {
-    Trial trial(scene, out_dir);
-    r.summary = trial.Run();
-    r.diverged = trial.diverged();
-    r.status = trial.status();
-    return r;
-  }
-  if (mode == RunMode::kIdeal) {
-    IdealTrial ideal(scene, out_dir);
-    r.summary = ideal.Run();
-    r.status = ideal.status();
-    r.diverged = ideal.diverged();
+  if (mode != RunMode::kBoth) {
+    const std::unique_ptr<TrialBase> trial = MakeTrial(scene, mode, out_dir);
+    r.summary = trial->Run();
+    r.diverged = trial->diverged();
+    r.outcome = trial->outcome();
+    r.status = r.outcome.Text();
     return r;
   }
 
@@ -103,14 +97,15 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     if (!cc->episodes().empty()) to = std::min(to, cc->episodes().front().start_s);
   }
   const PoseComparison c = CompareCageLogs(trial.cage_log(), ideal.cage_log(), from, to);
-  const ContactOutcome oe = Outcome(trial.cage_log(), trial.contacts(), scene);
-  const ContactOutcome oi = Outcome(ideal.cage_log(), ideal.contacts(), scene);
+  const ContactOutcome oe = ContactChange(trial.cage_log(), trial.contacts(), scene);
+  const ContactOutcome oi = ContactChange(ideal.cage_log(), ideal.contacts(), scene);
   const bool after = oe.valid && oi.valid;
   auto num = [](bool ok, double v) { return ok ? Json(v) : Json(nullptr); };
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.
   const bool ideal_only_diverged = ideal.diverged() && !trial.diverged();
-  const std::string status = ideal_only_diverged ? ideal.status() : trial.status();
+  const TrialStatus outcome = ideal_only_diverged ? ideal.outcome() : trial.outcome();
+  const std::string status = outcome.Text();
   Json j;
   j["status"] = status;
   j["mode"] = "both";
@@ -176,6 +171,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   }
   r.summary = j;
   r.diverged = trial.diverged() || ideal.diverged();
+  r.outcome = outcome;
   r.status = status;
   return r;
 }

@@ -8,19 +8,19 @@
 #include <optional>
 #include <string>
 
+#include "sim/outcome.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
+#include "sim/trial_base.hpp"
 
 namespace zerog {
-
-enum class RunMode { kEmulated, kIdeal, kBoth };
-inline const EnumNames<RunMode> kRunModeNames = {
-    {"emulated", RunMode::kEmulated}, {"ideal", RunMode::kIdeal}, {"both", RunMode::kBoth}};
 
 struct RunResult {
   Json summary;
   bool diverged{false};
-  std::string status;
+  TrialStatus outcome;  // how the run ended (in mode both: the emulated trial, or the ideal
+                        // one's divergence)
+  std::string status;   // outcome.Text(), as in summary.json
 };
 
 RunResult RunScene(const SceneSpec& scene, RunMode mode,

@@ -14,6 +14,7 @@
 #include "robot/free_body.hpp"
 #include "robot/sensors.hpp"
 #include "robot/settings.hpp"
+#include "robot/zero_g_emulator.hpp"
 #include "sim/contact.hpp"
 #include "sim/faults.hpp"
 #include "sim/probe.hpp"
@@ -25,16 +26,6 @@ struct PhysicsSpec {
   double dt_s{0.001};  // fixed step; ≥ 1 kHz by default
   double gravity_m_s2{9.81};
   double floor_friction{0.8};
-};
-struct EmulationSpec {
-  // Time-domain passivity control on the admittance loop: when the observer sees the virtual
-  // body gaining energy the contact did not deliver, a damping force on the virtual body takes
-  // it out again (up to max_passivity_damping_Ns_m).
-  bool passivity_control{false};
-  double max_passivity_damping_Ns_m{50.0};
-  // Below this angle between the cage x axis and the plane normal to the vehicle's yaw axis
-  // (the gimbal-lock neighbourhood of the allocator) the yaw is held and the violation logged.
-  double lock_threshold_deg{5.0};
 };
 struct LogSpec {
   double rate_hz{100.0};  // rows of timeseries.csv per second

@@ -1,0 +1,158 @@
+#include "robot/zero_g_emulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace zerog {
+
+ZeroGEmulator::ZeroGEmulator(const EmulationSpec& spec, const ServoSpec& servo1,
+                             const ServoSpec& servo2, const VehicleLimits& limits, double dt_s)
+    : spec_(spec),
+      limits_(limits),
+      dt_s_(dt_s),
+      allocator_(servo1, servo2, DegToRad(spec.lock_threshold_deg)) {}
+
+void ZeroGEmulator::Release(const TargetSpec& target, const References& refs) {
+  // The allocator starts from the commands in force, so its first solution is the nearby branch.
+  virtual_ = FreeBody::FromSpec(target);
+  alloc_ = {};
+  alloc_.yaw_rad = refs.yaw_rad;
+  alloc_.alpha_rad = refs.servo_rad[0];
+  alloc_.beta_rad = refs.servo_rad[1];
+  prev_servo_ref_ = refs.servo_rad;
+  prev_yaw_ref_ = refs.yaw_rad;
+}
+
+void ZeroGEmulator::SetReferences(const Vec3& force_C, const Euler& tilt, References& refs) {
+  const FreeBodyState& vb = virtual_->state();
+  refs.p_W = vb.p_W;
+  refs.v_W = vb.v_W;
+  // The contact already pushes the real vehicle (it is a free-flying mass, not a stiff
+  // robot): the rotors must supply only what the contact does not, m_v a_v − F = (m − m_v)/m_v F
+  // per unit vehicle mass. Feeding a_v whole would count the contact twice.
+  refs.a_W = virtual_->a_W() - virtual_->state().q_WC * force_C / limits_.vehicle_mass_kg;
+  alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), tilt.roll_rad, tilt.pitch_rad, alloc_);
+  refs.yaw_rad = alloc_.yaw_rad;
+  refs.servo_rad = {alloc_.alpha_rad, alloc_.beta_rad};
+}
+
+void ZeroGEmulator::AddRealWork(const Vec3& force_W, const Vec3& torque_W, const Vec3& v_W,
+                                const Vec3& w_cage_W) {
+  energy_real_J_ += (force_W.dot(v_W) + torque_W.dot(w_cage_W)) * dt_s_;
+}
+
+void ZeroGEmulator::Admittance(const Vec3& force_C, const Vec3& torque_C, bool no_contact,
+                               bool track_phantom) {
+  const FreeBodyState& vb = virtual_->state();
+  // The sensor frame is the real cage's; the virtual body's stands in for it (the two agree to
+  // the tracking error, cage.att_err_rms_deg).
+  const Vec3 F_W = vb.q_WC * force_C;
+  const Vec3 tau_C = torque_C;
+  const double into_virtual = (F_W.dot(vb.v_W) + tau_C.dot(vb.w_C)) * dt_s_;
+  energy_virtual_J_ += into_virtual;
+  // Passivity observer: energy the virtual body received beyond the work the contact did on the
+  // real cage (energy_real_J_, from the contact model: the testbed knows the true wrench, a lab
+  // rig would estimate it at the sensor port). Delay and filtering of the sensed force make it
+  // positive over an impact: the emulator then creates energy.
+  observer_J_ = energy_virtual_J_ - energy_real_J_ - dissipated_J_;
+  created_J_ = std::max(created_J_, energy_virtual_J_ - energy_real_J_);
+  // Passivity controller: a damping wrench on the virtual body, F = −α v and τ = −α ℓ² ω (ℓ the
+  // cage radius, so one α in N·s/m damps both), just large enough to take out what the
+  // observer says was created, α ≤ max_passivity_damping_Ns_m.
+  Vec3 F_pc = Vec3::Zero(), tau_pc = Vec3::Zero();
+  const double l2 = limits_.cage_radius_m * limits_.cage_radius_m;
+  const double v2 = vb.v_W.squaredNorm() + l2 * vb.w_C.squaredNorm();
+  if (spec_.passivity_control && observer_J_ > 0.0 && v2 > 1e-12) {
+    const double alpha = std::min(spec_.max_passivity_damping_Ns_m, observer_J_ / (v2 * dt_s_));
+    F_pc = -alpha * vb.v_W;
+    tau_pc = -alpha * l2 * vb.w_C;
+    observer_J_ -= alpha * v2 * dt_s_;
+    dissipated_J_ += alpha * v2 * dt_s_;
+  }
+  // What the sensor pushes the virtual body with while nothing touches the cage (a bias).
+  if (track_phantom && no_contact) phantom_v_W_ += F_W * dt_s_ / virtual_->mass_kg();
+  virtual_->Step(dt_s_, F_W + F_pc, tau_C + tau_pc);
+}
+
+void ZeroGEmulator::Track(double t_s, const Vec3& cage_p_W, const Mat3& R_WC,
+                          const References& refs, bool rotors_saturated, double metrics_from_s) {
+  const FreeBodyState& vb = virtual_->state();
+  const double pos_err = (cage_p_W - vb.p_W).norm();
+  const double att_err = Eigen::AngleAxisd(R_WC.transpose() * vb.q_WC.toRotationMatrix()).angle();
+  if (t_s >= metrics_from_s) {
+    cage_pos_sq_sum_ += pos_err * pos_err;
+    cage_att_sq_sum_ += att_err * att_err;
+    ++cage_samples_;
+  }
+
+  // What the reference asks of the vehicle, against what it has.
+  const double lock_deg = spec_.lock_threshold_deg;
+  const double residual_deg = RadToDeg(alloc_.residual_rad);
+  Envelope(t_s, "gimbal lock", alloc_.near_lock, residual_deg, lock_deg, "deg");
+  Envelope(t_s, "servo range", !alloc_.within_limits, residual_deg, 0.0, "deg");
+  Envelope(t_s, "unreachable under tilt", alloc_.unreachable, residual_deg, 0.0, "deg");
+  const char* rate_name[2] = {"servo1 rate", "servo2 rate"};
+  for (int j = 0; j < 2; ++j) {
+    const double rate = std::abs(refs.servo_rad[j] - prev_servo_ref_[j]) / dt_s_;
+    const double limit = limits_.servo_speed_rad_s[j];
+    Envelope(t_s, rate_name[j], rate > limit, rate, limit, "rad/s");
+  }
+  const double yaw_rate = RadToDeg(std::abs(WrapAngle(refs.yaw_rad - prev_yaw_ref_))) / dt_s_;
+  const double max_yaw = limits_.yaw_rate_deg_s;
+  Envelope(t_s, "yaw rate", yaw_rate > max_yaw, yaw_rate, max_yaw, "deg/s");
+  // Rotor saturation counts once it lasts: a few milliseconds of clipping on a noise peak is
+  // not a reference the vehicle cannot follow.
+  rotor_sat_run_s_ = rotors_saturated ? rotor_sat_run_s_ + dt_s_ : 0.0;
+  const double sustained_s = 0.05;
+  Envelope(t_s, "rotor saturation", rotor_sat_run_s_ > sustained_s, rotor_sat_run_s_, sustained_s,
+           "s");
+  prev_servo_ref_ = refs.servo_rad;
+  prev_yaw_ref_ = refs.yaw_rad;
+}
+
+void ZeroGEmulator::Envelope(double t_s, const char* what, bool now, double value, double limit,
+                             const char* unit) {
+  EnvelopeViolation* v = nullptr;
+  for (auto& x : violations_) {
+    if (x.what == what) v = &x;
+  }
+  if (!now && (!v || !v->active)) return;
+  if (!v) {
+    violations_.push_back({what, unit, t_s, 0.0, 0.0, limit, false});
+    v = &violations_.back();
+  }
+  if (now) {
+    if (!v->active) changes_.push_back({t_s, true, what, unit, value, limit});
+    v->active = true;
+    v->duration_s += dt_s_;
+    v->worst = std::max(v->worst, value);
+  } else {
+    v->active = false;
+    changes_.push_back({t_s, false, what, unit, value, limit});
+  }
+}
+
+std::vector<EnvelopeChange> ZeroGEmulator::TakeEnvelopeChanges() {
+  std::vector<EnvelopeChange> out;
+  out.swap(changes_);
+  return out;
+}
+
+const EnvelopeViolation* ZeroGEmulator::active_violation() const {
+  for (const auto& x : violations_) {
+    if (x.active) return &x;
+  }
+  return nullptr;
+}
+
+std::optional<double> ZeroGEmulator::cage_pos_err_rms_m() const {
+  if (cage_samples_ == 0) return std::nullopt;
+  return std::sqrt(cage_pos_sq_sum_ / static_cast<double>(cage_samples_));
+}
+
+std::optional<double> ZeroGEmulator::cage_att_err_rms_deg() const {
+  if (cage_samples_ == 0) return std::nullopt;
+  return RadToDeg(std::sqrt(cage_att_sq_sum_ / static_cast<double>(cage_samples_)));
+}
+
+}  // namespace zerog

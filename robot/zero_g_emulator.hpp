@@ -1,0 +1,135 @@
+// The zero-g emulator (docs/design.md §4): what makes a hovering drone behave, at its cage, like
+// a weightless free body. Four parts, each stepped by the trial at its stage of the step:
+//
+//   release      the virtual free body starts from the target's initial state; the attitude
+//                allocator starts from the servo and yaw commands in force
+//   references   position, velocity and acceleration for the flight controller from the virtual
+//                body; yaw and servo angles from the allocator (on the measured tilt)
+//   admittance   the F/T sensor's wrench drives the virtual body over one step; the passivity
+//                observer books the energy it received beyond the contact's work on the real
+//                cage, and the passivity controller damps the virtual body to take it out
+//   envelope     what the references ask of the vehicle against what it has (gimbal lock,
+//                servo range and rate, yaw rate, sustained rotor saturation)
+//
+// It knows nothing of Bullet, files or the scene: it sees sensed quantities and commands.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/allocator.hpp"
+#include "robot/controller.hpp"
+#include "robot/free_body.hpp"
+#include "robot/servo.hpp"
+
+namespace zerog {
+
+struct EmulationSpec {
+  // Time-domain passivity control on the admittance loop: when the observer sees the virtual
+  // body gaining energy the contact did not deliver, a damping force on the virtual body takes
+  // it out again (up to max_passivity_damping_Ns_m).
+  bool passivity_control{false};
+  double max_passivity_damping_Ns_m{50.0};
+  // Below this angle between the cage x axis and the plane normal to the vehicle's yaw axis
+  // (the gimbal-lock neighbourhood of the allocator) the yaw is held and the violation logged.
+  double lock_threshold_deg{5.0};
+};
+
+// One limit of the vehicle that the references asked past, over the whole trial.
+struct EnvelopeViolation {
+  std::string what, unit;
+  double first_s{0.0}, duration_s{0.0}, worst{0.0}, limit{0.0};
+  bool active{false};
+};
+
+// A violation starting or ending at t_s (the trial writes it as an event).
+struct EnvelopeChange {
+  double t_s{0.0};
+  bool start{false};
+  std::string what, unit;
+  double value{0.0}, limit{0.0};
+};
+
+// The vehicle's limits the envelope checks against.
+struct VehicleLimits {
+  double servo_speed_rad_s[2]{0.0, 0.0};  // no-load speed of each servo
+  double yaw_rate_deg_s{0.0};             // the attitude loop's rate limit
+  double cage_radius_m{0.0};              // lever arm of the passivity damping's torque
+  double vehicle_mass_kg{0.0};            // what the contact pushes besides the rotors
+};
+
+class ZeroGEmulator {
+ public:
+  ZeroGEmulator(const EmulationSpec& spec, const ServoSpec& servo1, const ServoSpec& servo2,
+                const VehicleLimits& limits, double dt_s);
+
+  // Release: the virtual body starts from `target`, the allocator from the commands in force.
+  void Release(const TargetSpec& target, const References& refs);
+  bool released() const { return virtual_.has_value(); }
+  // The virtual body (null before the release).
+  const FreeBody* virtual_body() const { return virtual_ ? &*virtual_ : nullptr; }
+
+  // References for this step from the virtual body and the allocator. force_C: the F/T
+  // sensor's force in the cage frame; tilt: the measured roll and pitch of the vehicle.
+  void SetReferences(const Vec3& force_C, const Euler& tilt, References& refs);
+
+  // The contact's work on the real cage over the step (the passivity observer's reference):
+  // wrench in the world frame, the cage's velocity and angular velocity at the step's start.
+  void AddRealWork(const Vec3& force_W, const Vec3& torque_W, const Vec3& v_W,
+                   const Vec3& w_cage_W);
+  // Admittance: the sensed wrench (cage frame) drives the virtual body over one step, with the
+  // passivity observer and controller. `no_contact`: nothing touches the cage, so whatever the
+  // sensor reports is a bias (booked as phantom velocity when `track_phantom`).
+  void Admittance(const Vec3& force_C, const Vec3& torque_C, bool no_contact, bool track_phantom);
+
+  // Envelope checks on the references of this step and the cage's tracking of the virtual body
+  // (counted from metrics_from_s). `rotors_saturated`: the mixer clipped this step.
+  void Track(double t_s, const Vec3& cage_p_W, const Mat3& R_WC, const References& refs,
+             bool rotors_saturated, double metrics_from_s);
+  // Violations that started or ended since the last call, in order.
+  std::vector<EnvelopeChange> TakeEnvelopeChanges();
+
+  // The first active violation (the arm may abort on it), or null.
+  const EnvelopeViolation* active_violation() const;
+  const std::vector<EnvelopeViolation>& violations() const { return violations_; }
+
+  // Energy bookkeeping, J: the contact's work on the real cage and the sensed wrench's on the
+  // virtual body, the passivity observer, what the controller took out and the largest
+  // creation seen.
+  double energy_real_J() const { return energy_real_J_; }
+  double energy_virtual_J() const { return energy_virtual_J_; }
+  double observer_J() const { return observer_J_; }
+  double dissipated_J() const { return dissipated_J_; }
+  double created_J() const { return created_J_; }
+  // Velocity the F/T reading gave the virtual body while nothing touched the cage.
+  const Vec3& phantom_v_W() const { return phantom_v_W_; }
+
+  // Cage tracking of the virtual body, RMS since metrics_from_s (nullopt: no sample yet).
+  std::optional<double> cage_pos_err_rms_m() const;
+  std::optional<double> cage_att_err_rms_deg() const;
+
+ private:
+  void Envelope(double t_s, const char* what, bool now, double value, double limit,
+                const char* unit);
+
+  EmulationSpec spec_;
+  VehicleLimits limits_;
+  double dt_s_;
+  std::optional<FreeBody> virtual_;
+  AttitudeAllocator allocator_;
+  Allocation alloc_;
+  std::array<double, 2> prev_servo_ref_{};
+  double prev_yaw_ref_{0.0};
+  double rotor_sat_run_s_{0.0};  // length of the current run of saturated steps
+  std::vector<EnvelopeViolation> violations_;
+  std::vector<EnvelopeChange> changes_;
+  double energy_real_J_{0.0}, energy_virtual_J_{0.0};
+  double observer_J_{0.0}, dissipated_J_{0.0}, created_J_{0.0};
+  Vec3 phantom_v_W_{Vec3::Zero()};
+  double cage_pos_sq_sum_{0.0}, cage_att_sq_sum_{0.0};
+  std::int64_t cage_samples_{0};
+};
+
+}  // namespace zerog

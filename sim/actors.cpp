@@ -1,0 +1,119 @@
+#include "sim/actors.hpp"
+
+#include <algorithm>
+
+namespace zerog {
+
+Actors::Actors(const SceneSpec& scene, ContactWorld& world) : arm_spec_(scene.arm), world_(&world) {
+  if (scene.probe.enabled) {
+    probe_.emplace(scene.probe);
+    world.AddSphere(kProbe, scene.probe.radius_m);
+  }
+  if (scene.arm.enabled) arm_ = std::make_unique<ArmRig>(scene, world);
+}
+
+Actors::~Actors() = default;
+
+const std::string& Actors::abort_reason() const {
+  static const std::string none;
+  return arm_ ? arm_->planner().abort_reason() : none;
+}
+
+std::optional<double> Actors::captured_s() const {
+  return arm_ ? arm_->planner().captured_s() : std::nullopt;
+}
+
+void Actors::Step(double t, double dt, const Eigen::Isometry3d& X_WF) {
+  if (probe_) {
+    probe_->At(t, probe_p_, probe_v_);
+    world_->SetBodyPose(kProbe, probe_p_, Quat::Identity());
+  }
+  if (arm_) arm_->Step(t, dt, X_WF, feedback_);
+}
+
+void Actors::AfterContact(const ContactFindings& found, const Vec3& cage_force_W,
+                          const Vec3& cage_torque_W, bool in_contact, const Vec3& p, const Vec3& v,
+                          const Vec3& w, const Eigen::Isometry3d& X_WF, const ContactWorld& world) {
+  last_v_W_ = v;
+  last_w_W_ = w;
+  if (!arm_) return;
+  const double* pad = found.pad_normal_N;
+  pad_force_N_[0] = pad[0];
+  pad_force_N_[1] = pad[1];
+  const CapturePhase phase = arm_->planner().phase();
+  enclosed_ = false;
+  if (phase >= CapturePhase::kGrasp && phase <= CapturePhase::kRest) {
+    double d[2];
+    // Overlapping shapes are at distance ≤ 0, within any tolerance: the distance query (GJK,
+    // a sixth of a held step's time) only for a finger that does not touch.
+    for (int k = 0; k < 2; ++k) {
+      d[k] = found.pad_touches[k] ? 0.0 : world.Distance(arm_->finger_body(k), kFixture);
+    }
+    enclosed_ =
+        arm_->enclosure().Enclosed(arm_->X_WT(), X_WF, d, arm_spec_.gripper.touch_tolerance_m);
+  }
+  feedback_.enclosed = enclosed_;
+  feedback_.pad_force_N = 0.5 * (pad[0] + pad[1]);
+  feedback_.force_on_tool_W = found.force_on_arm_W;
+  feedback_.torque_on_tool_W = found.torque_on_arm_W;
+  feedback_.cage_force_N = cage_force_W.norm();
+  feedback_.cage_torque_Nm = cage_torque_W.norm();
+  feedback_.in_contact = in_contact;
+  peak_grip_N_ = std::max(peak_grip_N_, feedback_.pad_force_N);
+
+  if (phase == CapturePhase::kHold) {
+    // Relative motion of the fixture against the tool while held.
+    const Vec3 p_T = arm_->X_WT().translation();
+    const Vec3 v_F = v + w.cross(X_WF.translation() - p);
+    const Vec6& V_T = arm_->V_WT();
+    const Vec3 v_T_at_F = V_T.head<3>() + V_T.tail<3>().cross(X_WF.translation() - p_T);
+    hold_rel_v_sum_ += (v_F - v_T_at_F).norm();
+    hold_rel_w_sum_ += (w - V_T.tail<3>()).norm();
+    ++hold_samples_;
+  }
+}
+
+void Actors::Account(std::vector<Json>& events) {
+  if (!arm_) return;
+  for (const CapturePlanner::Transition& tr : arm_->planner().TakeTransitions()) {
+    Json e{
+        {"t_s", tr.t_s}, {"type", "phase"}, {"from", PhaseName(tr.from)}, {"to", PhaseName(tr.to)}};
+    if (tr.from == tr.to) e["type"] = "planner";
+    if (!tr.note.empty()) e["note"] = tr.note;
+    if (tr.to == CapturePhase::kHold && tr.from == CapturePhase::kGrasp) e["type"] = "capture";
+    if (tr.to == CapturePhase::kAborted) e["type"] = "abort";
+    events.push_back(std::move(e));
+  }
+}
+
+Json Actors::CaptureSummary() const {
+  Json j;
+  if (!arm_) {
+    for (const char* k : {"captured", "time_s", "residual_lin_vel_m_s", "residual_ang_vel_deg_s",
+                          "phase", "abort_reason"}) {
+      j[k] = nullptr;
+    }
+    return j;
+  }
+  const CapturePlanner& p = arm_->planner();
+  const auto captured = p.captured_s();
+  j["captured"] = captured.has_value();
+  // From the start of the capture (arm.start_s) to the confirmed grasp.
+  j["time_s"] = captured ? Json(*captured - arm_spec_.start_s) : Json(nullptr);
+  j["captured_at_s"] = captured ? Json(*captured) : Json(nullptr);
+  const bool held = hold_samples_ > 0;
+  j["residual_lin_vel_m_s"] = held ? Json(hold_rel_v_sum_ / hold_samples_) : Json(nullptr);
+  j["residual_ang_vel_deg_s"] =
+      held ? Json(RadToDeg(hold_rel_w_sum_ / hold_samples_)) : Json(nullptr);
+  j["phase"] = PhaseName(p.phase());
+  j["abort_reason"] = p.abort_reason().empty() ? Json(nullptr) : Json(p.abort_reason());
+  j["detumbled"] = captured ? Json(p.rest_s().has_value()) : Json(nullptr);
+  j["rest_at_s"] = p.rest_s() ? Json(*p.rest_s()) : Json(nullptr);
+  j["final_speed_m_s"] = captured ? Json(last_v_W_.norm()) : Json(nullptr);
+  j["final_rate_deg_s"] = captured ? Json(RadToDeg(last_w_W_.norm())) : Json(nullptr);
+  j["peak_grip_N"] = captured ? Json(peak_grip_N_) : Json(nullptr);
+  j["arm_singular_time_s"] = arm_->singular_time_s();
+  return j;
+}
+
+}  // namespace zerog

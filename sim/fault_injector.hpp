@@ -1,0 +1,77 @@
+// Fault injection (docs/faults.md): the scene's faults start and end at their times and act
+// where the real fault would: rotor thrust and drag (a gain per rotor), servo commands and
+// torques (a stalled servo holds its angle or goes limp), sensor channels (dropout, freeze) and
+// the F/T sensor (a bias). After each fault the injector follows the vehicle's recovery.
+// Without faults none of its paths changes a bit of the nominal trial.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/controller.hpp"
+#include "robot/drone.hpp"
+#include "robot/ft_sensor.hpp"
+#include "robot/sensors.hpp"
+#include "sim/events.hpp"
+#include "sim/faults.hpp"
+#include "sim/outcome.hpp"
+
+namespace zerog {
+
+class FaultInjector {
+ public:
+  FaultInjector(const std::vector<FaultSpec>& faults, const FaultRecoverySpec& recovery,
+                double dt_s);
+
+  bool empty() const { return faults_.empty(); }
+
+  // Starts and ends the faults whose time has come, then sets every sensor channel and the F/T
+  // sensor they touch. s: the vehicle now (a stall holds its angle); phantom_v_W: the velocity
+  // the F/T bias has given the virtual body so far.
+  void Apply(double t_s, const DroneState& s, const Vec3& phantom_v_W, Sensors& sensors,
+             ForceTorqueSensor& ft, const EventSink& event);
+  // Peak and final errors since each fault, and its recovery (within the recovery bounds for
+  // fault_recovery.hold_s once it is over).
+  void Track(double t_s, const DroneState& s, const References& refs, const Vec3& phantom_v_W,
+             const EventSink& event);
+
+  // Thrust and drag kept by rotor i; the angle a stalled servo holds; a limp servo.
+  double rotor_gain(int i) const { return rotor_gain_[static_cast<std::size_t>(i)]; }
+  const std::optional<double>& servo_hold_rad(int j) const {
+    return servo_hold_rad_[static_cast<std::size_t>(j)];
+  }
+  bool servo_limp(int j) const { return servo_limp_[static_cast<std::size_t>(j)]; }
+
+  // " after <fault> <target> at t = T s" for the latest fault that started (faults keep the
+  // scene's order, not time order), or empty.
+  std::string AfterLatest() const;
+  // The first fault the vehicle did not recover from, as a status reason, or nullopt.
+  // has_virtual: the virtual body exists (an F/T bias is judged by its phantom velocity).
+  std::optional<std::string> Unrecovered(bool has_virtual, const Vec3& phantom_v_W) const;
+  // faults[] of the summary; `ended`: how the trial ended.
+  Json Summary(Outcome ended, bool has_virtual, const Vec3& phantom_v_W) const;
+
+ private:
+  struct FaultRun {
+    FaultSpec spec;
+    double end_s;  // t_s + duration_s, or +inf
+    bool active{false}, started{false}, ended{false};
+    double peak_pos_err_m{0.0}, last_pos_err_m{0.0};
+    double peak_servo_err_deg{0.0}, last_servo_err_deg{0.0};
+    std::optional<double> within_since_s, recovered_s;
+    bool assessed{false};  // a position reference was in force after the fault ended
+    Vec3 phantom_v0_W{Vec3::Zero()};
+  };
+
+  FaultRecoverySpec recovery_;
+  double dt_s_;
+  std::vector<FaultRun> faults_;
+  std::array<double, 4> rotor_gain_{1.0, 1.0, 1.0, 1.0};
+  std::array<std::optional<double>, 2> servo_hold_rad_;
+  std::array<bool, 2> servo_limp_{};
+};
+
+}  // namespace zerog

@@ -1,0 +1,101 @@
+#include "sim/script_runner.hpp"
+
+#include <cmath>
+
+namespace zerog {
+
+double MinJerk(double s) { return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)); }
+
+double ServoMove::At(double t) const {
+  if (duration_s <= 0.0 || t >= t0_s + duration_s) return t >= t0_s ? to_rad : from_rad;
+  if (t <= t0_s) return from_rad;
+  const double s = (t - t0_s) / duration_s;
+  return from_rad + (to_rad - from_rad) * MinJerk(s);
+}
+
+void PositionMove::At(double t, Vec3& p, Vec3& v, Vec3& a) const {
+  if (duration_s <= 0.0 || t >= t0_s + duration_s || t < t0_s) {
+    p = t < t0_s ? from_W : to_W;
+    v.setZero();
+    a.setZero();
+    return;
+  }
+  const double T = duration_s, s = (t - t0_s) / T;
+  const double b = MinJerk(s);
+  const double db = 30.0 * s * s * (1.0 - s) * (1.0 - s) / T;
+  const double ddb = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T);
+  const Vec3 d = to_W - from_W;
+  p = from_W + b * d;
+  v = db * d;
+  a = ddb * d;
+}
+
+ScriptRunner::ScriptRunner(const std::vector<ScriptEntry>& script, const TargetSpec& target,
+                           double dt_s, const Vec3& p0_W)
+    : script_(script), target_(target), dt_s_(dt_s), position_move_{p0_W, p0_W, 0.0, 0.0} {}
+
+void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, References& refs,
+                         TrialMetrics& metrics, ZeroGEmulator& emulator, const EventSink& event) {
+  while (next_ < script_.size() && script_[next_].t_s <= t + 0.5 * dt_s_) {
+    const ScriptEntry& e = script_[next_++];
+    Json ev = {{"t_s", t}, {"type", "script"}, {"label", e.label}};
+
+    if (e.mode && *e.mode != refs.mode) {
+      metrics.OnModeChange(t, refs.mode, s);
+      if (*e.mode == FlightMode::kAttitude) refs.thrust_N.reset();
+      if (*e.mode == FlightMode::kEmulate) {
+        emulator.Release(target_, refs);
+        ev["release"] = true;
+      }
+      refs.mode = *e.mode;
+      for (const auto& [name, m] : kFlightModeNames) {
+        if (m == refs.mode) ev["mode"] = name;
+      }
+    }
+    if (e.position_m) {
+      const Vec3 p((*e.position_m)[0], (*e.position_m)[1], (*e.position_m)[2]);
+      if (refs.mode == FlightMode::kPosition && (p - position_move_.to_W).norm() > 1e-9) {
+        metrics.OnPositionStep(t, p, position_move_.to_W, s);
+      }
+      position_move_ = {refs.p_W, p, t, e.position_move_s};
+    }
+    if (e.yaw_deg) refs.yaw_rad = DegToRad(*e.yaw_deg);
+    auto attitude_step = [&](int axis, const std::optional<double>& deg, double& ref) {
+      if (!deg) return;
+      const double r = DegToRad(*deg);
+      if (refs.mode == FlightMode::kAttitude && std::abs(r - ref) > 1e-9) {
+        metrics.OnAttitudeStep(axis, t, r, ref);
+      }
+      ref = r;
+    };
+    attitude_step(0, e.roll_deg, refs.roll_rad);
+    attitude_step(1, e.pitch_deg, refs.pitch_rad);
+    if (e.thrust_N) refs.thrust_N = *e.thrust_N;
+    if (e.throttle) {
+      refs.throttle = *e.throttle;
+      if (refs.mode == FlightMode::kOpenLoop) metrics.OnThrottle(t, *e.throttle, omega1_rad_s);
+    }
+    const std::optional<double>* servo_cmd[2] = {&e.servo1_deg, &e.servo2_deg};
+    for (std::size_t j = 0; j < 2; ++j) {
+      if (*servo_cmd[j]) {
+        servo_moves_[j] = {servo_moves_[j].At(t), DegToRad(**servo_cmd[j]), t, e.servo_move_s};
+      }
+    }
+    event(std::move(ev));
+  }
+}
+
+void ScriptRunner::Moves(double t, References& refs) const {
+  for (std::size_t j = 0; j < 2; ++j) refs.servo_rad[j] = servo_moves_[j].At(t);
+  position_move_.At(t, refs.p_W, refs.v_W, refs.a_W);
+}
+
+bool ScriptRunner::CageMoving(double t) const {
+  bool moving = false;
+  for (const ServoMove& m : servo_moves_) {
+    moving |= m.to_rad != m.from_rad && t >= m.t0_s && t <= m.t0_s + m.duration_s + 0.5;
+  }
+  return moving;
+}
+
+}  // namespace zerog

@@ -1,0 +1,63 @@
+// The scene's script (docs/scenes.md): entries with t_s ≤ t take effect at the start of a step
+// (events.jsonl: "script"), changing the flight mode, the setpoints and the servo commands.
+// Position setpoints and servo commands move along minimum-jerk profiles; `mode: emulate`
+// releases the virtual body (robot/zero_g_emulator.hpp).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "robot/controller.hpp"
+#include "robot/drone.hpp"
+#include "robot/zero_g_emulator.hpp"
+#include "sim/events.hpp"
+#include "sim/scene.hpp"
+#include "sim/trial_metrics.hpp"
+
+namespace zerog {
+
+// Minimum-jerk blend 10 s³ − 15 s⁴ + 6 s⁵ on s ∈ [0, 1]: zero velocity and acceleration at
+// both ends.
+double MinJerk(double s);
+
+struct ServoMove {
+  double from_rad{0.0}, to_rad{0.0}, t0_s{0.0}, duration_s{0.0};
+  double At(double t) const;
+};
+struct PositionMove {
+  Vec3 from_W{Vec3::Zero()}, to_W{Vec3::Zero()};
+  double t0_s{0.0}, duration_s{0.0};
+  // Reference position, velocity and acceleration at t.
+  void At(double t, Vec3& p, Vec3& v, Vec3& a) const;
+};
+
+class ScriptRunner {
+ public:
+  // p0_W: the vehicle's position at t = 0 (the first position setpoint).
+  ScriptRunner(const std::vector<ScriptEntry>& script, const TargetSpec& target, double dt_s,
+               const Vec3& p0_W);
+
+  // Entries are due at t (Apply would change something).
+  bool Due(double t_s) const {
+    return next_ < script_.size() && script_[next_].t_s <= t_s + 0.5 * dt_s_;
+  }
+  // What the entries due at t change. s: the vehicle now; omega1: rotor 1's speed (an
+  // open-loop segment starts from it).
+  void Apply(double t_s, const DroneState& s, double omega1_rad_s, References& refs,
+             TrialMetrics& metrics, ZeroGEmulator& emulator, const EventSink& event);
+  // References outside emulation: servo commands and the position along their moves.
+  void Moves(double t_s, References& refs) const;
+  // A scripted servo move is in progress at t, or ended less than 0.5 s ago.
+  bool CageMoving(double t_s) const;
+
+ private:
+  const std::vector<ScriptEntry>& script_;
+  const TargetSpec& target_;
+  double dt_s_;
+  std::size_t next_{0};
+  std::array<ServoMove, 2> servo_moves_;
+  PositionMove position_move_;
+};
+
+}  // namespace zerog

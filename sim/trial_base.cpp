@@ -1,0 +1,111 @@
+#include "sim/trial_base.hpp"
+
+#include <cmath>
+
+#include "sim/ideal.hpp"
+#include "sim/trial.hpp"
+
+namespace zerog {
+
+const char* RunModeName(RunMode mode) {
+  for (const auto& [name, m] : kRunModeNames) {
+    if (m == mode) return name;
+  }
+  return "?";
+}
+
+namespace {
+std::unique_ptr<RunWriter> MakeWriter(const SceneSpec& scene,
+                                      const std::optional<std::filesystem::path>& out_dir) {
+  if (!out_dir) return nullptr;
+  auto w = std::make_unique<RunWriter>(*out_dir);
+  w->WriteSceneEcho(SceneToYaml(scene));
+  return w;
+}
+
+// Which outcome wins when two end a trial in the same step: a divergence explains everything
+// after it, a crash explains an abort or a fault.
+int Precedence(Outcome o) {
+  switch (o) {
+    case Outcome::kOk:
+      return 0;
+    case Outcome::kDiverged:
+      return 3;
+    case Outcome::kCrashed:
+      return 2;
+    default:
+      return 1;
+  }
+}
+}  // namespace
+
+TrialBase::TrialBase(const SceneSpec& scene, RunMode mode,
+                     const std::optional<std::filesystem::path>& out_dir)
+    : scene_(scene),
+      mode_(mode),
+      dt_s_(scene.physics.dt_s),
+      total_steps_(std::llround(scene.duration_s / scene.physics.dt_s)),
+      log_every_(StepsPerSample(scene.log.rate_hz, scene.physics.dt_s, "log.rate_hz")),
+      writer_(MakeWriter(scene, out_dir)),
+      recorder_(writer_.get()),
+      contacts_(scene) {
+  wall_start_ = std::chrono::steady_clock::now();
+}
+
+TrialBase::~TrialBase() = default;
+
+void TrialBase::Event(Json e) {
+  if (writer_) writer_->WriteEvent(e);
+}
+
+void TrialBase::End(Outcome outcome, std::string reason) {
+  if (Precedence(outcome) <= Precedence(status_.outcome)) return;
+  status_ = {outcome, std::move(reason)};
+}
+
+void TrialBase::Diverged() {
+  End(Outcome::kDiverged, guard_.reason());
+  Json e = {{"t_s", time_s()}, {"type", "diverged"}};
+  e["body"] = guard_.body();
+  e["quantity"] = guard_.quantity();
+  e["reason"] = status();
+  Event(std::move(e));
+}
+
+void TrialBase::AccountContacts() {
+  std::vector<Json> events;
+  contacts_.Account(time_s(), dt_s_, events);
+  for (auto& e : events) Event(std::move(e));
+  if (!actors().abort_reason().empty()) End(Outcome::kAborted, actors().abort_reason());
+}
+
+void TrialBase::LogCage(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, const Vec3& w_W) {
+  cage_log_.push_back({time_s(), p_W, q_WC, v_W, w_W});
+}
+
+Json TrialBase::SummaryHead() const {
+  Json j;
+  j["status"] = status();
+  j["mode"] = RunModeName(mode_);
+  j["scene"] = scene_.name;
+  j["seed"] = scene_.seed;
+  j["sim_time_s"] = time_s();
+  j["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  j["steps"] = step_;
+  return j;
+}
+
+void TrialBase::Finish(const Json& summary) {
+  if (!writer_) return;
+  Event({{"t_s", time_s()}, {"type", "end"}, {"status", status()}});
+  writer_->WriteSummary(summary);
+}
+
+std::unique_ptr<TrialBase> MakeTrial(const SceneSpec& scene, RunMode mode,
+                                     const std::optional<std::filesystem::path>& out_dir) {
+  if (mode == RunMode::kIdeal) return std::make_unique<IdealTrial>(scene, out_dir);
+  return std::make_unique<Trial>(scene, out_dir);
+}
+
+}  // namespace zerog

@@ -1,0 +1,79 @@
+// The figures of merit of a trial's flight (summary.json: tracking.*, thrust.*, saturation.*):
+// attitude and position tracking errors, the settling of every setpoint step, the open-loop
+// thrust segments of a thrust-stand scene, and time spent saturated. The script tells it of
+// each new setpoint; every step it samples the vehicle.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "robot/controller.hpp"
+#include "robot/drone.hpp"
+#include "sim/events.hpp"
+#include "sim/scene.hpp"
+
+namespace zerog {
+
+class TrialMetrics {
+ public:
+  TrialMetrics(const MetricsSpec& spec, double cage_radius_m, double dt_s)
+      : spec_(spec), cage_radius_m_(cage_radius_m), dt_s_(dt_s) {}
+
+  // The script changes the flight mode at t (trackers of the old mode close).
+  void OnModeChange(double t_s, FlightMode from, const DroneState& s);
+  // A new position setpoint p_W in position mode, the previous one `previous_W`.
+  void OnPositionStep(double t_s, const Vec3& p_W, const Vec3& previous_W, const DroneState& s);
+  // A new roll (axis 0) or pitch (axis 1) setpoint in attitude mode, from `previous_rad`.
+  void OnAttitudeStep(int axis, double t_s, double ref_rad, double previous_rad);
+  // New open-loop throttles (a thrust-stand segment starts; omega1: rotor 1's speed now).
+  void OnThrottle(double t_s, const std::array<double, 4>& throttle, double omega1_rad_s);
+
+  // One step's sample at t. cage_moving: a scripted cage move is in progress (or just ended).
+  void Update(double t_s, const DroneState& s, const ControlOutput& u, const References& refs,
+              const std::array<bool, 2>& servo_saturated, bool cage_moving, double omega1_rad_s,
+              double thrust_N, const EventSink& event);
+  // Closes what is still open at the end (refs: the references in force).
+  void Close(double t_s, const DroneState& s, const References& refs);
+
+  Json TrackingSummary() const;
+  Json ThrustSummary() const;
+  Json SaturationSummary() const;
+
+ private:
+  struct StepTracker {  // settling of one setpoint step
+    double t0_s, size, last_outside_s;
+    bool open;
+    Vec3 target{Vec3::Zero()};  // position steps: the final setpoint
+  };
+  struct OpenLoopSegment {
+    double t0_s, throttle;
+    double omega1_start_rad_s;  // rotor 1 speed at the throttle step
+    std::vector<double> omega1, thrust;
+  };
+  void CloseTrackers(double t_s, std::vector<StepTracker>& trackers,
+                     std::vector<std::optional<double>>& out);
+  void ClosePositionSteps(double t_s, const DroneState& s);
+  void CloseOpenLoopSegment();
+  void Flag(double t_s, bool now, bool& was, const char* what, const EventSink& event);
+
+  MetricsSpec spec_;
+  double cage_radius_m_, dt_s_;
+  double att_err_sum_rad_[3]{0, 0, 0};
+  std::int64_t att_samples_{0};
+  double move_err_sum_rad_[3]{0, 0, 0};  // while a cage move is in progress (and 0.5 s after)
+  std::int64_t move_samples_{0};
+  double pos_err_sq_sum_{0.0};
+  std::int64_t pos_samples_{0};
+  std::vector<StepTracker> roll_steps_, pitch_steps_, pos_steps_;
+  std::vector<std::optional<double>> roll_settle_, pitch_settle_, pos_settle_;
+  std::vector<double> pos_steady_err_;
+  std::int64_t motor_sat_steps_{0}, motor_sat_airborne_steps_{0}, servo_sat_steps_{0};
+  bool motor_sat_{false};
+  std::array<bool, 2> servo_sat_{};
+  std::optional<OpenLoopSegment> segment_;
+  std::vector<double> steady_thrust_, steady_throttle_, rise_63_;
+};
+
+}  // namespace zerog
