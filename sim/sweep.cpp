@@ -219,7 +219,7 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path,
   if (!root || root.IsNull()) throw SceneError(path + ": empty sweep file");
   const YamlSource source{path, {}};
   YamlReader reader(root, "", &source);
-  reader.ListKnownKeys();
+  reader.KeysFirst();
   SweepSpec spec;
   Visit(reader, spec);
   reader.Finish();

@@ -84,8 +84,9 @@ void YamlReader::Fail(const YAML::Node& n, const std::string& path, const std::s
 }
 
 void YamlReader::Finish() const {
-  if (!node_ || !node_.IsMap()) return;
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  finished_ = true;
+  const bool map = node_ && node_.IsMap();
+  for (auto it = map ? node_.begin() : YAML::const_iterator(); map && it != node_.end(); ++it) {
     // A list, mapping or null as a key (`? [a]: 1`, `{a}: 1`): as<std::string>() would throw
     // yaml-cpp's own exception.
     if (!it->first.IsScalar()) {
@@ -96,8 +97,9 @@ void YamlReader::Finish() const {
     std::string known;
     for (const std::string& k : seen_) known += (known.empty() ? "" : ", ") + k;
     Fail(it->first, Path(key),
-         list_known_keys_ ? "unknown key (expected one of: " + known + ")" : "unknown key");
+         keys_first_ ? "unknown key (expected one of: " + known + ")" : "unknown key");
   }
+  if (pending_) Fail(pending_->node, pending_->path, pending_->why);
 }
 
 void YamlReader::Convert(const YAML::Node& n, const std::string& path, double& v,

@@ -77,7 +77,7 @@ class YamlReader {
     seen_.insert(key);
     const YAML::Node n = Child(key);
     YamlReader sub(n ? n : YAML::Node(), Path(key), source_);
-    sub.list_known_keys_ = list_known_keys_;
+    sub.keys_first_ = keys_first_;
     Visit(sub, s);
     sub.Finish();
   }
@@ -93,7 +93,7 @@ class YamlReader {
     }
     S v{};
     YamlReader sub(n, Path(key), source_);
-    sub.list_known_keys_ = list_known_keys_;
+    sub.keys_first_ = keys_first_;
     Visit(sub, v);
     sub.Finish();
     s = std::move(v);
@@ -109,7 +109,7 @@ class YamlReader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       S item{};
       YamlReader sub(n[i], Path(key) + "." + std::to_string(i), source_);
-      sub.list_known_keys_ = list_known_keys_;
+      sub.keys_first_ = keys_first_;
       if (!n[i].IsMap()) Fail(n[i], sub.prefix_, "expected a mapping");
       Visit(sub, item);
       sub.Finish();
@@ -138,14 +138,19 @@ class YamlReader {
     if (ok) return;
     bool found = false;
     const YAML::Node n = Find(key, &found);
-    Fail(n, Path(key), (found ? Show(n) + " " : std::string()) + why);
+    const std::string text = (found ? Show(n) + " " : std::string()) + why;
+    if (!keys_first_ || finished_) Fail(n, Path(key), text);
+    if (!pending_) pending_ = Pending{n, Path(key), text};
   }
 
   // Unknown keys are errors.
   void Finish() const;
-  // Their messages list the keys of the section ("unknown key (expected one of: a, b)"), here
-  // and below: for small schemas such as a sweep file's.
-  void ListKnownKeys() { list_known_keys_ = true; }
+  // Here and below, for small schemas such as a sweep file's: an unknown key is reported before
+  // the rules (Require) of its section, which wait for Finish, so that a misspelt key is the
+  // error rather than the rule its absence breaks; and the message lists the section's keys
+  // ("unknown key (expected one of: a, b)"). A Visit must then not rely on a Require to guard
+  // what follows it. After Finish, Require reports at once.
+  void KeysFirst() { keys_first_ = true; }
 
  private:
   YAML::Node Child(const char* key) const {
@@ -226,7 +231,13 @@ class YamlReader {
   std::string prefix_;
   const YamlSource* source_;
   std::set<std::string> seen_;
-  bool list_known_keys_{false};
+  bool keys_first_{false};
+  mutable bool finished_{false};  // after Finish, a broken rule is reported at once
+  struct Pending {
+    YAML::Node node;
+    std::string path, why;
+  };
+  std::optional<Pending> pending_;  // the first rule broken, with keys_first_
 };
 
 class YamlWriter {
