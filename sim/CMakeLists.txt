@@ -1,6 +1,7 @@
 # The scene and sweep parsers on their own: what `zerog check` needs, and all that the fuzz
 # targets (tests/fuzz/) link, so their sanitizer build stays small.
 add_library(zerog_scene
+  key_reference.cpp
   scene.cpp
   sweep.cpp
   yaml_archive.cpp)

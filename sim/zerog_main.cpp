@@ -5,6 +5,7 @@
 //   zerog merge SHARD_DIR... --out DIR
 //   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2]   (sim/plots/zerog_plot.py)
 //   zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera NAME]  (sim/render/)
+//   zerog keys [--markdown]   every scene and sweep key (docs/scene_keys.md is --markdown's)
 // Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "sim/batch.hpp"
+#include "sim/key_reference.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
@@ -59,18 +61,30 @@ std::string PlotScript(const char* argv0) {
   return ZEROG_PLOT_SCRIPT_SOURCE;
 }
 
+// zerog plot: figures of a run or a batch.
+struct PlotOptions {
+  std::string dir, out, axes;
+};
+
+CLI::App* AddPlot(CLI::App& app, PlotOptions& o) {
+  auto* plot = app.add_subcommand("plot", "Figures and report.html from a run or batch folder");
+  plot->add_option("dir", o.dir, "A zerog run or batch output folder")->required();
+  plot->add_option("--out", o.out, "Where the figures go (default: DIR/plots)");
+  plot->add_option("--axes", o.axes, "Batch heat map axes: KEY1,KEY2");
+  return plot;
+}
+
 // Plots are matplotlib's (Debian's python3-matplotlib), in a Python script this replaces itself
 // with; its exit status is the command's.
-int Plot(const char* argv0, const std::string& dir, const std::string& out,
-         const std::string& axes) {
+int Plot(const char* argv0, const PlotOptions& o) {
   const char* env = std::getenv("ZEROG_PYTHON");
   const std::string python = env                                           ? env
                              : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
                                                                            : "python3";
   const std::string script = PlotScript(argv0);
-  std::vector<std::string> args = {python, script, dir};
-  if (!out.empty()) args.insert(args.end(), {"--out", out});
-  if (!axes.empty()) args.insert(args.end(), {"--axes", axes});
+  std::vector<std::string> args = {python, script, o.dir};
+  if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  if (!o.axes.empty()) args.insert(args.end(), {"--axes", o.axes});
   std::vector<char*> cargs;
   for (auto& a : args) cargs.push_back(a.data());
   cargs.push_back(nullptr);
@@ -81,200 +95,255 @@ int Plot(const char* argv0, const std::string& dir, const std::string& out,
   return 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"zerog: simulation testbed for space-capture experiments with a ducted-fan drone"};
-  app.require_subcommand(1);
-
-  std::string scene_path, out_dir;
+// zerog run: one trial of a scene, its outputs in --out.
+struct RunOptions {
+  std::string scene, out, mode = "emulated";
   std::vector<std::string> sets;
   std::optional<std::uint64_t> seed;
+};
 
+CLI::App* AddRun(CLI::App& app, RunOptions& o) {
   auto* run = app.add_subcommand("run", "Run one trial of a scene and write its outputs");
-  run->add_option("scene", scene_path, "Scene file (YAML)")->required();
-  run->add_option("--out", out_dir, "Output folder")->required();
-  run->add_option("--seed", seed, "Seed (overrides the scene's)");
-  std::string mode_name = "emulated";
-  run->add_option("--mode", mode_name,
+  run->add_option("scene", o.scene, "Scene file (YAML)")->required();
+  run->add_option("--out", o.out, "Output folder")->required();
+  run->add_option("--seed", o.seed, "Seed (overrides the scene's)");
+  run->add_option("--mode", o.mode,
                   "emulated: the drone emulates the target; ideal: the target as a free rigid "
                   "body; both: both, with fidelity figures")
       ->check(CLI::IsMember({"emulated", "ideal", "both"}));
-  run->add_option("--set", sets, "Override a scene key: --set drone.airframe.mass_kg=0.9")
+  run->add_option("--set", o.sets, "Override a scene key: --set drone.airframe.mass_kg=0.9")
       ->take_all();
+  return run;
+}
 
+int Run(const RunOptions& o) {
+  zerog::SceneSpec scene = zerog::LoadScene(o.scene, o.sets);
+  if (o.seed) scene.seed = *o.seed;
+  zerog::RunMode mode = zerog::RunMode::kEmulated;
+  for (const auto& [name, m] : zerog::kRunModeNames) {
+    if (o.mode == name) mode = m;
+  }
+  const zerog::RunResult r = zerog::RunScene(scene, mode, std::filesystem::path(o.out));
+  PrintHeadline(r.summary, o.out);
+  if (r.diverged) {
+    std::fprintf(stderr, "zerog: %s\n", r.status.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+// zerog check: a scene's effective form on stdout, or a sweep's trial count.
+struct CheckOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+};
+
+CLI::App* AddCheck(CLI::App& app, CheckOptions& o) {
   auto* check = app.add_subcommand("check", "Validate a scene and print its effective form");
-  check->add_option("scene", scene_path, "Scene file (YAML)")->required();
-  check->add_option("--set", sets, "Override a scene key")->take_all();
+  check->add_option("scene", o.scene, "Scene file (YAML)")->required();
+  check->add_option("--set", o.sets, "Override a scene key")->take_all();
+  return check;
+}
 
-  std::string sweep_path, shard;
+int Check(const CheckOptions& o) {
+  if (zerog::IsSweepFile(o.scene)) {
+    const zerog::Sweep sweep = zerog::LoadSweep(o.scene);
+    std::fprintf(stderr, "zerog: %s is a valid sweep: %zu trials of %s\n", o.scene.c_str(),
+                 sweep.trials.size(), sweep.base_path.c_str());
+    return 0;
+  }
+  const zerog::SceneSpec scene = zerog::LoadScene(o.scene, o.sets);
+  std::cout << zerog::SceneToYaml(scene);
+  std::fprintf(stderr, "zerog: %s is valid\n", o.scene.c_str());
+  return 0;
+}
+
+// zerog batch: every trial of a sweep, on threads or, under mpirun, on MPI ranks.
+struct BatchCommandOptions {
+  std::string sweep, out, shard;
   int jobs = 1;
   bool resume = false, quiet = false;
+};
+
+CLI::App* AddBatch(CLI::App& app, BatchCommandOptions& o) {
   auto* batch = app.add_subcommand("batch", "Run every trial of a sweep file");
-  batch->add_option("sweep", sweep_path, "Sweep file (YAML)")->required();
-  batch->add_option("--out", out_dir, "Output folder")->required();
-  batch->add_option("--jobs", jobs, "Trials run at once (threads)")->check(CLI::Range(1, 1024));
-  batch->add_flag("--resume", resume, "Go on with a batch in --out, running only missing trials");
-  batch->add_option("--shard", shard, "K/N: run only trials with index % N == K (job arrays)");
-  batch->add_flag("--quiet", quiet, "No progress output");
-  std::vector<std::string> shard_dirs;
+  batch->add_option("sweep", o.sweep, "Sweep file (YAML)")->required();
+  batch->add_option("--out", o.out, "Output folder")->required();
+  batch->add_option("--jobs", o.jobs, "Trials run at once (threads)")->check(CLI::Range(1, 1024));
+  batch->add_flag("--resume", o.resume, "Go on with a batch in --out, running only missing trials");
+  batch->add_option("--shard", o.shard, "K/N: run only trials with index % N == K (job arrays)");
+  batch->add_flag("--quiet", o.quiet, "No progress output");
+  return batch;
+}
+
+int BatchMpi(const zerog::Sweep& sweep, const BatchCommandOptions& o,
+             const zerog::BatchOptions& opt, int* argc, char*** argv) {
+  zerog::StartMpi(argc, argv);
+  zerog::BatchReport r;
+  std::string error;
+  try {
+    r = zerog::RunBatchMpi(sweep, o.out, opt);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  const int rank = zerog::MpiRank();
+  zerog::StopMpi();
+  if (!error.empty()) throw std::runtime_error(error);
+  if (rank != 0) return 0;
+  std::printf("zerog: batch %s (MPI) -> %s/{results.jsonl,results.csv,summary.json}\n",
+              sweep.name.c_str(), o.out.c_str());
+  std::printf(
+      "  %lld trials: %lld run now in %.1f s (%.2f trials/s), %lld already done, "
+      "%lld not ok\n",
+      static_cast<long long>(r.trials), static_cast<long long>(r.ran), r.wall_s, r.trials_per_s,
+      static_cast<long long>(r.already), static_cast<long long>(r.failed));
+  return 0;
+}
+
+int Batch(const BatchCommandOptions& o, int* argc, char*** argv) {
+  zerog::BatchOptions opt;
+  opt.jobs = o.jobs;
+  opt.resume = o.resume;
+  opt.progress = !o.quiet;
+  if (!o.shard.empty()) {
+    int k = -1, n = 0;
+    char tail = 0;
+    if (std::sscanf(o.shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n) {
+      throw zerog::SceneError("--shard " + o.shard + ": expected K/N with 0 <= K < N");
+    }
+    opt.shard_index = k;
+    opt.shard_count = n;
+  }
+  const zerog::Sweep sweep = zerog::LoadSweep(o.sweep);
+  if (zerog::LaunchedUnderMpi()) return BatchMpi(sweep, o, opt, argc, argv);
+  const zerog::BatchReport r = zerog::RunBatch(sweep, o.out, opt);
+  std::printf("zerog: batch %s -> %s/{results.jsonl,results.csv,summary.json}\n",
+              sweep.name.c_str(), o.out.c_str());
+  std::printf(
+      "  %lld trials: %lld run now in %.1f s (%.2f trials/s, %d jobs), %lld already done, %lld "
+      "not ok\n",
+      static_cast<long long>(r.trials), static_cast<long long>(r.ran), r.wall_s, r.trials_per_s,
+      o.jobs, static_cast<long long>(r.already), static_cast<long long>(r.failed));
+  return 0;
+}
+
+// zerog merge: the results of batch shards as one batch.
+struct MergeOptions {
+  std::vector<std::string> shards;
+  std::string out;
+};
+
+CLI::App* AddMerge(CLI::App& app, MergeOptions& o) {
   auto* merge = app.add_subcommand("merge", "Combine the results of batch shards");
-  merge->add_option("shards", shard_dirs, "Shard output folders")->required();
-  merge->add_option("--out", out_dir, "Output folder")->required();
+  merge->add_option("shards", o.shards, "Shard output folders")->required();
+  merge->add_option("--out", o.out, "Output folder")->required();
+  return merge;
+}
 
-  std::string plot_dir, plot_out, plot_axes;
-  auto* plot = app.add_subcommand("plot", "Figures and report.html from a run or batch folder");
-  plot->add_option("dir", plot_dir, "A zerog run or batch output folder")->required();
-  plot->add_option("--out", plot_out, "Where the figures go (default: DIR/plots)");
-  plot->add_option("--axes", plot_axes, "Batch heat map axes: KEY1,KEY2");
+int Merge(const MergeOptions& o) {
+  std::vector<std::filesystem::path> dirs(o.shards.begin(), o.shards.end());
+  const std::int64_t n = zerog::MergeBatches(dirs, o.out);
+  std::printf("zerog: merged %lld trials from %zu shards -> %s\n", static_cast<long long>(n),
+              dirs.size(), o.out.c_str());
+  return 0;
+}
 
-  std::string render_input, render_size, render_camera, render_backend = "auto";
-  std::string render_mode = "emulated";
-  std::optional<double> render_fps, render_until;
-  bool no_video = false, no_png = false;
+// zerog render: frames and a video of a scene (simulated while drawn) or of a recorded run.
+struct RenderOptions {
+  std::string input, out, size, camera, backend = "auto", mode = "emulated";
+  std::optional<double> fps, until;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> sets;
+  bool no_video = false, no_png = false, quiet = false;
+};
+
+CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
   auto* render = app.add_subcommand(
       "render", "Frames (PNG) and a video (MP4, with ffmpeg) of a scene or of a recorded run");
-  render->add_option("input", render_input, "Scene file (simulated while drawn) or run folder")
+  render->add_option("input", o.input, "Scene file (simulated while drawn) or run folder")
       ->required();
-  render->add_option("--out", out_dir, "Output folder")->required();
-  render->add_option("--fps", render_fps, "Frames per second (default: the scene's render.fps)");
-  render->add_option("--size", render_size, "WxH, e.g. 1280x720 (default: render.width/height)");
-  render->add_option("--camera", render_camera,
+  render->add_option("--out", o.out, "Output folder")->required();
+  render->add_option("--fps", o.fps, "Frames per second (default: the scene's render.fps)");
+  render->add_option("--size", o.size, "WxH, e.g. 1280x720 (default: render.width/height)");
+  render->add_option("--camera", o.camera,
                      "overview, follow, gripper or one of the scene's render.cameras");
-  render->add_option("--mode", render_mode, "Which trial: emulated or ideal")
+  render->add_option("--mode", o.mode, "Which trial: emulated or ideal")
       ->check(CLI::IsMember({"emulated", "ideal"}));
-  render->add_option("--gl", render_backend, "GL backend: auto, osmesa or egl")
+  render->add_option("--gl", o.backend, "GL backend: auto, osmesa or egl")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}));
-  render->add_option("--until", render_until, "Stop at this time, s");
-  render->add_option("--seed", seed, "Seed (a scene only)");
-  render->add_option("--set", sets, "Override a scene key (a scene only)")->take_all();
-  render->add_flag("--no-video", no_video, "PNG frames only");
-  render->add_flag("--no-png", no_png, "Video only");
-  render->add_flag("--quiet", quiet, "No progress output");
+  render->add_option("--until", o.until, "Stop at this time, s");
+  render->add_option("--seed", o.seed, "Seed (a scene only)");
+  render->add_option("--set", o.sets, "Override a scene key (a scene only)")->take_all();
+  render->add_flag("--no-video", o.no_video, "PNG frames only");
+  render->add_flag("--no-png", o.no_png, "Video only");
+  render->add_flag("--quiet", o.quiet, "No progress output");
+  return render;
+}
 
-  CLI11_PARSE(app, argc, argv);
-  if (*plot) return Plot(argv[0], plot_dir, plot_out, plot_axes);
+int Render(const RenderOptions& o) {
+  zerog::render::RenderRequest req;
+  req.input = o.input;
+  req.out = o.out;
+  req.overrides = o.sets;
+  req.seed = o.seed;
+  req.fps = o.fps;
+  req.until_s = o.until;
+  req.mode = o.mode;
+  req.backend = zerog::render::ParseBackend(o.backend);
+  req.video = !o.no_video;
+  req.png = !o.no_png;
+  req.quiet = o.quiet;
+  if (!o.camera.empty()) req.camera = o.camera;
+  if (!o.size.empty()) {
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(o.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2) {
+      throw std::invalid_argument("--size " + o.size + ": expected WxH, e.g. 640x480");
+    }
+    req.width = w;
+    req.height = h;
+  }
+  const zerog::Json j = zerog::render::Render(req);
+  const double wall = j["wall_time_s"].get<double>();
+  std::printf("zerog: render %s (%s, %s camera) -> %s/{frames/,%s,render.json}\n", o.input.c_str(),
+              j["source"].get<std::string>().c_str(), j["camera"].get<std::string>().c_str(),
+              o.out.c_str(),
+              j["video"].is_null() ? "no video" : j["video"].get<std::string>().c_str());
+  std::printf("  %lld frames %dx%d at %.4g fps of %.2f s in %.2f s wall (%.1f frames/s; %s, %s)\n",
+              static_cast<long long>(j["frames"].get<long>()), j["width"].get<int>(),
+              j["height"].get<int>(), j["fps"].get<double>(), j["sim_time_s"].get<double>(), wall,
+              wall > 0 ? j["frames"].get<double>() / wall : 0.0,
+              j["gl_backend"].get<std::string>().c_str(),
+              j["gl_renderer"].get<std::string>().c_str());
+  if (!j["trial_status"].is_null()) {
+    std::printf("  trial status %s (its files: %s/run/)\n",
+                j["trial_status"].get<std::string>().c_str(), o.out.c_str());
+  }
+  return 0;
+}
 
+// zerog keys: the key reference, generated from the schema (sim/key_reference.hpp).
+struct KeysOptions {
+  bool markdown = false;
+};
+
+CLI::App* AddKeys(CLI::App& app, KeysOptions& o) {
+  auto* keys = app.add_subcommand(
+      "keys", "Every scene and sweep key: type, default, admissible range, unit and rules");
+  keys->add_flag("--markdown", o.markdown, "As Markdown (docs/scene_keys.md)");
+  return keys;
+}
+
+int Keys(const KeysOptions& o) {
+  std::cout << (o.markdown ? zerog::KeysMarkdown() : zerog::KeysText());
+  return 0;
+}
+
+// Bad input (a scene, a sweep, an option's value) exits 2 with its message.
+template <class F>
+int ReportingErrors(F&& command) {
   try {
-    if (*render) {
-      zerog::render::RenderRequest req;
-      req.input = render_input;
-      req.out = out_dir;
-      req.overrides = sets;
-      req.seed = seed;
-      req.fps = render_fps;
-      req.until_s = render_until;
-      req.mode = render_mode;
-      req.backend = zerog::render::ParseBackend(render_backend);
-      req.video = !no_video;
-      req.png = !no_png;
-      req.quiet = quiet;
-      if (!render_camera.empty()) req.camera = render_camera;
-      if (!render_size.empty()) {
-        int w = 0, h = 0;
-        char tail = 0;
-        if (std::sscanf(render_size.c_str(), "%dx%d%c", &w, &h, &tail) != 2) {
-          throw std::invalid_argument("--size " + render_size + ": expected WxH, e.g. 640x480");
-        }
-        req.width = w;
-        req.height = h;
-      }
-      const zerog::Json j = zerog::render::Render(req);
-      const double wall = j["wall_time_s"].get<double>();
-      std::printf("zerog: render %s (%s, %s camera) -> %s/{frames/,%s,render.json}\n",
-                  render_input.c_str(), j["source"].get<std::string>().c_str(),
-                  j["camera"].get<std::string>().c_str(), out_dir.c_str(),
-                  j["video"].is_null() ? "no video" : j["video"].get<std::string>().c_str());
-      std::printf(
-          "  %lld frames %dx%d at %.4g fps of %.2f s in %.2f s wall (%.1f frames/s; %s, %s)\n",
-          static_cast<long long>(j["frames"].get<long>()), j["width"].get<int>(),
-          j["height"].get<int>(), j["fps"].get<double>(), j["sim_time_s"].get<double>(), wall,
-          wall > 0 ? j["frames"].get<double>() / wall : 0.0,
-          j["gl_backend"].get<std::string>().c_str(), j["gl_renderer"].get<std::string>().c_str());
-      if (!j["trial_status"].is_null()) {
-        std::printf("  trial status %s (its files: %s/run/)\n",
-                    j["trial_status"].get<std::string>().c_str(), out_dir.c_str());
-      }
-      return 0;
-    }
-    if (*batch) {
-      zerog::BatchOptions opt;
-      opt.jobs = jobs;
-      opt.resume = resume;
-      opt.progress = !quiet;
-      if (!shard.empty()) {
-        int k = -1, n = 0;
-        char tail = 0;
-        if (std::sscanf(shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n) {
-          throw zerog::SceneError("--shard " + shard + ": expected K/N with 0 <= K < N");
-        }
-        opt.shard_index = k;
-        opt.shard_count = n;
-      }
-      const zerog::Sweep sweep = zerog::LoadSweep(sweep_path);
-      if (zerog::LaunchedUnderMpi()) {
-        zerog::StartMpi(&argc, &argv);
-        zerog::BatchReport r;
-        std::string error;
-        try {
-          r = zerog::RunBatchMpi(sweep, out_dir, opt);
-        } catch (const std::exception& e) {
-          error = e.what();
-        }
-        const int rank = zerog::MpiRank();
-        zerog::StopMpi();
-        if (!error.empty()) throw std::runtime_error(error);
-        if (rank != 0) return 0;
-        std::printf("zerog: batch %s (MPI) -> %s/{results.jsonl,results.csv,summary.json}\n",
-                    sweep.name.c_str(), out_dir.c_str());
-        std::printf(
-            "  %lld trials: %lld run now in %.1f s (%.2f trials/s), %lld already done, "
-            "%lld not ok\n",
-            static_cast<long long>(r.trials), static_cast<long long>(r.ran), r.wall_s,
-            r.trials_per_s, static_cast<long long>(r.already), static_cast<long long>(r.failed));
-        return 0;
-      }
-      const zerog::BatchReport r = zerog::RunBatch(sweep, out_dir, opt);
-      std::printf("zerog: batch %s -> %s/{results.jsonl,results.csv,summary.json}\n",
-                  sweep.name.c_str(), out_dir.c_str());
-      std::printf(
-          "  %lld trials: %lld run now in %.1f s (%.2f trials/s, %d jobs), %lld already done, %lld "
-          "not ok\n",
-          static_cast<long long>(r.trials), static_cast<long long>(r.ran), r.wall_s, r.trials_per_s,
-          jobs, static_cast<long long>(r.already), static_cast<long long>(r.failed));
-      return 0;
-    }
-    if (*merge) {
-      std::vector<std::filesystem::path> dirs(shard_dirs.begin(), shard_dirs.end());
-      const std::int64_t n = zerog::MergeBatches(dirs, out_dir);
-      std::printf("zerog: merged %lld trials from %zu shards -> %s\n", static_cast<long long>(n),
-                  dirs.size(), out_dir.c_str());
-      return 0;
-    }
-    if (*check && zerog::IsSweepFile(scene_path)) {
-      const zerog::Sweep sweep = zerog::LoadSweep(scene_path);
-      std::fprintf(stderr, "zerog: %s is a valid sweep: %zu trials of %s\n", scene_path.c_str(),
-                   sweep.trials.size(), sweep.base_path.c_str());
-      return 0;
-    }
-    zerog::SceneSpec scene = zerog::LoadScene(scene_path, sets);
-    if (seed) scene.seed = *seed;
-    if (*check) {
-      std::cout << zerog::SceneToYaml(scene);
-      std::fprintf(stderr, "zerog: %s is valid\n", scene_path.c_str());
-      return 0;
-    }
-    zerog::RunMode mode = zerog::RunMode::kEmulated;
-    for (const auto& [name, m] : zerog::kRunModeNames) {
-      if (mode_name == name) mode = m;
-    }
-    const zerog::RunResult r = zerog::RunScene(scene, mode, std::filesystem::path(out_dir));
-    PrintHeadline(r.summary, out_dir);
-    if (r.diverged) {
-      std::fprintf(stderr, "zerog: %s\n", r.status.c_str());
-      return 1;
-    }
-    return 0;
+    return command();
   } catch (const zerog::SceneError& e) {
     std::fprintf(stderr, "zerog: error: %s\n", e.what());
     return 2;
@@ -282,4 +351,36 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "zerog: error: %s\n", e.what());
     return 2;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"zerog: simulation testbed for space-capture experiments with a ducted-fan drone"};
+  app.require_subcommand(1);
+  RunOptions run;
+  CheckOptions check;
+  BatchCommandOptions batch;
+  MergeOptions merge;
+  PlotOptions plot;
+  RenderOptions render;
+  KeysOptions keys;
+  AddRun(app, run);
+  const CLI::App* check_cmd = AddCheck(app, check);
+  const CLI::App* batch_cmd = AddBatch(app, batch);
+  const CLI::App* merge_cmd = AddMerge(app, merge);
+  const CLI::App* plot_cmd = AddPlot(app, plot);
+  const CLI::App* render_cmd = AddRender(app, render);
+  const CLI::App* keys_cmd = AddKeys(app, keys);
+  CLI11_PARSE(app, argc, argv);
+
+  if (*plot_cmd) return Plot(argv[0], plot);
+  return ReportingErrors([&] {
+    if (*render_cmd) return Render(render);
+    if (*batch_cmd) return Batch(batch, &argc, &argv);
+    if (*merge_cmd) return Merge(merge);
+    if (*check_cmd) return Check(check);
+    if (*keys_cmd) return Keys(keys);
+    return Run(run);  // the one left
+  });
 }

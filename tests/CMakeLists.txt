@@ -85,6 +85,13 @@ set_tests_properties(cli.diverged_run_exits_1_with_its_reason PROPERTIES PASS_RE
 add_test(NAME cli.run_writes_outputs
          COMMAND sh -c "rm -rf cli_run && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/thrust_stand.yaml --out cli_run && test -s cli_run/summary.json && test -s cli_run/timeseries.csv && test -s cli_run/events.jsonl && $<TARGET_FILE:zerog> check cli_run/scene.yaml")
 
+# The key reference: docs/scene_keys.md is what `zerog keys --markdown` prints.
+add_test(NAME cli.keys_markdown_is_the_docs
+         COMMAND sh -c "$<TARGET_FILE:zerog> keys --markdown | cmp - ${PROJECT_SOURCE_DIR}/docs/scene_keys.md")
+add_test(NAME cli.keys_lists_scene_and_sweep_keys COMMAND zerog keys)
+set_tests_properties(cli.keys_lists_scene_and_sweep_keys PROPERTIES PASS_REGULAR_EXPRESSION
+                     "physics\\.dt_s +number +0\\.001 +in \\(0, 0\\.01\\] +s")
+
 # Batches from the command line: 1 and 2 jobs agree, and a batch torn mid-write resumes to the
 # same files as an uninterrupted one.
 set(small_sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_small.yaml)
