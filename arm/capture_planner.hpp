@@ -106,6 +106,26 @@ class CapturePlanner {
   Vec6 Track(const Eigen::Isometry3d& X_WT, const Eigen::Isometry3d& X_des, const Vec6& V_ff);
   Vec6 Clip(Vec6 V) const;
 
+  // Tick's steps: the aborts every active phase checks (true: aborted now), then one method
+  // per phase, each returning the tick's command.
+  bool AbortOnCommonConditions(const PlannerInputs& in);
+  PlannerCommand Observe(const PlannerInputs& in);
+  PlannerCommand Approach(const PlannerInputs& in);
+  PlannerCommand Match(const PlannerInputs& in);
+  PlannerCommand CloseIn(const PlannerInputs& in);
+  PlannerCommand Grasp(const PlannerInputs& in);
+  PlannerCommand Hold(const PlannerInputs& in);
+  PlannerCommand Detumble(const PlannerInputs& in);
+  PlannerCommand Rest(const PlannerInputs& in);
+  // Observe: aborts (true) if the fixture turns or moves faster than the arm can follow.
+  bool AbortIfTooFast(double t, const FixtureEstimate& f, const Vec6& V_ff);
+  // Approach and match: tracks the pre-grasp pose at the stand-off; V_ff its twist.
+  PlannerCommand TrackStandoff(const PlannerInputs& in, Vec6& V_ff);
+  // Grasp confirmed: the held body's reference motion is frozen and the hold begins.
+  void Capture(const PlannerInputs& in);
+  // Hold, detumble and rest: the compliant tracking of the reference motion.
+  PlannerCommand Compliant(const PlannerInputs& in);
+
   ArmSpec spec_;
   CaptureTarget target_;
   Vec3 shoulder_W_;
