@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   const zerog::SceneSpec scene =
       zerog::LoadScene(std::string(ZEROG_SOURCE_DIR) + "/scenes/capture_tumble.yaml");
   // A held cage with contacts: the busiest picture of the trial.
-  zr::LiveFrames live(scene, "emulated", std::nullopt);
+  zr::LiveFrames live(scene, zerog::RunMode::kEmulated, std::nullopt);
   zr::FrameState held;
   live.At(14.0, held);
 

@@ -288,7 +288,7 @@ int Render(const RenderOptions& o) {
   req.seed = o.seed;
   req.fps = o.fps;
   req.until_s = o.until;
-  req.mode = o.mode;
+  req.mode = o.mode == "ideal" ? zerog::RunMode::kIdeal : zerog::RunMode::kEmulated;
   req.backend = zerog::render::ParseBackend(o.backend);
   req.video = !o.no_video;
   req.png = !o.no_png;

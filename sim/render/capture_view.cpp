@@ -235,7 +235,8 @@ void CaptureView::DrawOverlays(const FrameState& f) {
     const int pad = r_.font().line_height() / 3;
     r_.Panel(0, 0, r_.width(), r_.font().line_height() + 2 * pad, {0.0f, 0.0f, 0.0f, 0.55f});
     r_.Text(pad, pad + r_.font().ascender(), text, {1.0f, 1.0f, 1.0f, 1.0f});
-    const std::string name = (scene_.name.empty() ? "scene" : scene_.name) + " (" + f.mode + ")";
+    const std::string name =
+        (scene_.name.empty() ? "scene" : scene_.name) + " (" + RunModeName(f.mode) + ")";
     const int w = r_.font().TextWidth(name);
     // The scene's name where the figures leave room for it.
     if (r_.font().TextWidth(text) + w + 4 * pad <= r_.width()) {

@@ -17,6 +17,7 @@
 #include "sim/cage_contacts.hpp"
 #include "sim/render/renderer.hpp"
 #include "sim/scene.hpp"
+#include "sim/trial_base.hpp"
 
 namespace zerog::render {
 
@@ -34,8 +35,8 @@ struct FrameState {
   double grip_opening_m{0.0};
   std::optional<Vec3> probe_p_W;
   std::vector<CageContacts::PointForce> contacts;
-  std::string phase;  // capture phase, empty without an arm
-  std::string mode;   // "emulated" or "ideal"
+  std::string phase;                 // capture phase, empty without an arm
+  RunMode mode{RunMode::kEmulated};  // emulated or ideal
 };
 
 class CaptureView {

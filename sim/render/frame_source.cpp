@@ -25,37 +25,35 @@ std::string PhaseOf(const CageContacts& c) {
 
 }  // namespace
 
-LiveFrames::LiveFrames(const SceneSpec& scene, const std::string& mode,
+LiveFrames::LiveFrames(const SceneSpec& scene, RunMode mode,
                        const std::optional<std::filesystem::path>& run_dir)
     : scene_(scene), mode_(mode) {
-  if (mode == "emulated") {
-    trial_ = std::make_unique<Trial>(scene, run_dir);
-  } else if (mode == "ideal") {
-    ideal_ = std::make_unique<IdealTrial>(scene, run_dir);
-  } else {
-    throw std::invalid_argument("render mode must be emulated or ideal, not '" + mode + "'");
+  if (mode != RunMode::kEmulated && mode != RunMode::kIdeal) {
+    throw std::invalid_argument(std::string("render mode must be emulated or ideal, not '") +
+                                RunModeName(mode) + "'");
   }
+  trial_ = MakeTrial(scene, mode, run_dir);
+  if (mode == RunMode::kEmulated) drone_ = static_cast<const Trial*>(trial_.get());
   if (scene.probe.enabled) probe_.emplace(scene.probe);
 }
 
 bool LiveFrames::At(double t, FrameState& f) {
   const double dt = scene_.physics.dt_s;
-  auto now = [&] { return trial_ ? trial_->time_s() : ideal_->time_s(); };
   if (t > scene_.duration_s + 0.5 * dt) return false;
-  while (!ended_ && now() < t - 0.5 * dt) {
-    ended_ = !(trial_ ? trial_->Step() : ideal_->Step());
-    if (trial_) {
-      for (int i = 0; i < 4; ++i) rotor_angle_rad_[i] += trial_->omega_rad_s()[i] * dt;
+  while (!ended_ && trial_->time_s() < t - 0.5 * dt) {
+    ended_ = !trial_->Step();
+    if (drone_) {
+      for (int i = 0; i < 4; ++i) rotor_angle_rad_[i] += drone_->omega_rad_s()[i] * dt;
     }
   }
   // A trial that ended early (aborted, crashed, diverged) has no frames after its last step.
-  if (ended_ && now() < t - 0.5 * dt) return false;
+  if (ended_ && trial_->time_s() < t - 0.5 * dt) return false;
   f = FrameState{};
-  f.t_s = now();
+  f.t_s = trial_->time_s();
   f.mode = mode_;
-  const CageContacts& cc = trial_ ? trial_->contacts() : ideal_->contacts();
-  if (trial_) {
-    const DroneState s = trial_->state();
+  const CageContacts& cc = trial_->contacts();
+  if (drone_) {
+    const DroneState s = drone_->state();
     f.p_W = s.p_W;
     f.R_WB = s.R_WB;
     f.alpha_rad = s.alpha_rad;
@@ -64,11 +62,11 @@ bool LiveFrames::At(double t, FrameState& f) {
     f.v_W = s.v_W;
     for (int i = 0; i < 4; ++i)
       f.rotor_angle_rad[i] = std::fmod(rotor_angle_rad_[i], 2 * std::numbers::pi);
-    if (const FreeBody* vb = trial_->virtual_body()) {
+    if (const FreeBody* vb = drone_->virtual_body()) {
       f.ghost_W = Isometry(vb->state().p_W, vb->state().q_WC);
     }
   } else {
-    const FreeBodyState x = ideal_->state();
+    const FreeBodyState x = static_cast<const IdealTrial&>(*trial_).state();
     f.has_drone = false;
     f.p_W = x.p_W;
     f.q_WC = x.q_WC;
@@ -88,7 +86,7 @@ bool LiveFrames::At(double t, FrameState& f) {
   return true;
 }
 
-Json LiveFrames::Finish() { return trial_ ? trial_->Run() : ideal_->Run(); }
+Json LiveFrames::Finish() { return trial_->Run(); }
 
 bool IsRunFolder(const std::filesystem::path& p) {
   namespace fs = std::filesystem;
@@ -98,7 +96,7 @@ bool IsRunFolder(const std::filesystem::path& p) {
   return run(p) || run(p / "emulated") || run(p / "ideal");
 }
 
-ReplayFrames::ReplayFrames(const std::filesystem::path& dir, const std::string& mode,
+ReplayFrames::ReplayFrames(const std::filesystem::path& dir, RunMode mode,
                            const std::vector<std::string>& overrides)
     : mode_(mode) {
   for (const std::string& o : overrides) {
@@ -110,12 +108,12 @@ ReplayFrames::ReplayFrames(const std::filesystem::path& dir, const std::string& 
   }
   namespace fs = std::filesystem;
   folder_ = dir;
-  if (!fs::exists(dir / "timeseries.csv")) folder_ = dir / mode;
+  if (!fs::exists(dir / "timeseries.csv")) folder_ = dir / RunModeName(mode);
   if (!fs::exists(folder_ / "timeseries.csv") || !fs::exists(folder_ / "scene.yaml")) {
     throw std::runtime_error(dir.string() +
                              " is not a zerog run folder: expected timeseries.csv and "
                              "scene.yaml in it or in its " +
-                             mode + "/ folder");
+                             RunModeName(mode) + "/ folder");
   }
   scene_ = LoadScene((folder_ / "scene.yaml").string(), overrides);
   if (scene_.probe.enabled) probe_.emplace(scene_.probe);
@@ -134,10 +132,7 @@ ReplayFrames::ReplayFrames(const std::filesystem::path& dir, const std::string& 
   }
   if (rows_.empty()) throw std::runtime_error((folder_ / "timeseries.csv").string() + ": no rows");
   // A recorded run of the emulated trial has the fuselage attitude; the ideal one does not.
-  if (Has("roll_deg"))
-    mode_ = "emulated";
-  else
-    mode_ = "ideal";
+  mode_ = Has("roll_deg") ? RunMode::kEmulated : RunMode::kIdeal;
   rotor_angle_rad_.assign(rows_.size(), {});
   if (Has("omega1_rad_s")) {
     static const char* kOmega[] = {"omega1_rad_s", "omega2_rad_s", "omega3_rad_s", "omega4_rad_s"};
@@ -189,7 +184,7 @@ bool ReplayFrames::At(double t, FrameState& f) {
   f.q_WC = Quat(Get(k, "cage_qw"), Get(k, "cage_qx"), Get(k, "cage_qy"), Get(k, "cage_qz"));
   f.q_WC.normalize();
   f.v_W = Vec3(Get(k, "cage_vx_m_s"), Get(k, "cage_vy_m_s"), Get(k, "cage_vz_m_s"));
-  f.has_drone = mode_ == "emulated";
+  f.has_drone = mode_ == RunMode::kEmulated;
   if (f.has_drone) {
     f.R_WB = RotationFromEuler(
         {DegToRad(Get(k, "roll_deg")), DegToRad(Get(k, "pitch_deg")), DegToRad(Get(k, "yaw_deg"))});

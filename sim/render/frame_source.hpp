@@ -26,24 +26,28 @@ class FrameSource {
   virtual bool At(double t_s, FrameState& frame) = 0;
   // End time of the trial or the recording.
   virtual double end_s() const = 0;
+  // Which trial the frames show: emulated (the drone) or ideal (the free body).
+  virtual RunMode mode() const = 0;
 };
 
 class LiveFrames final : public FrameSource {
  public:
-  // mode "emulated" (the drone trial) or "ideal" (the free body). With `run_dir`, the trial's
-  // own files are written there as by `zerog run`.
-  LiveFrames(const SceneSpec& scene, const std::string& mode,
+  // mode emulated (the drone trial) or ideal (the free body); both is not one trial and throws
+  // std::invalid_argument. With `run_dir`, the trial's own files are written there as by
+  // `zerog run`.
+  LiveFrames(const SceneSpec& scene, RunMode mode,
              const std::optional<std::filesystem::path>& run_dir);
   bool At(double t_s, FrameState& frame) override;
   double end_s() const override { return scene_.duration_s; }
+  RunMode mode() const override { return mode_; }
   // Runs what is left of the trial and writes its summary; returns it.
   Json Finish();
 
  private:
   SceneSpec scene_;
-  std::string mode_;
-  std::unique_ptr<Trial> trial_;
-  std::unique_ptr<IdealTrial> ideal_;
+  RunMode mode_;
+  std::unique_ptr<TrialBase> trial_;  // MakeTrial's: stepped, timed and finished alike
+  const Trial* drone_{nullptr};       // the same trial where emulated: the drone's state
   std::optional<Probe> probe_;
   std::array<double, 4> rotor_angle_rad_{};
   bool ended_{false};
@@ -54,12 +58,13 @@ class LiveFrames final : public FrameSource {
 // keys) and nothing else. Throws std::runtime_error naming what is missing.
 class ReplayFrames final : public FrameSource {
  public:
-  ReplayFrames(const std::filesystem::path& dir, const std::string& mode,
+  ReplayFrames(const std::filesystem::path& dir, RunMode mode,
                const std::vector<std::string>& overrides = {});
   const SceneSpec& scene() const { return scene_; }
   const std::filesystem::path& folder() const { return folder_; }
   bool At(double t_s, FrameState& frame) override;
   double end_s() const override;
+  RunMode mode() const override { return mode_; }
 
  private:
   double Get(std::size_t row, const char* column) const;
@@ -67,7 +72,7 @@ class ReplayFrames final : public FrameSource {
 
   std::filesystem::path folder_;
   SceneSpec scene_;
-  std::string mode_;
+  RunMode mode_;  // what the log holds: emulated where it has the fuselage attitude
   std::optional<Probe> probe_;
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;

@@ -14,6 +14,7 @@
 
 #include "sim/render/gl_context.hpp"
 #include "sim/run_writer.hpp"
+#include "sim/trial_base.hpp"
 
 namespace zerog::render {
 
@@ -25,7 +26,7 @@ struct RenderRequest {
   std::optional<double> fps;
   std::optional<int> width, height;
   std::optional<std::string> camera;
-  std::string mode{"emulated"};  // which trial: emulated or ideal
+  RunMode mode{RunMode::kEmulated};  // which trial: emulated or ideal
   Backend backend{Backend::kAuto};
   bool png{true};
   bool video{true};

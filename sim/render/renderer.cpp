@@ -171,6 +171,17 @@ struct Renderer::Impl {
   int floor_mesh{-1};
   Mat4f view_proj{Mat4f::Identity()};
   Eigen::Vector3d eye{Eigen::Vector3d::Zero()};
+
+  // The steps of a frame (Renderer::Finish), in order; the draws add their triangles to
+  // `triangles`.
+  void Clear(const Gl& gl, int width, int height) const;
+  void Use(const Gl& gl, const GlProgram& p) const;
+  void DrawItem(const Gl& gl, const GlProgram& p, const Item& it, std::size_t& triangles) const;
+  void DrawFloor(const Gl& gl, std::size_t& triangles) const;
+  void DrawShadows(const Gl& gl, std::size_t& triangles) const;
+  void DrawLines(const Gl& gl) const;
+  void DrawTranslucent(const Gl& gl, std::size_t& triangles);
+  void DrawHud(const Gl& gl, int width, int height) const;
 };
 
 namespace {
@@ -397,12 +408,9 @@ void Renderer::Text(int x, int y, const std::string& text, const Rgba& rgba) {
   m.text_runs.emplace_back(n, rgba);
 }
 
-void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
-  const Gl& gl = gl_;
-  Impl& m = *impl_;
-  triangles_ = 0;
-  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
-  gl.Viewport(0, 0, options_.width, options_.height);
+void Renderer::Impl::Clear(const Gl& gl, int width, int height) const {
+  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo_ms);
+  gl.Viewport(0, 0, width, height);
   gl.ClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
   gl.ClearStencil(0);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
@@ -410,109 +418,131 @@ void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
   gl.DepthFunc(GL_LEQUAL);
   gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_BLEND);
+}
 
-  auto draw = [&](const GlProgram& p, const Impl::Item& it) {
-    const Eigen::Matrix3f normal = it.model.block<3, 3>(0, 0).inverse().transpose();
-    gl.UniformMatrix4fv(p.model, 1, GL_FALSE, it.model.data());
-    if (p.normal >= 0) gl.UniformMatrix3fv(p.normal, 1, GL_FALSE, normal.data());
-    if (p.color >= 0) gl.Uniform4fv(p.color, 1, it.rgba.data());
-    const Impl::GpuMesh& g = m.meshes[it.mesh];
-    gl.BindVertexArray(g.vao);
-    gl.DrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
-    triangles_ += static_cast<std::size_t>(g.count) / 3;
-  };
-  const Eigen::Vector3f eye = m.eye.cast<float>();
-  auto use = [&](const GlProgram& p) {
-    gl.UseProgram(p.id);
-    gl.UniformMatrix4fv(p.view_proj, 1, GL_FALSE, m.view_proj.data());
-    if (p.eye >= 0) gl.Uniform3fv(p.eye, 1, eye.data());
-    if (p.key >= 0) gl.Uniform3fv(p.key, 1, kKey.data());
-    if (p.fill >= 0) gl.Uniform3fv(p.fill, 1, kFill.data());
-    if (p.background >= 0) gl.Uniform3fv(p.background, 1, kBackground.data());
-  };
+void Renderer::Impl::DrawItem(const Gl& gl, const GlProgram& p, const Item& it,
+                              std::size_t& triangles) const {
+  const Eigen::Matrix3f normal = it.model.block<3, 3>(0, 0).inverse().transpose();
+  gl.UniformMatrix4fv(p.model, 1, GL_FALSE, it.model.data());
+  if (p.normal >= 0) gl.UniformMatrix3fv(p.normal, 1, GL_FALSE, normal.data());
+  if (p.color >= 0) gl.Uniform4fv(p.color, 1, it.rgba.data());
+  const GpuMesh& g = meshes[it.mesh];
+  gl.BindVertexArray(g.vao);
+  gl.DrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+  triangles += static_cast<std::size_t>(g.count) / 3;
+}
 
-  // 1. Floor.
-  use(m.floor);
-  draw(m.floor, {m.floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false});
+void Renderer::Impl::Use(const Gl& gl, const GlProgram& p) const {
+  const Eigen::Vector3f eye_f = eye.cast<float>();
+  gl.UseProgram(p.id);
+  gl.UniformMatrix4fv(p.view_proj, 1, GL_FALSE, view_proj.data());
+  if (p.eye >= 0) gl.Uniform3fv(p.eye, 1, eye_f.data());
+  if (p.key >= 0) gl.Uniform3fv(p.key, 1, kKey.data());
+  if (p.fill >= 0) gl.Uniform3fv(p.fill, 1, kFill.data());
+  if (p.background >= 0) gl.Uniform3fv(p.background, 1, kBackground.data());
+}
 
-  // 2. Shadows: each opaque mesh flattened onto z = 0 along the key light; the stencil lets a
-  //    floor pixel darken once however many shadows overlap there.
-  if (options_.shadows) {
-    Mat4f project = Mat4f::Identity();
-    project(0, 2) = -kKey.x() / kKey.z();
-    project(1, 2) = -kKey.y() / kKey.z();
-    project(2, 2) = 0.0f;
-    project(2, 3) = 0.0005f;  // just above the floor
-    use(m.shadow);
-    gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    gl.Enable(GL_STENCIL_TEST);
-    gl.StencilFunc(GL_EQUAL, 0, 0xff);
-    gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-    gl.DepthMask(GL_FALSE);
-    for (const Impl::Item& it : m.opaque) {
-      if (!it.shadow || it.model(2, 3) < -0.01f) continue;  // below the floor: none
-      Impl::Item s = it;
-      s.model = project * it.model;
-      draw(m.shadow, s);
-    }
-    gl.DepthMask(GL_TRUE);
-    gl.Disable(GL_STENCIL_TEST);
-    gl.Disable(GL_BLEND);
-  }
+void Renderer::Impl::DrawFloor(const Gl& gl, std::size_t& triangles) const {
+  Use(gl, floor);
+  DrawItem(gl, floor, {floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false}, triangles);
+}
 
-  // 3. Opaque meshes, 4. line strips, 5. translucent meshes back to front (no depth writes).
-  use(m.mesh);
-  for (const Impl::Item& it : m.opaque) draw(m.mesh, it);
+// Each opaque mesh flattened onto z = 0 along the key light; the stencil lets a floor pixel
+// darken once however many shadows overlap there.
+void Renderer::Impl::DrawShadows(const Gl& gl, std::size_t& triangles) const {
+  Mat4f project = Mat4f::Identity();
+  project(0, 2) = -kKey.x() / kKey.z();
+  project(1, 2) = -kKey.y() / kKey.z();
+  project(2, 2) = 0.0f;
+  project(2, 3) = 0.0005f;  // just above the floor
+  Use(gl, shadow);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  if (!m.lines.empty()) {
-    use(m.line);
-    gl.BindVertexArray(m.line_vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
-    for (const auto& [pts, rgba] : m.lines) {
-      gl.Uniform4fv(m.line.color, 1, rgba.data());
-      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(pts[0])),
-                    pts.data(), GL_STREAM_DRAW);
-      gl.DrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(pts.size()));
-    }
-  }
-  std::stable_sort(m.translucent.begin(), m.translucent.end(),
-                   [](const Impl::Item& a, const Impl::Item& b) { return a.depth > b.depth; });
-  use(m.mesh);
+  gl.Enable(GL_STENCIL_TEST);
+  gl.StencilFunc(GL_EQUAL, 0, 0xff);
+  gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
   gl.DepthMask(GL_FALSE);
-  for (const Impl::Item& it : m.translucent) draw(m.mesh, it);
+  for (const Item& it : opaque) {
+    if (!it.shadow || it.model(2, 3) < -0.01f) continue;  // below the floor: none
+    Item s = it;
+    s.model = project * it.model;
+    DrawItem(gl, shadow, s, triangles);
+  }
   gl.DepthMask(GL_TRUE);
+  gl.Disable(GL_STENCIL_TEST);
+  gl.Disable(GL_BLEND);
+}
 
-  // 6. HUD: panels, then text, over everything.
+void Renderer::Impl::DrawLines(const Gl& gl) const {
+  if (lines.empty()) return;
+  Use(gl, line);
+  gl.BindVertexArray(line_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, line_vbo);
+  for (const auto& [pts, rgba] : lines) {
+    gl.Uniform4fv(line.color, 1, rgba.data());
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(pts[0])), pts.data(),
+                  GL_STREAM_DRAW);
+    gl.DrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(pts.size()));
+  }
+}
+
+// Back to front, without depth writes.
+void Renderer::Impl::DrawTranslucent(const Gl& gl, std::size_t& triangles) {
+  std::stable_sort(translucent.begin(), translucent.end(),
+                   [](const Item& a, const Item& b) { return a.depth > b.depth; });
+  Use(gl, mesh);
+  gl.DepthMask(GL_FALSE);
+  for (const Item& it : translucent) DrawItem(gl, mesh, it, triangles);
+  gl.DepthMask(GL_TRUE);
+}
+
+// Panels, then text, over everything.
+void Renderer::Impl::DrawHud(const Gl& gl, int width, int height) const {
   gl.Disable(GL_DEPTH_TEST);
-  gl.UseProgram(m.hud.id);
-  gl.Uniform2f(m.hud.size, float(options_.width), float(options_.height));
-  gl.BindVertexArray(m.hud_vao);
-  gl.BindBuffer(GL_ARRAY_BUFFER, m.hud_vbo);
-  gl.Uniform1i(m.hud.solid, 1);
-  for (const auto& [r, rgba] : m.panels) {
+  gl.UseProgram(hud.id);
+  gl.Uniform2f(hud.size, float(width), float(height));
+  gl.BindVertexArray(hud_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, hud_vbo);
+  gl.Uniform1i(hud.solid, 1);
+  for (const auto& [r, rgba] : panels) {
     const float x0 = r[0], y0 = r[1], x1 = r[0] + r[2], y1 = r[1] + r[3];
     const float q[] = {x0, y0, 0, 0, x1, y0, 0, 0, x1, y1, 0, 0,
                        x0, y0, 0, 0, x1, y1, 0, 0, x0, y1, 0, 0};
-    gl.Uniform4fv(m.hud.color, 1, rgba.data());
+    gl.Uniform4fv(hud.color, 1, rgba.data());
     gl.BufferData(GL_ARRAY_BUFFER, sizeof q, q, GL_STREAM_DRAW);
     gl.DrawArrays(GL_TRIANGLES, 0, 6);
   }
-  if (!m.hud_text.empty()) {
-    gl.Uniform1i(m.hud.solid, 0);
-    gl.ActiveTexture(GL_TEXTURE0);
-    gl.BindTexture(GL_TEXTURE_2D, m.atlas);
-    gl.Uniform1i(m.hud.atlas, 0);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.hud_text.size() * sizeof(float)),
-                  m.hud_text.data(), GL_STREAM_DRAW);
-    GLint first = 0;
-    for (const auto& [n, rgba] : m.text_runs) {
-      gl.Uniform4fv(m.hud.color, 1, rgba.data());
-      gl.DrawArrays(GL_TRIANGLES, first, static_cast<GLsizei>(n));
-      first += static_cast<GLint>(n);
-    }
+  if (hud_text.empty()) return;
+  gl.Uniform1i(hud.solid, 0);
+  gl.ActiveTexture(GL_TEXTURE0);
+  gl.BindTexture(GL_TEXTURE_2D, atlas);
+  gl.Uniform1i(hud.atlas, 0);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(hud_text.size() * sizeof(float)),
+                hud_text.data(), GL_STREAM_DRAW);
+  GLint first = 0;
+  for (const auto& [n, rgba] : text_runs) {
+    gl.Uniform4fv(hud.color, 1, rgba.data());
+    gl.DrawArrays(GL_TRIANGLES, first, static_cast<GLsizei>(n));
+    first += static_cast<GLint>(n);
   }
+}
+
+void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
+  const Gl& gl = gl_;
+  Impl& m = *impl_;
+  triangles_ = 0;
+  m.Clear(gl, options_.width, options_.height);
+  // 1. Floor, 2. shadows on it, 3. opaque meshes, 4. line strips, 5. translucent meshes,
+  // 6. the HUD.
+  m.DrawFloor(gl, triangles_);
+  if (options_.shadows) m.DrawShadows(gl, triangles_);
+  m.Use(gl, m.mesh);
+  for (const Impl::Item& it : m.opaque) m.DrawItem(gl, m.mesh, it, triangles_);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  m.DrawLines(gl);
+  m.DrawTranslucent(gl, triangles_);
+  m.DrawHud(gl, options_.width, options_.height);
   gl.Disable(GL_BLEND);
   gl.BindVertexArray(0);
   Resolve(rgb);

@@ -74,7 +74,7 @@ const Held& HeldFrame() {
   static const Held h = [] {
     Held x;
     x.scene = LoadScene(test::ScenePath("capture_static.yaml"));
-    LiveFrames live(x.scene, "emulated", std::nullopt);
+    LiveFrames live(x.scene, RunMode::kEmulated, std::nullopt);
     // Trails are built from the frames shown: feed a second of them before the one we keep.
     for (double t = 0.0; t <= 14.0 + 1e-9; t += 0.5) live.At(t, x.frame);
     return x;
@@ -201,6 +201,30 @@ TEST(Render, ReplayOfARecordedRunDrawsWhatTheLiveTrialDrew) {
   replay.overrides = {"render.trails=false", "render.hud=false"};
   replay.until_s = 0.0;
   EXPECT_EQ(Render(replay)["frames"], 1);
+  fs::remove_all(out);
+}
+
+TEST(Render, TheIdealTrialIsDrawnAndReplayedAsIdeal) {
+  const fs::path out = fs::temp_directory_path() / "zerog_render_ideal";
+  fs::remove_all(out);
+  RenderRequest r = SmallRequest(test::ScenePath("hover.yaml"), out / "live", 2.0);
+  r.mode = RunMode::kIdeal;
+  r.until_s = 1.0;
+  r.video = false;
+  const Json a = Render(r);
+  EXPECT_EQ(a["mode"], "ideal");
+  EXPECT_EQ(a["frames"], 3);
+  // A recorded run says itself which trial it is (the ideal one has no fuselage attitude).
+  RenderRequest replay = r;
+  replay.input = (out / "live" / "run").string();
+  replay.out = out / "replay";
+  replay.mode = RunMode::kEmulated;
+  const Json b = Render(replay);
+  EXPECT_EQ(b["source"], "replay");
+  EXPECT_EQ(b["mode"], "ideal");
+  // Both is two trials: not one to draw.
+  const SceneSpec scene = LoadScene(test::ScenePath("hover.yaml"));
+  EXPECT_THROW(LiveFrames(scene, RunMode::kBoth, std::nullopt), std::invalid_argument);
   fs::remove_all(out);
 }
 
