@@ -1,40 +1,72 @@
 #include "sim/ideal.hpp"
 
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
 #include <cmath>
 #include <limits>
+#include <sstream>
+
+#include "robot/bullet_eigen.hpp"
 
 namespace zerog {
 
-namespace {
-
-// The target at its initial pose, at rest: the body before the release.
-FreeBody AtRest(const TargetSpec& t) {
-  FreeBodyState x = FreeBody::FromSpec(t).state();
-  x.v_W = Vec3::Zero();
-  x.w_C = Vec3::Zero();
-  return FreeBody(t.mass_kg, Vec3(t.inertia_kg_m2[0], t.inertia_kg_m2[1], t.inertia_kg_m2[2]), x);
-}
-
-}  // namespace
-
 IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesystem::path>& out)
-    : TrialBase(scene, RunMode::kIdeal, out), body_(AtRest(scene.target)) {
+    : TrialBase(scene, RunMode::kIdeal, out) {
   for (const ScriptEntry& e : scene.script) {
     if (e.mode == FlightMode::kEmulate) {
       release_s_ = e.t_s;
       break;
     }
   }
+  const TargetSpec& t = scene.target;
+  inertia_kg_m2_ = Vec3(t.inertia_kg_m2[0], t.inertia_kg_m2[1], t.inertia_kg_m2[2]);
+
+  world_ = std::make_unique<World>(scene.physics, World::Kind::kSpace);
+
+  shape_ = std::make_unique<btSphereShape>(scene.drone.airframe.cage_radius_m);
+  const FreeBody initial = FreeBody::FromSpec(t);
+  btTransform tr;
+  tr.setOrigin(ToBt(initial.state().p_W));
+  tr.setRotation(ToBt(initial.state().q_WC));
+  btRigidBody::btRigidBodyConstructionInfo info(t.mass_kg, nullptr, shape_.get(),
+                                                ToBt(inertia_kg_m2_));
+  info.m_startWorldTransform = tr;
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  info.m_linearSleepingThreshold = 0.0;
+  info.m_angularSleepingThreshold = 0.0;
+  body_ = std::make_unique<btRigidBody>(info);
+  body_->setFlags(body_->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+  body_->setActivationState(DISABLE_DEACTIVATION);
+  world_->bullet()->addRigidBody(body_.get());
+
   Log();
 }
 
-IdealTrial::~IdealTrial() = default;
+IdealTrial::~IdealTrial() { world_->bullet()->removeRigidBody(body_.get()); }
 
-FreeBodyState IdealTrial::state() const { return body_.state(); }
+FreeBodyState IdealTrial::state() const {
+  FreeBodyState x;
+  const btTransform& tr = body_->getCenterOfMassTransform();
+  x.p_W = FromBt(tr.getOrigin());
+  x.q_WC = FromBt(tr.getRotation()).normalized();
+  x.v_W = FromBt(body_->getLinearVelocity());
+  x.w_C = x.q_WC.conjugate() * FromBt(body_->getAngularVelocity());
+  return x;
+}
 
-Vec3 IdealTrial::AngularMomentum_W() const { return body_.AngularMomentum_W(); }
+Vec3 IdealTrial::AngularMomentum_W() const {
+  const FreeBodyState x = state();
+  return x.q_WC * inertia_kg_m2_.cwiseProduct(x.w_C);
+}
 
-double IdealTrial::KineticEnergy_J() const { return body_.KineticEnergy_J(); }
+double IdealTrial::KineticEnergy_J() const {
+  const FreeBodyState x = state();
+  return 0.5 * scene_.target.mass_kg * x.v_W.squaredNorm() +
+         0.5 * x.w_C.dot(inertia_kg_m2_.cwiseProduct(x.w_C));
+}
 
 void IdealTrial::CheckDivergence() {
   using G = DivergenceGuard;
@@ -52,8 +84,9 @@ void IdealTrial::CheckDivergence() {
 bool IdealTrial::Step() {
   if (!status_.ok() || step_ >= total_steps_) return false;
   if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
-    // The body has waited at the initial pose: the release gives it the initial velocities.
-    body_ = FreeBody::FromSpec(scene_.target);
+    const FreeBody initial = FreeBody::FromSpec(scene_.target);
+    body_->setLinearVelocity(ToBt(initial.state().v_W));
+    body_->setAngularVelocity(ToBt(initial.w_W()));
     released_ = true;
     H0_W_ = AngularMomentum_W();
     T0_J_ = KineticEnergy_J();
@@ -68,34 +101,14 @@ bool IdealTrial::Step() {
     contacts_.Compute(x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C);
   }
   if (released_) {
-    FreeBodyState x = state();
+    const FreeBodyState x = state();
     if (contacts_.in_contact()) {
-      const Vec3& force_W = contacts_.force_W();
-      const Vec3& torque_W = contacts_.torque_W();
-      energy_J_ += (force_W.dot(x.v_W) + torque_W.dot(x.q_WC * x.w_C)) * dt_s_;
-      // The contact wrench, evaluated at the start of the step, is applied as an impulse
-      // before the step's motion (symplectic Euler, kick then drift, as Bullet steps the
-      // emulated trial's real cage). A wrench held over the step and integrated with the
-      // motion instead lets an explicit spring gain energy: the step's map has determinant
-      // 1 + (ω dt)²/2: probe_impact's ideal restitution (1e3 N/m) came out 0.946 against the
-      // 0.9214 that both schemes converge to at dt = 0.1 ms; the kick gives 0.9215 at 1 ms.
-      // The torque-free motion between the kicks is the RK4 body's.
-      x.v_W += force_W * (dt_s_ / scene_.target.mass_kg);
-      x.w_C += (x.q_WC.conjugate() * torque_W * dt_s_).cwiseQuotient(body_.inertia_kg_m2());
-      body_ = FreeBody(body_.mass_kg(), body_.inertia_kg_m2(), x);
+      body_->applyCentralForce(ToBt(contacts_.force_W()));
+      body_->applyTorque(ToBt(contacts_.torque_W()));
+      energy_J_ +=
+          (contacts_.force_W().dot(x.v_W) + contacts_.torque_W().dot(x.q_WC * x.w_C)) * dt_s_;
     }
-    // Torque-free motion over the step, sub-stepped. Measured as the largest relative drift
-    // of H / T over 36 s of the intermediate-axis tumble (J = [0.01, 0.02, 0.03] kg m²,
-    // ω = s·[1, 30, 1] °/s, dt = 1 ms):
-    //   s = 1 (30°/s):     N = 1: 2.0e-14 / 1.1e-14   N = 4: 8.6e-14 / 4.0e-14 (round-off)
-    //   s = 20 (600°/s):   N = 1: 1.5e-10 / 1.3e-11   N = 4: 5.6e-13 / 4.0e-14
-    //   s = 100 (3000°/s): N = 1: 1.1e-7 / 1.1e-7     N = 2: 5.9e-9 / 3.5e-9
-    //                      N = 4: 3.6e-10 / 1.2e-10   N = 8: 2.2e-11 / 4.1e-12
-    // N = 1 is the virtual body's own accuracy; N = 4 keeps the reference below 1e-9 up to the
-    // fastest spin a scene admits (3600°/s), 300 times below the virtual body there, for four
-    // RK4 evaluations a step (the ideal trial is a small part of a run's time).
-    const double h_s = dt_s_ / kSubsteps;
-    for (int i = 0; i < kSubsteps; ++i) body_.Step(h_s);
+    world_->Step();
   }
   ++step_;
   // Contact events; an abort of the capture ends the trial (after the guard has looked: a
@@ -158,8 +171,8 @@ Json IdealTrial::Run() {
   }
   Json j = SummaryHead();
   j["release_s"] = release_s_;
-  // How well the reference's integrator keeps the invariants of torque-free motion, counted
-  // from the release until the first contact.
+  // How well Bullet's integrator keeps the invariants of torque-free motion.
+  // Drifts are those of torque-free motion, counted until the first contact.
   j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
                 {"kinetic_energy_drift_rel", max_t_drift_}};
   j["contact"] = contacts_.Summary();

@@ -1,17 +1,13 @@
 // The ideal reference (DESIGN §4): the same scene with the cage as one free rigid body of the
-// target's mass and inertia in zero g: what the emulation imitates. The body rests at the
-// target's initial pose until the release (the first script entry `mode: emulate`; t = 0 when
-// there is none), then moves from the target's initial velocities.
-// The body is the project's FreeBody (RK4 on p, v, q, ω; robot/free_body.hpp), the same
-// integrator as the emulator's virtual body, sub-stepped kSubsteps times per physics step; the
-// contact wrench of the step is applied as an impulse before the step's motion (symplectic
-// Euler, as Bullet steps the emulated trial's real cage under the same contact law). The
-// reference is at least as accurate as the body it judges. (A Bullet btRigidBody, with its
-// first-order implicit gyroscopic step, drifts the angular momentum of an intermediate-axis tumble
-// by 3.3e-4 in 36 s; this body keeps it to round-off: tests/sim/ideal_test.cpp.)
+// target's mass and inertia in a zero-g Bullet world: what the emulation imitates. The body
+// rests at the target's initial pose until the release (the first script entry `mode:
+// emulate`; t = 0 when there is none), then moves from the target's initial velocities.
+// Bullet's btRigidBody integrates the gyroscopic term only with
+// BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY set, which is set here.
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -20,6 +16,10 @@
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial_base.hpp"
+#include "sim/world.hpp"
+
+class btCollisionShape;
+class btRigidBody;
 
 namespace zerog {
 
@@ -28,9 +28,6 @@ class IdealTrial : public TrialBase {
   explicit IdealTrial(const SceneSpec& scene,
                       const std::optional<std::filesystem::path>& out_dir = std::nullopt);
   ~IdealTrial() override;
-
-  // RK4 sub-steps of the free body per physics step (the measurement in sim/ideal.cpp).
-  static constexpr int kSubsteps = 4;
 
   bool Step() override;
   Json Run() override;
@@ -48,7 +45,10 @@ class IdealTrial : public TrialBase {
   double release_s_{0.0};
   bool released_{false};
   double energy_J_{0.0};  // work of the contact on the body
-  FreeBody body_;         // at rest at the initial pose until the release
+  Vec3 inertia_kg_m2_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<btCollisionShape> shape_;
+  std::unique_ptr<btRigidBody> body_;
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};
