@@ -10,6 +10,7 @@ add_library(zerog_robot
   sensors.cpp
   servo.cpp
   settings.cpp
+  state_estimator.cpp
   zero_g_emulator.cpp)
 add_library(zerog::robot ALIAS zerog_robot)
 target_include_directories(zerog_robot PUBLIC ${PROJECT_SOURCE_DIR})

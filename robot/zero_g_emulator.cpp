@@ -12,7 +12,8 @@ ZeroGEmulator::ZeroGEmulator(const EmulationSpec& spec, const ServoSpec& servo1,
       dt_s_(dt_s),
       allocator_(servo1, servo2, DegToRad(spec.lock_threshold_deg)) {}
 
-void ZeroGEmulator::Release(const TargetSpec& target, const References& refs) {
+void ZeroGEmulator::Release(double t_s, const TargetSpec& target, const References& refs) {
+  release_s_ = t_s;
   // The allocator starts from the commands in force, so its first solution is the nearby branch.
   virtual_ = FreeBody::FromSpec(target);
   alloc_ = {};
@@ -79,6 +80,8 @@ void ZeroGEmulator::Track(double t_s, const Vec3& cage_p_W, const Mat3& R_WC,
   const FreeBodyState& vb = virtual_->state();
   const double pos_err = (cage_p_W - vb.p_W).norm();
   const double att_err = Eigen::AngleAxisd(R_WC.transpose() * vb.q_WC.toRotationMatrix()).angle();
+  pos_err_m_ = pos_err;
+  att_err_rad_ = att_err;
   if (t_s >= metrics_from_s) {
     cage_pos_sq_sum_ += pos_err * pos_err;
     cage_att_sq_sum_ += att_err * att_err;

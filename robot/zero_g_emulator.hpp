@@ -66,7 +66,8 @@ class ZeroGEmulator {
                 const VehicleLimits& limits, double dt_s);
 
   // Release: the virtual body starts from `target`, the allocator from the commands in force.
-  void Release(const TargetSpec& target, const References& refs);
+  void Release(double t_s, const TargetSpec& target, const References& refs);
+  double release_s() const { return release_s_; }
   bool released() const { return virtual_.has_value(); }
   // The virtual body (null before the release).
   const FreeBody* virtual_body() const { return virtual_ ? &*virtual_ : nullptr; }
@@ -106,6 +107,13 @@ class ZeroGEmulator {
   // Velocity the F/T reading gave the virtual body while nothing touched the cage.
   const Vec3& phantom_v_W() const { return phantom_v_W_; }
 
+  // The cage's error against the virtual body at the last Track: distance, and rotation angle.
+  double pos_err_m() const { return pos_err_m_; }
+  double att_err_rad() const { return att_err_rad_; }
+  // Energy the emulator created so far: what the virtual body received beyond the contact's
+  // work on the real cage, less what the passivity controller took out, J.
+  double energy_injected_J() const { return energy_virtual_J_ - energy_real_J_ - dissipated_J_; }
+
   // Cage tracking of the virtual body, RMS since metrics_from_s (nullopt: no sample yet).
   std::optional<double> cage_pos_err_rms_m() const;
   std::optional<double> cage_att_err_rms_deg() const;
@@ -128,6 +136,8 @@ class ZeroGEmulator {
   double energy_real_J_{0.0}, energy_virtual_J_{0.0};
   double observer_J_{0.0}, dissipated_J_{0.0}, created_J_{0.0};
   Vec3 phantom_v_W_{Vec3::Zero()};
+  double release_s_{0.0};
+  double pos_err_m_{0.0}, att_err_rad_{0.0};
   double cage_pos_sq_sum_{0.0}, cage_att_sq_sum_{0.0};
   std::int64_t cage_samples_{0};
 };

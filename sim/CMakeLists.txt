@@ -13,6 +13,7 @@ add_library(zerog_sim
   actors.cpp
   arm_rig.cpp
   batch.cpp
+  batch_results.cpp
   cage_contacts.cpp
   contact.cpp
   divergence_guard.cpp
@@ -27,6 +28,7 @@ add_library(zerog_sim
   trial.cpp
   trial_base.cpp
   trial_metrics.cpp
+  verdict.cpp
   world.cpp)
 add_library(zerog::sim ALIAS zerog_sim)
 target_link_libraries(zerog_sim PUBLIC zerog::scene zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json fcl)

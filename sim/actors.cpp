@@ -107,7 +107,11 @@ Json Actors::CaptureSummary() const {
       held ? Json(RadToDeg(hold_rel_w_sum_ / hold_samples_)) : Json(nullptr);
   j["phase"] = PhaseName(p.phase());
   j["abort_reason"] = p.abort_reason().empty() ? Json(nullptr) : Json(p.abort_reason());
-  j["detumbled"] = captured ? Json(p.rest_s().has_value()) : Json(nullptr);
+  // Detumbled: the planner saw the target come to rest, and it really ends below both rest
+  // thresholds (the planner decides on its noisy estimate; this is the truth).
+  const bool at_rest = last_v_W_.norm() < arm_spec_.rest_speed_m_s &&
+                       RadToDeg(last_w_W_.norm()) < arm_spec_.rest_rate_deg_s;
+  j["detumbled"] = captured ? Json(p.rest_s().has_value() && at_rest) : Json(nullptr);
   j["rest_at_s"] = p.rest_s() ? Json(*p.rest_s()) : Json(nullptr);
   j["final_speed_m_s"] = captured ? Json(last_v_W_.norm()) : Json(nullptr);
   j["final_rate_deg_s"] = captured ? Json(RadToDeg(last_w_W_.norm())) : Json(nullptr);

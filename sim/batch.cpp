@@ -21,54 +21,9 @@
 
 namespace zerog {
 
-namespace {
-
 namespace fs = std::filesystem;
 
-// Summary figures as dotted keys; wall-clock times are left out (they differ run to run).
-void Flatten(const Json& j, const std::string& prefix, Json& out) {
-  for (const auto& [k, v] : j.items()) {
-    const std::string key = prefix.empty() ? k : prefix + "." + k;
-    if (k == "wall_time_s") continue;
-    if (v.is_object()) {
-      Flatten(v, key, out);
-    } else {
-      out[key] = v;
-    }
-  }
-}
-
-// The outcome's name of a result line's status (lines may come from an earlier, resumed run).
-std::string StatusClass(const std::string& status) {
-  return OutcomeName(TrialStatus::FromText(status).outcome);
-}
-
-// One line appended with a single write and made durable before the next trial is recorded.
-class ResultsFile {
- public:
-  explicit ResultsFile(const fs::path& path) {
-    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + " for appending");
-  }
-  ~ResultsFile() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  void Append(const std::string& line) {
-    std::lock_guard<std::mutex> lock(mu_);
-    const std::string text = line + "\n";
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-      if (n < 0) throw std::runtime_error("write to results.jsonl failed");
-      done += static_cast<std::size_t>(n);
-    }
-    ::fsync(fd_);
-  }
-
- private:
-  int fd_{-1};
-  std::mutex mu_;
-};
+namespace batch_detail {
 
 // The finished trials in results.jsonl; a torn last line (a kill mid-write) is cut off.
 std::map<std::int64_t, std::string> ReadResults(const fs::path& path, bool repair) {
@@ -122,6 +77,39 @@ void WriteText(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
+}  // namespace batch_detail
+
+using namespace batch_detail;
+
+namespace {
+
+// One line appended with a single write and made durable before the next trial is recorded.
+class ResultsFile {
+ public:
+  explicit ResultsFile(const fs::path& path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + " for appending");
+  }
+  ~ResultsFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  void Append(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mu_);
+    const std::string text = line + "\n";
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+      if (n < 0) throw std::runtime_error("write to results.jsonl failed");
+      done += static_cast<std::size_t>(n);
+    }
+    ::fsync(fd_);
+  }
+
+ private:
+  int fd_{-1};
+  std::mutex mu_;
+};
+
 class Progress {
  public:
   Progress(std::int64_t total, bool enabled)
@@ -168,105 +156,7 @@ void WarmUp() {
   for (int b = 1; b < 4; ++b) w.Distance(0, b);
 }
 
-// Percentile by linear interpolation between order statistics.
-double Percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const double x = p * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(std::floor(x));
-  const std::size_t j = std::min(i + 1, v.size() - 1);
-  return v[i] + (x - i) * (v[j] - v[i]);
-}
-
-Json Stats(const std::vector<double>& v) {
-  if (v.empty()) return {{"count", 0}};
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return {{"count", v.size()},
-          {"mean", sum / v.size()},
-          {"min", *std::min_element(v.begin(), v.end())},
-          {"p5", Percentile(v, 0.05)},
-          {"p50", Percentile(v, 0.5)},
-          {"p95", Percentile(v, 0.95)},
-          {"max", *std::max_element(v.begin(), v.end())}};
-}
-
-// Figures reported per value of each axis (any that a trial has, whatever the mode prefix).
-bool MainFigure(const std::string& key) {
-  static const char* kSuffixes[] = {"capture.time_s",
-                                    "contact.peak_force_N",
-                                    "contact.impulse_Ns",
-                                    "contact.rebounds",
-                                    "capture.residual_lin_vel_m_s",
-                                    "capture.residual_ang_vel_deg_s",
-                                    "cage.pos_err_rms_m",
-                                    "fidelity.trajectory_pos_err_rms_m",
-                                    "fidelity.delta_v_err_rel",
-                                    "fidelity.impulse_err_rel"};
-  for (const char* s : kSuffixes) {
-    const std::string suffix(s);
-    if (key.size() >= suffix.size() &&
-        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
-      return true;
-  }
-  return false;
-}
-bool CaptureFlag(const std::string& key) {
-  const std::string suffix = "capture.captured";
-  return key.size() >= suffix.size() &&
-         key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-Json Group(const std::vector<const Json*>& rows) {
-  Json g;
-  g["count"] = rows.size();
-  std::map<std::string, int> status;
-  std::map<std::string, std::vector<double>> values;
-  std::map<std::string, std::pair<int, int>> captured;  // key → (true, non-null)
-  std::vector<std::string> order;
-  for (const Json* r : rows) {
-    ++status[StatusClass((*r)["status"].get<std::string>())];
-    for (const auto& [k, v] : (*r)["figures"].items()) {
-      if (CaptureFlag(k) && v.is_boolean()) {
-        auto& c = captured[k];
-        c.first += v.get<bool>() ? 1 : 0;
-        ++c.second;
-      }
-      if (v.is_number()) {
-        if (!values.count(k)) order.push_back(k);
-        values[k].push_back(v.get<double>());
-      }
-    }
-  }
-  g["by_status"] = status;
-  Json rate = Json::object();
-  for (const auto& [k, c] : captured) rate[k] = static_cast<double>(c.first) / c.second;
-  g["capture_rate"] = rate;
-  Json figures = Json::object();
-  for (const std::string& k : order) figures[k] = Stats(values[k]);
-  g["figures"] = figures;
-  return g;
-}
-
 }  // namespace
-
-std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
-  Json j;
-  j["trial"] = t.index;
-  j["seed"] = t.seed;
-  j["params"] = t.ParamsJson();
-  Json figures = Json::object();
-  try {
-    const RunResult r = RunScene(sweep.SceneOf(t), sweep.mode, std::nullopt);
-    j["status"] = r.status;
-    Flatten(r.summary, "", figures);
-    figures.erase("status");
-    figures.erase("seed");  // the trial's own, already on the line
-  } catch (const std::exception& e) {
-    j["status"] = TrialStatus{Outcome::kFailed, e.what()}.Text();
-  }
-  j["figures"] = figures;
-  return j.dump();
-}
 
 namespace {
 struct Plan {
@@ -365,111 +255,6 @@ BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions
   for (auto& t : threads) t.join();
   if (!error.empty()) throw std::runtime_error(error);
   return Finish(rep, finished, failed, t0, dir);
-}
-
-void FinalizeBatch(const fs::path& dir) {
-  const Json info = ReadJson(dir / "batch.json");
-  const auto done = ReadResults(dir / "results.jsonl", false);
-  std::string sorted;
-  std::vector<Json> rows;
-  for (const auto& [k, line] : done) {
-    sorted += line + "\n";
-    rows.push_back(Json::parse(line));
-  }
-  WriteText(dir / "results.jsonl", sorted);
-
-  // CSV: trial, seed, the axes, status, then every figure that is a number or a flag.
-  std::vector<std::string> axes = info["axes"].get<std::vector<std::string>>();
-  std::vector<std::string> cols;
-  std::set<std::string> seen;
-  for (const Json& r : rows) {
-    for (const auto& [k, v] : r["figures"].items()) {
-      if ((v.is_number() || v.is_boolean() || v.is_null()) && !seen.count(k)) {
-        seen.insert(k);
-        cols.push_back(k);
-      }
-    }
-  }
-  std::string csv = "trial,seed";
-  for (const auto& a : axes) csv += "," + a;
-  csv += ",status";
-  for (const auto& c : cols) csv += "," + c;
-  csv += "\n";
-  auto cell = [](const Json& v) -> std::string {
-    if (v.is_null()) return "";
-    if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-    if (v.is_number_float()) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
-      return buf;
-    }
-    if (v.is_number()) return v.dump();
-    std::string s = v.is_string() ? v.get<std::string>() : v.dump();
-    std::string q = "\"";
-    for (char ch : s) {
-      if (ch == '"') q += '"';
-      q += ch;
-    }
-    return q + "\"";
-  };
-  for (const Json& r : rows) {
-    // Appended piece by piece (GCC 12 misreads `"," + temporary` as an overlapping copy).
-    csv += r["trial"].dump();
-    csv += ',';
-    csv += r["seed"].dump();
-    for (const auto& a : axes) {
-      csv += ',';
-      if (r["params"].contains(a)) csv += cell(r["params"][a]);
-    }
-    csv += ',';
-    csv += cell(r["status"]);
-    for (const auto& c : cols) {
-      csv += ',';
-      if (r["figures"].contains(c)) csv += cell(r["figures"][c]);
-    }
-    csv += '\n';
-  }
-  WriteText(dir / "results.csv", csv);
-
-  // Summary: the whole batch, then grouped by each value of each axis.
-  std::vector<const Json*> all;
-  for (const Json& r : rows) all.push_back(&r);
-  Json s = Group(all);
-  Json summary;
-  summary["sweep"] = info["sweep"];
-  summary["fingerprint"] = info["fingerprint"];
-  summary["trials"] = info["trials"];
-  summary["finished"] = rows.size();
-  summary["by_status"] = s["by_status"];
-  summary["capture_rate"] = s["capture_rate"];
-  summary["figures"] = s["figures"];
-  Json by_axis = Json::object();
-  for (const auto& a : axes) {
-    std::map<std::string, std::vector<const Json*>> groups;
-    std::vector<std::string> order;
-    for (const Json& r : rows) {
-      const std::string v = r["params"].contains(a) ? r["params"][a].dump() : "null";
-      if (!groups.count(v)) order.push_back(v);
-      groups[v].push_back(&r);
-    }
-    Json per = Json::object();
-    for (const auto& v : order) {
-      Json g = Group(groups[v]);
-      Json slim;
-      slim["count"] = g["count"];
-      slim["by_status"] = g["by_status"];
-      slim["capture_rate"] = g["capture_rate"];
-      Json means = Json::object();
-      for (const auto& [k, st] : g["figures"].items()) {
-        if (MainFigure(k) && st.contains("mean")) means[k] = st["mean"];
-      }
-      slim["mean"] = means;
-      per[v] = slim;
-    }
-    by_axis[a] = per;
-  }
-  summary["by_axis"] = by_axis;
-  WriteText(dir / "summary.json", summary.dump(2) + "\n");
 }
 
 #ifdef ZEROG_HAVE_MPI

@@ -10,19 +10,23 @@
 namespace zerog {
 
 enum class Outcome {
-  kOk,        // ran to its end inside the envelope
-  kDiverged,  // a body or the energy left what physics allows (sim/divergence_guard.hpp)
-  kCrashed,   // the vehicle hit the floor after it had flown
-  kAborted,   // the capture planner gave up
-  kFaulted,   // an injected fault the vehicle did not recover from
-  kEnvelope,  // the references asked past a limit of the vehicle
-  kFailed,    // the trial threw (batch rows only)
+  kOk,          // ran to its end inside the envelope
+  kDiverged,    // a body or the energy left what physics allows (sim/divergence_guard.hpp)
+  kCrashed,     // the vehicle hit the floor after it had flown
+  kAborted,     // the capture planner gave up
+  kFaulted,     // an injected fault the vehicle did not recover from
+  kEnvelope,    // the references asked past a limit of the vehicle
+  kUnfaithful,  // ran to its end, but the emulation departed from the free body (sim/verdict.hpp)
+  kFailed,      // the trial threw (batch rows only)
 };
-inline const EnumNames<Outcome> kOutcomeNames = {
-    {"ok", Outcome::kOk},           {"diverged", Outcome::kDiverged},
-    {"crashed", Outcome::kCrashed}, {"aborted", Outcome::kAborted},
-    {"faulted", Outcome::kFaulted}, {"envelope", Outcome::kEnvelope},
-    {"failed", Outcome::kFailed}};
+inline const EnumNames<Outcome> kOutcomeNames = {{"ok", Outcome::kOk},
+                                                 {"diverged", Outcome::kDiverged},
+                                                 {"crashed", Outcome::kCrashed},
+                                                 {"aborted", Outcome::kAborted},
+                                                 {"faulted", Outcome::kFaulted},
+                                                 {"envelope", Outcome::kEnvelope},
+                                                 {"unfaithful", Outcome::kUnfaithful},
+                                                 {"failed", Outcome::kFailed}};
 
 inline const char* OutcomeName(Outcome o) {
   for (const auto& [name, value] : kOutcomeNames) {

@@ -1,6 +1,8 @@
 #include "sim/run.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 
 #include "sim/ideal.hpp"
 #include "sim/trial.hpp"
@@ -66,6 +68,63 @@ Json RelErr(const Vec3& a, const Vec3& b, double floor) {
   return b.norm() > floor ? Json((a - b).norm() / b.norm()) : Json(nullptr);
 }
 
+// The comparison's part of the verdict: the emulated run against the ideal one, each figure
+// against its tolerance (fidelity.* of the scene). t_contact: the first contact of either run.
+std::vector<FidelityReason> CompareVerdict(const Json& f, const Json& emulated, const Json& ideal,
+                                           const SceneSpec& scene, double t_contact, double t_end) {
+  const FidelitySpec& tol = scene.fidelity;
+  std::vector<FidelityReason> out;
+  auto check = [&](const char* key, double limit, const char* unit, double t, const char* what) {
+    if (!f.contains(key) || !f[key].is_number()) return;
+    const double v = f[key].get<double>();
+    if (v > limit)
+      out.push_back({key, v, limit, unit, t, std::string(what) + " " + Exceeds(v, limit, unit)});
+  };
+  check("pre_contact_pos_err_rms_m", tol.max_pre_contact_pos_err_m, "m", t_contact,
+        "cage off the ideal body before contact by");
+  check("pre_contact_att_err_rms_deg", tol.max_pre_contact_att_err_deg, "deg", t_contact,
+        "cage attitude off the ideal body before contact by");
+  check("post_contact_pos_err_rms_m", tol.max_tracking_pos_err_m, "m", t_end,
+        "cage off the ideal body after contact by");
+  check("post_contact_att_err_rms_deg", tol.max_tracking_att_err_deg, "deg", t_end,
+        "cage attitude off the ideal body after contact by");
+  check("peak_force_err_rel", tol.max_peak_force_err_rel, "", t_contact,
+        "peak contact force off the ideal's by a fraction");
+  check("impulse_err_Ns", tol.max_impulse_err_Ns, "N s", t_end,
+        "contact impulse off the ideal's by");
+  check("restitution_err", tol.max_restitution_err, "", t_end, "restitution off the ideal's by");
+  check("delta_v_err_rel", tol.max_delta_v_err_rel, "", t_end,
+        "velocity change off the ideal's by a fraction");
+  check("delta_w_err_rel", tol.max_delta_w_err_rel, "", t_end,
+        "spin-up off the ideal's by a fraction");
+  if (f["outcomes_agree"].is_boolean() && !f["outcomes_agree"].get<bool>()) {
+    out.push_back({"outcomes_agree", 0.0, 1.0, "", t_end,
+                   "the emulated and the ideal run end differently (captured, phase or number "
+                   "of contacts)"});
+  }
+  // A held target that the ideal run brings to rest must come to rest when emulated too.
+  const Json& ce = emulated["capture"];
+  const Json& ci = ideal["capture"];
+  if (scene.arm.enabled && ce["final_speed_m_s"].is_number() && ci["final_speed_m_s"].is_number()) {
+    const double v_lim = scene.arm.rest_speed_m_s, w_lim = scene.arm.rest_rate_deg_s;
+    const double ve = ce["final_speed_m_s"].get<double>(),
+                 we = ce["final_rate_deg_s"].get<double>();
+    const bool ideal_rests =
+        ci["final_speed_m_s"].get<double>() < v_lim && ci["final_rate_deg_s"].get<double>() < w_lim;
+    if (ideal_rests && ve >= v_lim) {
+      out.push_back({"final_speed_m_s", ve, v_lim, "m/s", t_end,
+                     "the held target ends moving at " + Exceeds(ve, v_lim, "m/s") +
+                         " where the ideal one rests"});
+    }
+    if (ideal_rests && we >= w_lim) {
+      out.push_back({"final_rate_deg_s", we, w_lim, "deg/s", t_end,
+                     "the held target ends turning at " + Exceeds(we, w_lim, "deg/s") +
+                         " where the ideal one rests"});
+    }
+  }
+  return out;
+}
+
 std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::path>& dir,
                                          const char* name) {
   if (!dir) return std::nullopt;
@@ -104,8 +163,8 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.
   const bool ideal_only_diverged = ideal.diverged() && !trial.diverged();
-  const TrialStatus outcome = ideal_only_diverged ? ideal.outcome() : trial.outcome();
-  const std::string status = outcome.Text();
+  TrialStatus outcome = ideal_only_diverged ? ideal.outcome() : trial.outcome();
+  std::string status = outcome.Text();
   Json j;
   j["status"] = status;
   j["mode"] = "both";
@@ -132,8 +191,27 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   f["impulse_emulated_Ns"] = num(after, oe.impulse_Ns.norm());
   f["impulse_ideal_Ns"] = num(after, oi.impulse_Ns.norm());
   f["impulse_err_rel"] = after ? RelErr(oe.impulse_Ns, oi.impulse_Ns, 1e-9) : Json(nullptr);
+  f["impulse_err_Ns"] = num(after, (oe.impulse_Ns - oi.impulse_Ns).norm());
   f["restitution_emulated"] = num(after, oe.restitution);
   f["restitution_ideal"] = num(after, oi.restitution);
+  f["restitution_err"] =
+      num(after && scene.probe.enabled, std::abs(oe.restitution - oi.restitution));
+  {
+    // From the first contact of either run to the end: the contact, the grasp and after.
+    const double end = std::min(trial.time_s(), ideal.time_s()) + 1e-9;
+    const PoseComparison post = CompareCageLogs(trial.cage_log(), ideal.cage_log(), to, end);
+    const bool any = to < end && post.samples > 0;
+    f["post_contact_pos_err_rms_m"] = num(any, post.pos_err_rms_m);
+    f["post_contact_att_err_rms_deg"] = num(any, post.att_err_rms_deg);
+    f["post_contact_pos_err_max_m"] = num(any, post.pos_err_max_m);
+    f["post_contact_att_err_max_deg"] = num(any, post.att_err_max_deg);
+    const Json& pe = emulated["contact"]["peak_force_N"];
+    const Json& pi = ideal_summary["contact"]["peak_force_N"];
+    f["peak_force_err_rel"] =
+        pe.is_number() && pi.is_number() && pi.get<double>() > 1e-9
+            ? Json(std::abs(pe.get<double>() - pi.get<double>()) / pi.get<double>())
+            : Json(nullptr);
+  }
   f["energy_injected_J"] = emulated["contact"].contains("energy_injected_J")
                                ? emulated["contact"]["energy_injected_J"]
                                : Json(nullptr);
@@ -162,12 +240,44 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     f["outcomes_agree"] =
         (oe.episodes || oi.episodes) ? Json(oe.episodes == oi.episodes) : Json(nullptr);
   }
+  // The verdict: the emulated trial's own reasons, and the comparison's; none where nothing
+  // was emulated (a scene that never releases the virtual body).
+  const bool emulated_any = emulated["fidelity"].is_object();
+  const std::vector<FidelityReason> compared =
+      emulated_any ? CompareVerdict(f, emulated, ideal_summary, scene, std::min(to, trial.time_s()),
+                                    trial.time_s())
+                   : std::vector<FidelityReason>();
+  FidelityVerdict verdict;
+  if (emulated["fidelity"].is_object()) {
+    for (const Json& x : emulated["fidelity"]["reasons"]) {
+      verdict.reasons.push_back(
+          {x["what"], x["value"], x["limit"], x["unit"], x["t_s"], x["reason"]});
+    }
+  }
+  for (const FidelityReason& x : compared) verdict.reasons.push_back(x);
+  verdict.faithful = verdict.reasons.empty();
+  f["faithful"] = emulated_any ? Json(verdict.faithful) : Json(nullptr);
+  f["reasons"] = verdict.ToJson()["reasons"];
+  if ((outcome.ok() || outcome.outcome == Outcome::kUnfaithful) && !verdict.faithful) {
+    outcome = {Outcome::kUnfaithful, verdict.Summary()};
+  }
+  status = outcome.Text();
+  j["status"] = status;
+  j["success"] = outcome.ok() && (!scene.arm.enabled || f["captured_emulated"] == true);
   j["fidelity"] = f;
   j["faults"] = emulated["faults"];  // faults act on the emulated trial only
   j["emulated"] = emulated;
   j["ideal"] = ideal_summary;
   if (out_dir) {
     RunWriter::WriteJson(*out_dir / "summary.json", j);
+    // The comparison's events: each tolerance it found exceeded.
+    std::ofstream ev(*out_dir / "events.jsonl");
+    for (const FidelityReason& x : compared) {
+      const Json e = {{"t_s", x.t_s},     {"type", "fidelity"}, {"what", x.what},
+                      {"value", x.value}, {"limit", x.limit},   {"unit", x.unit},
+                      {"reason", x.text}};
+      ev << e.dump() << "\n";
+    }
   }
   r.summary = j;
   r.diverged = trial.diverged() || ideal.diverged();

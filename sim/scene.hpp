@@ -19,6 +19,7 @@
 #include "sim/faults.hpp"
 #include "sim/probe.hpp"
 #include "sim/scene_error.hpp"
+#include "sim/verdict.hpp"
 
 namespace zerog {
 
@@ -97,6 +98,7 @@ struct SceneSpec {
   RenderSpec render;
   std::vector<FaultSpec> faults;  // injected faults (sim/faults.hpp); none: the nominal trial
   FaultRecoverySpec fault_recovery;
+  FidelitySpec fidelity;  // tolerances of the fidelity verdict (sim/verdict.hpp)
 };
 
 template <class A>
@@ -185,6 +187,7 @@ void Visit(A& a, SceneSpec& s) {
   a.Section("render", s.render);
   a.List("faults", s.faults);
   a.Section("fault_recovery", s.fault_recovery);
+  a.Section("fidelity", s.fidelity);
 }
 
 // Loads and validates a scene; `overrides` are "dotted.key=value" strings applied first.

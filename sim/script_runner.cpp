@@ -44,7 +44,7 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
       metrics.OnModeChange(t, refs.mode, s);
       if (*e.mode == FlightMode::kAttitude) refs.thrust_N.reset();
       if (*e.mode == FlightMode::kEmulate) {
-        emulator.Release(target_, refs);
+        emulator.Release(t, target_, refs);
         ev["release"] = true;
       }
       refs.mode = *e.mode;

@@ -44,7 +44,8 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       emulator_(scene.emulation, scene.drone.servo1, scene.drone.servo2,
                 LimitsOf(scene, drone_->total_mass_kg()), scene.physics.dt_s),
       metrics_(scene.metrics, scene.drone.airframe.cage_radius_m, scene.physics.dt_s),
-      faults_(scene.faults, scene.fault_recovery, scene.physics.dt_s) {
+      faults_(scene.faults, scene.fault_recovery, scene.physics.dt_s),
+      fidelity_(scene.fidelity) {
   // Motors armed at idle (δ = 0 gives Ω_m, eq. 10).
   omega_.fill(rotors_.omega_idle_rad_s());
   const DroneState s0 = drone_->State();
@@ -173,6 +174,11 @@ void Trial::AfterStep(const DroneState& s1, const Vec3& /*v_before_W*/) {
     emulator_.Track(time_s(), s1.p_W, s1.R_WC(), refs_, controller_->output().mix.saturated(),
                     scene_.metrics.from_s);
     EnvelopeEvents();
+    const double from_s =
+        std::max(emulator_.release_s() + scene_.fidelity.settle_s, scene_.metrics.from_s);
+    fidelity_.Sample(time_s(), dt_s_, from_s, emulator_.pos_err_m(), emulator_.att_err_rad(),
+                     !contacts_.episodes().empty(), emulator_.energy_injected_J(),
+                     controller_->output().mix.saturated(), sink);
   }
 }
 
@@ -396,9 +402,19 @@ void Trial::Log(const DroneState& s) {
 }
 
 void Trial::FinalStatus() {
+  if (emulator_.released()) {
+    // The verdict: the emulator's own figures, and every envelope violation (the vehicle could
+    // not follow the body there).
+    std::vector<FidelityReason> extra;
+    for (const EnvelopeViolation& v : emulator_.violations()) {
+      extra.push_back({"envelope: " + v.what, v.worst, v.limit, v.unit, v.first_s,
+                       "envelope: " + v.what + " " + Exceeds(v.worst, v.limit, v.unit.c_str())});
+    }
+    verdict_ = fidelity_.Verdict(extra);
+  }
   if (!status_.ok()) return;
   // A fault the vehicle did not recover from names the trial's outcome before any envelope
-  // violation (which it most likely caused).
+  // violation (which it most likely caused), and an envelope violation before the verdict.
   if (auto why = faults_.Unrecovered(emulator_.released(), emulator_.phantom_v_W())) {
     return End(Outcome::kFaulted, *why);
   }
@@ -407,8 +423,9 @@ void Trial::FinalStatus() {
     std::ostringstream os;
     os << v.what << " from t = " << v.first_s << " s (worst " << v.worst << " " << v.unit
        << ", limit " << v.limit << " " << v.unit << ")";
-    End(Outcome::kEnvelope, os.str());
+    return End(Outcome::kEnvelope, os.str());
   }
+  if (!verdict_.faithful) End(Outcome::kUnfaithful, verdict_.Summary());
 }
 
 Json Trial::Run() {
@@ -424,6 +441,7 @@ Json Trial::Run() {
 
 Json Trial::Summary() const {
   Json j = SummaryHead();
+  j["success"] = Success(status_, actors());
   j["tracking"] = metrics_.TrackingSummary();
   j["thrust"] = metrics_.ThrustSummary();
   auto opt = [](const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); };
@@ -461,7 +479,12 @@ Json Trial::Summary() const {
   } else {
     j["envelope"] = {{"ok", nullptr}, {"violations", nullptr}};
   }
-  j["fidelity"] = nullptr;
+  if (released) {
+    j["fidelity"] = verdict_.ToJson();
+    j["fidelity"].update(fidelity_.Figures());
+  } else {
+    j["fidelity"] = nullptr;  // nothing was emulated
+  }
   j["faults"] = faults_.Summary(status_.outcome, released, em.phantom_v_W());
   const FaultRecoverySpec& rc = scene_.fault_recovery;
   j["fault_recovery"] = {{"pos_err_m", rc.pos_err_m},

@@ -35,6 +35,7 @@
 #include "sim/script_runner.hpp"
 #include "sim/trial_base.hpp"
 #include "sim/trial_metrics.hpp"
+#include "sim/verdict.hpp"
 #include "sim/world.hpp"
 
 namespace zerog {
@@ -57,6 +58,8 @@ class Trial : public TrialBase {
   DroneBody& drone() { return *drone_; }
   const Measurements& measured() const { return sensors_->measured(); }
   const ZeroGEmulator& emulator() const { return emulator_; }
+  // The fidelity verdict (after Run; faithful before).
+  const FidelityVerdict& verdict() const { return verdict_; }
   const FreeBody* virtual_body() const override { return emulator_.virtual_body(); }
   const std::array<double, 4>& omega_rad_s() const { return omega_; }
 
@@ -96,6 +99,8 @@ class Trial : public TrialBase {
   TrialMetrics metrics_;
   FaultInjector faults_;
   std::unique_ptr<ScriptRunner> script_;
+  FidelityMonitor fidelity_;
+  FidelityVerdict verdict_;  // decided at the end of Run
 
   References refs_;
   std::array<double, 4> omega_{};

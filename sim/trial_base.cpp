@@ -76,7 +76,12 @@ void TrialBase::AccountContacts() {
   std::vector<Json> events;
   contacts_.Account(time_s(), dt_s_, events);
   for (auto& e : events) Event(std::move(e));
-  if (!actors().abort_reason().empty()) End(Outcome::kAborted, actors().abort_reason());
+  const std::string& why = actors().abort_reason();
+  if (why.empty() || !status_.ok()) return;
+  // An abort once the target is held is not a failed approach: say so.
+  const std::optional<double> captured = actors().captured_s();
+  End(Outcome::kAborted,
+      captured ? "after capture at t = " + DivergenceGuard::Num(*captured) + " s: " + why : why);
 }
 
 void TrialBase::LogCage(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, const Vec3& w_W) {
@@ -100,6 +105,10 @@ void TrialBase::Finish(const Json& summary) {
   if (!writer_) return;
   Event({{"t_s", time_s()}, {"type", "end"}, {"status", status()}});
   writer_->WriteSummary(summary);
+}
+
+bool Success(const TrialStatus& status, const Actors& actors) {
+  return status.ok() && (!actors.has_arm() || actors.captured_s().has_value());
 }
 
 std::unique_ptr<TrialBase> MakeTrial(const SceneSpec& scene, RunMode mode,

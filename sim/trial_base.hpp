@@ -96,6 +96,10 @@ class TrialBase {
   std::chrono::steady_clock::time_point wall_start_;
 };
 
+// Whether a trial succeeded as an experiment: it ran to its end with status ok (faithful,
+// inside the envelope, no fault left unrecovered) and, with an arm, captured the target.
+bool Success(const TrialStatus& status, const Actors& actors);
+
 // The trial of `mode` (emulated or ideal; both is two trials, sim/run.hpp).
 std::unique_ptr<TrialBase> MakeTrial(const SceneSpec& scene, RunMode mode,
                                      const std::optional<std::filesystem::path>& out_dir);

@@ -6,7 +6,9 @@
 //   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2]   (sim/plots/zerog_plot.py)
 //   zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera NAME]  (sim/render/)
 //   zerog keys [--markdown]   every scene and sweep key (docs/scene_keys.md is --markdown's)
-// Exit status: 0 when the trial ran, 1 when it diverged, 2 for bad input.
+// Exit status: 0 when the trial ran (whatever its status: ok, unfaithful, envelope, faulted,
+// aborted, crashed), 1 when it diverged, 2 for bad input; with `run --strict`, 3 when it ran but
+// its status is not ok (docs/verdicts.md).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -45,9 +47,22 @@ void PrintHeadline(const zerog::Json& s, const std::string& out) {
     std::string line;
     for (const auto& [key, value] : s[group].items()) {
       if (value.is_null() || key.find("_each") != std::string::npos) continue;
+      if (key == "reasons") continue;  // one line each, below
       line += "  " + key + "=" + value.dump();
     }
     if (!line.empty()) std::printf("  %s:%s\n", group, line.c_str());
+  }
+  // The verdict, and whether the trial succeeded as an experiment.
+  const zerog::Json& f = s.contains("fidelity") ? s["fidelity"] : zerog::Json();
+  if (f.is_object() && f["faithful"].is_boolean()) {
+    const bool faithful = f["faithful"].get<bool>();
+    std::printf("  verdict: %s", faithful ? "faithful" : "UNFAITHFUL");
+    if (s.contains("success")) std::printf(" | success %s", s["success"].dump().c_str());
+    std::printf("\n");
+    for (const auto& r : f["reasons"]) {
+      std::printf("    - %s (t = %g s)\n", r["reason"].get<std::string>().c_str(),
+                  r["t_s"].get<double>());
+    }
   }
 }
 
@@ -100,6 +115,7 @@ struct RunOptions {
   std::string scene, out, mode = "emulated";
   std::vector<std::string> sets;
   std::optional<std::uint64_t> seed;
+  bool strict{false};
 };
 
 CLI::App* AddRun(CLI::App& app, RunOptions& o) {
@@ -113,6 +129,8 @@ CLI::App* AddRun(CLI::App& app, RunOptions& o) {
       ->check(CLI::IsMember({"emulated", "ideal", "both"}));
   run->add_option("--set", o.sets, "Override a scene key: --set drone.airframe.mass_kg=0.9")
       ->take_all();
+  run->add_flag("--strict", o.strict,
+                "Exit 3 when the trial ran but its status is not ok (unfaithful, envelope, ...)");
   return run;
 }
 
@@ -129,7 +147,7 @@ int Run(const RunOptions& o) {
     std::fprintf(stderr, "zerog: %s\n", r.status.c_str());
     return 1;
   }
-  return 0;
+  return o.strict && !r.outcome.ok() ? 3 : 0;
 }
 
 // zerog check: a scene's effective form on stdout, or a sweep's trial count.

@@ -21,7 +21,8 @@ zerog_test_executable(robot_tests
   robot/rotation_test.cpp
   robot/rotors_test.cpp
   robot/sensors_test.cpp
-  robot/servo_test.cpp)
+  robot/servo_test.cpp
+  robot/state_estimator_test.cpp)
 
 zerog_test_executable(arm_tests
   arm/kinematics_test.cpp)
@@ -34,7 +35,8 @@ zerog_test_executable(sim_tests
   sim/faults_test.cpp
   sim/ideal_test.cpp
   sim/scene_test.cpp
-  sim/trial_test.cpp)
+  sim/trial_test.cpp
+  sim/verdict_test.cpp)
 
 # Sweep files and the generated key reference (docs/scene_keys.md): the parsers alone.
 add_executable(spec_tests sim/keys_test.cpp sim/sweep_test.cpp)

@@ -171,13 +171,14 @@ TEST(Batch, SameResultsForOneAndTwoJobs) {
   while (std::getline(lines, line)) {
     const Json j = Json::parse(line);
     EXPECT_EQ(j["trial"], n);
-    EXPECT_EQ(j["status"], "ok");
+    EXPECT_TRUE(test::RanToEnd(j["status"])) << j["status"];
     EXPECT_TRUE(j["figures"]["contact.peak_force_N"].is_number());
     ++n;
   }
   EXPECT_EQ(n, 8);
   const Json summary = Json::parse(Read(a / "summary.json"));
-  EXPECT_EQ(summary["by_status"]["ok"], 8);
+  EXPECT_EQ(summary["by_status"].value("ok", 0) + summary["by_status"].value("unfaithful", 0), 8);
+  EXPECT_EQ(summary["faithful"].get<int>() + summary["unfaithful"].get<int>(), 8);
   EXPECT_EQ(summary["by_axis"]["probe.speed_m_s"]["0.05"]["count"], 4);
 }
 
@@ -295,10 +296,10 @@ TEST(Batch, RecordsADivergedTrialAndGoesOn) {
   const std::string first = rows[0]["status"];
   EXPECT_EQ(first.rfind("diverged: step ", 0), 0u) << first;
   EXPECT_NE(first.find("contact: |force_W| = "), std::string::npos) << first;
-  EXPECT_EQ(rows[1]["status"], "ok");
+  EXPECT_TRUE(test::RanToEnd(rows[1]["status"])) << rows[1]["status"];
   const Json summary = Json::parse(Read(dir / "summary.json"));
   EXPECT_EQ(summary["by_status"]["diverged"], 1);
-  EXPECT_EQ(summary["by_status"]["ok"], 1);
+  EXPECT_EQ(summary["by_status"].value("ok", 0) + summary["by_status"].value("unfaithful", 0), 1);
   fs::remove_all(dir);
 }
 

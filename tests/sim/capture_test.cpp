@@ -88,7 +88,7 @@ TEST(Capture, StaticTargetIsCapturedInBothModes) {
   for (const char* mode : {"emulated", "ideal"}) {
     const Json& c = r.summary[mode]["capture"];
     EXPECT_TRUE(c["captured"].get<bool>()) << mode << ": " << c.dump();
-    EXPECT_EQ(r.summary[mode]["status"], "ok") << mode;
+    EXPECT_TRUE(test::RanToEnd(r.summary[mode]["status"])) << mode << r.summary[mode]["status"];
     // A target at rest is caught gently: contact force within the grip's order of magnitude,
     // no rebound, and it is still at rest afterwards (below 1 cm/s).
     EXPECT_LT(r.summary[mode]["contact"]["peak_force_N"].get<double>(), 10.0) << mode;

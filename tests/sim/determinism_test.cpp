@@ -29,7 +29,7 @@ std::string Read(const std::filesystem::path& p) {
   return s.str();
 }
 
-constexpr std::uint64_t kGolden = 3166447089990233665ULL;
+constexpr std::uint64_t kGolden = 10171953476976264188ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden";
@@ -46,7 +46,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
 
 // The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
 // same figures again when that trial runs inside a two-job batch.
-constexpr std::uint64_t kGoldenCapture = 7904303262146367775ULL;
+constexpr std::uint64_t kGoldenCapture = 10425438244771448208ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";
@@ -75,7 +75,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   EXPECT_EQ(row["figures"]["capture.final_speed_m_s"],
             single.summary["capture"]["final_speed_m_s"]);
   EXPECT_EQ(row["figures"]["contact.impulse_Ns"], single.summary["contact"]["impulse_Ns"]);
-  EXPECT_EQ(alone.status, "ok");
+  EXPECT_TRUE(test::RanToEnd(alone.status)) << alone.status;
   std::filesystem::remove_all(dir);
 }
 

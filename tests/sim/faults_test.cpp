@@ -222,7 +222,7 @@ TEST(Faults, AShortImuFreezeIsRiddenOutALongOneIsNot) {
 // the pre-grasp pose moves faster than the arm can follow and the capture planner aborts.
 TEST(Faults, AnFtBiasBelowTheDeadbandIsRiddenOutOneAboveIsNot) {
   const Json small = RunFaultScene("fault_ft_bias.yaml");
-  EXPECT_EQ(small["status"], "ok");
+  EXPECT_TRUE(test::RanToEnd(small["status"])) << small["status"];
   EXPECT_EQ(OnlyFault(small)["outcome"], "recovered");
   EXPECT_LT(OnlyFault(small)["phantom_dv_m_s"].get<double>(), 1e-3);
   const Json big = RunFaultScene("fault_ft_bias.yaml", {"faults.0.force_N=[1.0, 0.0, 0.0]"});

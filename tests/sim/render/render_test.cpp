@@ -181,7 +181,7 @@ TEST(Render, ReplayOfARecordedRunDrawsWhatTheLiveTrialDrew) {
   live.quiet = true;
   const Json a = Render(live);
   EXPECT_EQ(a["frames"], 29);
-  EXPECT_EQ(a["trial_status"], "ok");
+  EXPECT_TRUE(test::RanToEnd(a["trial_status"])) << a["trial_status"];
   RenderRequest replay = live;
   replay.input = (out / "live" / "run").string();
   replay.out = out / "replay";

@@ -1,0 +1,147 @@
+#include "sim/verdict.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "robot/rotation.hpp"
+
+namespace zerog {
+
+namespace {
+
+std::string Fmt(double v, int digits) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::string Exceeds(double value, double limit, const char* unit) {
+  // The fewest significant digits (at least 3) at which value and limit print differently.
+  int digits = 3;
+  while (digits < 15 && value != limit && Fmt(value, digits) == Fmt(limit, digits)) ++digits;
+  const std::string u = *unit ? std::string(" ") + unit : std::string();
+  return Fmt(value, digits) + u + " (limit " + Fmt(limit, digits) + u + ")";
+}
+
+Json FidelityReason::ToJson() const {
+  return {{"what", what}, {"value", value}, {"limit", limit},
+          {"unit", unit}, {"t_s", t_s},     {"reason", text}};
+}
+
+std::string FidelityVerdict::Summary() const {
+  if (reasons.empty()) return std::string();
+  std::string s = reasons.front().text;
+  if (reasons.size() > 1) s += " (and " + std::to_string(reasons.size() - 1) + " more)";
+  return s;
+}
+
+Json FidelityVerdict::ToJson() const {
+  Json r = Json::array();
+  for (const FidelityReason& x : reasons) r.push_back(x.ToJson());
+  return {{"faithful", faithful}, {"reasons", r}};
+}
+
+std::optional<double> FidelityMonitor::Window::pos_rms() const {
+  if (n == 0) return std::nullopt;
+  return std::sqrt(pos_sq / static_cast<double>(n));
+}
+std::optional<double> FidelityMonitor::Window::att_rms_deg() const {
+  if (n == 0) return std::nullopt;
+  return RadToDeg(std::sqrt(att_sq / static_cast<double>(n)));
+}
+
+void FidelityMonitor::Check(double t_s, bool now, std::optional<double>& first, const char* what,
+                            double value, double limit, const char* unit, const EventSink& event) {
+  if (!now || first) return;
+  first = t_s;
+  event({{"t_s", t_s},
+         {"type", "fidelity"},
+         {"what", what},
+         {"value", value},
+         {"limit", limit},
+         {"unit", unit}});
+}
+
+void FidelityMonitor::TrackWindow(Window& w, const char* name, double t_s, double dt_s,
+                                  double pos_err_m, double att_err_rad, const EventSink& event) {
+  if (w.first_s < 0.0) w.first_s = t_s;
+  w.pos_sq += pos_err_m * pos_err_m;
+  w.att_sq += att_err_rad * att_err_rad;
+  ++w.n;
+  // The running RMS, once a quarter second of the window is in (one sample is not a figure).
+  if (static_cast<double>(w.n) * dt_s < 0.25) return;
+  const std::string p = std::string(name) + "_pos_err_rms_m";
+  const std::string a = std::string(name) + "_att_err_rms_deg";
+  Check(t_s, *w.pos_rms() > spec_.max_tracking_pos_err_m, w.pos_exceeded_s, p.c_str(), *w.pos_rms(),
+        spec_.max_tracking_pos_err_m, "m", event);
+  Check(t_s, *w.att_rms_deg() > spec_.max_tracking_att_err_deg, w.att_exceeded_s, a.c_str(),
+        *w.att_rms_deg(), spec_.max_tracking_att_err_deg, "deg", event);
+}
+
+void FidelityMonitor::Sample(double t_s, double dt_s, double window_from_s, double pos_err_m,
+                             double att_err_rad, bool after_first_contact, double energy_injected_J,
+                             bool rotors_saturated, const EventSink& event) {
+  last_t_s_ = t_s;
+  if (after_first_contact) {
+    TrackWindow(contact_, "contact_tracking", t_s, dt_s, pos_err_m, att_err_rad, event);
+  } else if (t_s >= window_from_s - 0.5 * dt_s) {
+    TrackWindow(pre_, "pre_contact_tracking", t_s, dt_s, pos_err_m, att_err_rad, event);
+  }
+  energy_injected_J_ = energy_injected_J;
+  Check(t_s, energy_injected_J > spec_.max_energy_injected_J, energy_exceeded_s_,
+        "energy_injected_J", energy_injected_J, spec_.max_energy_injected_J, "J", event);
+  if (rotors_saturated) saturation_s_ += dt_s;
+  Check(t_s, saturation_s_ > spec_.max_saturation_s, saturation_exceeded_s_, "saturation_s",
+        saturation_s_, spec_.max_saturation_s, "s", event);
+}
+
+FidelityVerdict FidelityMonitor::Verdict(const std::vector<FidelityReason>& extra) const {
+  FidelityVerdict v;
+  auto add = [&](const char* what, double value, double limit, const char* unit,
+                 std::optional<double> since, const std::string& text) {
+    v.reasons.push_back({what, value, limit, unit, since.value_or(last_t_s_), text});
+  };
+  if (energy_injected_J_ > spec_.max_energy_injected_J) {
+    add("energy_injected_J", energy_injected_J_, spec_.max_energy_injected_J, "J",
+        energy_exceeded_s_,
+        "the emulator injected " + Exceeds(energy_injected_J_, spec_.max_energy_injected_J, "J"));
+  }
+  auto window = [&](const Window& w, const char* name, const char* phrase) {
+    if (auto p = w.pos_rms(); p && *p > spec_.max_tracking_pos_err_m) {
+      add((std::string(name) + "_pos_err_rms_m").c_str(), *p, spec_.max_tracking_pos_err_m, "m",
+          w.pos_exceeded_s,
+          std::string("cage off the virtual body ") + phrase + " by " +
+              Exceeds(*p, spec_.max_tracking_pos_err_m, "m") + " RMS");
+    }
+    if (auto a = w.att_rms_deg(); a && *a > spec_.max_tracking_att_err_deg) {
+      add((std::string(name) + "_att_err_rms_deg").c_str(), *a, spec_.max_tracking_att_err_deg,
+          "deg", w.att_exceeded_s,
+          std::string("cage attitude off the virtual body ") + phrase + " by " +
+              Exceeds(*a, spec_.max_tracking_att_err_deg, "deg") + " RMS");
+    }
+  };
+  window(pre_, "pre_contact_tracking", "before contact");
+  window(contact_, "contact_tracking", "through contact");
+  if (saturation_s_ > spec_.max_saturation_s) {
+    add("saturation_s", saturation_s_, spec_.max_saturation_s, "s", saturation_exceeded_s_,
+        "rotors saturated for " + Exceeds(saturation_s_, spec_.max_saturation_s, "s"));
+  }
+  for (const FidelityReason& r : extra) v.reasons.push_back(r);
+  v.faithful = v.reasons.empty();
+  return v;
+}
+
+Json FidelityMonitor::Figures() const {
+  auto opt = [](const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); };
+  return {{"energy_injected_J", energy_injected_J_},
+          {"pre_contact_tracking_pos_err_rms_m", opt(pre_.pos_rms())},
+          {"pre_contact_tracking_att_err_rms_deg", opt(pre_.att_rms_deg())},
+          {"contact_tracking_pos_err_rms_m", opt(contact_.pos_rms())},
+          {"contact_tracking_att_err_rms_deg", opt(contact_.att_rms_deg())},
+          {"saturation_s", saturation_s_}};
+}
+
+}  // namespace zerog

@@ -1,0 +1,145 @@
+// The fidelity verdict (sim/verdict.hpp): tolerances exceeded become reasons, events, a status
+// that is not plain "ok", a batch column and count; outcomes that cannot be misread.
+#include "sim/verdict.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/batch.hpp"
+#include "sim/run.hpp"
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<Json> Events(const fs::path& p) {
+  std::vector<Json> out;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) out.push_back(Json::parse(line));
+  return out;
+}
+
+TEST(Verdict, ExceededLimitsPrintEnoughDigitsToShowIt) {
+  // Never "4.00 N m (limit 4.00 N m)": as many digits as it takes for the two to differ.
+  EXPECT_EQ(Exceeds(4.0012, 4.0, "N m"), "4.001 N m (limit 4 N m)");
+  EXPECT_EQ(Exceeds(0.0191, 0.002, "J"), "0.0191 J (limit 0.002 J)");
+  const std::string close = Exceeds(2.0000001, 2.0, "s");
+  EXPECT_NE(close.substr(0, close.find(' ')), "2") << close;
+}
+
+TEST(Verdict, MonitorNamesTheFirstExceedanceAndDecidesOnTheWholeWindow) {
+  FidelitySpec spec;
+  FidelityMonitor m(spec);
+  std::vector<Json> events;
+  const EventSink sink = [&](Json e) { events.push_back(std::move(e)); };
+  const double dt = 0.001;
+  // 1 s before contact at 1 mm (inside 5 mm), then 1 s of contact at 8 mm (outside), and an
+  // injection that crosses 2 mJ at t = 1.5 s.
+  for (int i = 0; i < 2000; ++i) {
+    const double t = 1.0 + i * dt;
+    const bool contact = i >= 1000;
+    const double energy = 0.004 * i * dt;  // 2 mJ at 0.5 s, i.e. t = 1.5 s
+    m.Sample(t, dt, 1.0, contact ? 0.008 : 0.001, 0.0, contact, energy, false, sink);
+  }
+  const FidelityVerdict v = m.Verdict({});
+  EXPECT_FALSE(v.faithful);
+  ASSERT_EQ(v.reasons.size(), 2u);
+  EXPECT_EQ(v.reasons[0].what, "energy_injected_J");
+  EXPECT_NEAR(v.reasons[0].t_s, 1.5, 2 * dt);
+  EXPECT_EQ(v.reasons[1].what, "contact_tracking_pos_err_rms_m");
+  EXPECT_NEAR(v.reasons[1].value, 0.008, 1e-12);
+  // One event per tolerance, when it was first exceeded (the contact window's after its first
+  // quarter second, the shortest stretch the running RMS is judged on).
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0]["what"], "energy_injected_J");
+  EXPECT_EQ(events[1]["what"], "contact_tracking_pos_err_rms_m");
+  EXPECT_NEAR(events[1]["t_s"].get<double>(), 2.0 + 0.249, 2 * dt);
+  EXPECT_EQ(v.Summary().rfind("the emulator injected 0.008 J (limit 0.002 J)", 0), 0u)
+      << v.Summary();
+}
+
+// The case that read "ok" and "detumbled" before there was a verdict: a 1.5 kg elongated target
+// spun at 8 °/s about its long axis, drifting at 3 cm/s.
+const std::vector<std::string> kElongated = {
+    "target.mass_kg=1.5", "target.inertia_kg_m2=[0.004, 0.012, 0.012]",
+    "target.angular_velocity_deg_s=[8.0, 0.0, 0.0]", "target.velocity_m_s=[0.03, 0.0, 0.0]"};
+
+TEST(Verdict, AnUnfaithfulCaptureSaysSoInStatusSummaryEventsAndBatchRow) {
+  const fs::path dir = fs::temp_directory_path() / "zerog_verdict_unfaithful";
+  fs::remove_all(dir);
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_tumble.yaml"), kElongated);
+  const RunResult r = RunScene(scene, RunMode::kEmulated, dir);
+  EXPECT_EQ(r.outcome.outcome, Outcome::kUnfaithful) << r.status;
+  EXPECT_EQ(r.status.rfind("unfaithful: ", 0), 0u) << r.status;
+  const Json& f = r.summary["fidelity"];
+  EXPECT_FALSE(f["faithful"].get<bool>());
+  ASSERT_FALSE(f["reasons"].empty());
+  EXPECT_FALSE(r.summary["success"].get<bool>());
+  int fidelity_events = 0;
+  for (const Json& e : Events(dir / "events.jsonl")) fidelity_events += e["type"] == "fidelity";
+  EXPECT_GE(fidelity_events, 1);
+  // Detumbled only where the target really ends below both rest thresholds.
+  const Json& c = r.summary["capture"];
+  if (c["detumbled"] == true) {
+    EXPECT_LT(c["final_speed_m_s"].get<double>(), scene.arm.rest_speed_m_s);
+    EXPECT_LT(c["final_rate_deg_s"].get<double>(), scene.arm.rest_rate_deg_s);
+  }
+
+  // The same trial as a batch row: the status, the column and the count.
+  std::string sweep_text = "base: capture_tumble.yaml\nmode: emulated\nseed: 1\nset: [";
+  for (std::size_t i = 0; i < kElongated.size(); ++i) {
+    sweep_text += (i ? ", \"" : "\"") + kElongated[i] + "\"";
+  }
+  sweep_text += "]\n";
+  const Sweep sweep =
+      LoadSweepFromString(sweep_text, std::string(ZEROG_SOURCE_DIR) + "/scenes/verdict.yaml");
+  BatchOptions one;
+  one.jobs = 1;
+  one.progress = false;
+  RunBatch(sweep, dir / "batch", one);
+  const std::vector<Json> rows = Events(dir / "batch" / "results.jsonl");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["status"].get<std::string>().rfind("unfaithful: ", 0), 0u);
+  EXPECT_EQ(rows[0]["figures"]["fidelity.faithful"], false);
+  std::ifstream csv(dir / "batch" / "results.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("fidelity.faithful"), std::string::npos);
+  std::ifstream sj(dir / "batch" / "summary.json");
+  const Json summary = Json::parse(sj);
+  EXPECT_EQ(summary["unfaithful"], 1);
+  EXPECT_EQ(summary["by_status"]["unfaithful"], 1);
+  fs::remove_all(dir);
+}
+
+TEST(Verdict, FreeDriftIsFaithfulAndANonEmulatingSceneHasNoVerdict) {
+  const RunResult drift =
+      RunScene(LoadScene(test::ScenePath("free_drift.yaml")), RunMode::kEmulated);
+  EXPECT_EQ(drift.status, "ok");
+  EXPECT_TRUE(drift.summary["fidelity"]["faithful"].get<bool>());
+  EXPECT_TRUE(drift.summary["success"].get<bool>());
+  const RunResult stand =
+      RunScene(LoadScene(test::ScenePath("thrust_stand.yaml")), RunMode::kEmulated);
+  EXPECT_TRUE(stand.summary["fidelity"].is_null());
+}
+
+TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
+  // probe_offset alone looks faithful (its own figures are inside their tolerances); against the
+  // ideal body its spin-up is 37 % off, outside the 30 % tolerance.
+  const SceneSpec scene = LoadScene(test::ScenePath("probe_offset.yaml"));
+  const RunResult alone = RunScene(scene, RunMode::kEmulated);
+  EXPECT_TRUE(alone.summary["fidelity"]["faithful"].get<bool>()) << alone.status;
+  const RunResult both = RunScene(scene, RunMode::kBoth);
+  EXPECT_EQ(both.outcome.outcome, Outcome::kUnfaithful) << both.status;
+  bool spin = false;
+  for (const Json& x : both.summary["fidelity"]["reasons"]) spin |= x["what"] == "delta_w_err_rel";
+  EXPECT_TRUE(spin) << both.summary["fidelity"]["reasons"].dump();
+}
+
+}  // namespace
+}  // namespace zerog
