@@ -4,7 +4,7 @@
 // Frames: B the arm base (the base link's frame), L_i the frame of chain segment i (the child
 // link of its joint), T the tool frame (the chain's last segment). Only revolute, continuous and
 // fixed joints are accepted; collision geometry must be boxes, cylinders or spheres (convex
-// primitives, DESIGN §6).
+// primitives, docs/design.md §6).
 #pragma once
 
 #include <Eigen/Core>

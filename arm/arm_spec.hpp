@@ -63,7 +63,7 @@ struct ArmSpec {
   double start_s{4.5};              // observation begins
   double observe_s{1.0};            // before the first move
   double standoff_m{0.10};          // pre-grasp distance along the approach
-  double approach_speed_m_s{0.02};  // closing in from the stand-off (DESIGN §7 key)
+  double approach_speed_m_s{0.02};  // closing in from the stand-off (docs/design.md §7 key)
   double match_tolerance_m{0.01};
   double match_tolerance_deg{3.0};
   double match_speed_tolerance_m_s{0.01};

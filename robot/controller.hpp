@@ -4,7 +4,7 @@
 //   rate PID,    eq. (19)       → body torque, plus the servo feedforward     (rate_hz)
 //   servo feedforward, eq. (20) → the torque the servos put on the cage, from a model of the
 //                                 servo's own PID fed with the encoder readings (the paper's
-//                                 ∫e_ω in eq. 20 is read as ∫e_i, DESIGN §2)
+//                                 ∫e_ω in eq. 20 is read as ∫e_i, docs/design.md §2)
 //   mixer (mixer.hpp)           → throttles                                   (rate_hz)
 // The paper's equations are z-down; in zerog's z-up frames eq. (13) reads p̈_h = +g A_ψ θ_h and
 // eq. (15) reads f_d = m (g + p̈_zd + K_D ė_z + K_P e_z).
@@ -61,7 +61,7 @@ struct PositionGainsSpec {
   double tilt_filter_hz{10.0};
 };
 // Default gains: tuned on scenes/cage_rotation.yaml (grid over rate-loop bandwidth, D/P ratio
-// and attitude gain; README "Tuning"). The rate gains are J·ω_c with ω_c = 40 rad/s, K_D/K_P =
+// and attitude gain; docs/controller.md, "Tuning"). The rate gains are J·ω_c with ω_c = 40 rad/s, K_D/K_P =
 // 0.10 s (close to T_m, so the D term cancels most of the motor lag) and K_I = 2 K_P.
 struct AttitudeGainsSpec {
   std::array<double, 3> kp_1_s{12.0, 12.0, 12.0};  // K_P of eq. (18), roll, pitch, yaw

@@ -1,4 +1,4 @@
-// The virtual free body the drone's cage emulates (DESIGN §4): a rigid body of mass m and
+// The virtual free body the drone's cage emulates (docs/design.md §4): a rigid body of mass m and
 // principal inertia J (principal axes = the cage's axes, centre of mass = the cage centre) in
 // zero g, driven only by the contact wrench:
 //   m dv/dt = F_W          J dω/dt + ω × J ω = τ_C        (ω = w_C, body frame)

@@ -13,8 +13,8 @@
 namespace zerog {
 
 struct ServoSpec {
-  double stall_torque_Nm{0.25};     // micro-servo class, 0.1–0.3 N·m (DESIGN §3)
-  double no_load_speed_rad_s{7.0};  // 5–10 rad/s (DESIGN §3)
+  double stall_torque_Nm{0.25};     // micro-servo class, 0.1–0.3 N·m (docs/design.md §3)
+  double no_load_speed_rad_s{7.0};  // 5–10 rad/s (docs/design.md §3)
   double angle_min_deg{-120.0};     // range of the commanded angle
   double angle_max_deg{120.0};
   bool continuous{false};  // continuous rotation: no range; must be declared

@@ -1,4 +1,4 @@
-// Batches of trials (DESIGN §9): a worker pool, one independent world per trial, results
+// Batches of trials (docs/design.md §9): a worker pool, one independent world per trial, results
 // appended to DIR/results.jsonl as each trial ends (one write and an fsync per line, so a killed
 // batch loses at most the trials in flight), and DIR/results.csv and DIR/summary.json once all
 // are in. A trial that fails or diverges is recorded with its reason; the batch goes on.

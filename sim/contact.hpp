@@ -1,4 +1,4 @@
-// Contact pipeline (DESIGN §6): FCL answers the geometric queries, a compliant law turns each
+// Contact pipeline (docs/design.md §6): FCL answers the geometric queries, a compliant law turns each
 // contact into forces.
 //
 // Geometry is convex primitives only (spheres, boxes, capsules, cylinders): FCL's mesh–mesh

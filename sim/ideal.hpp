@@ -1,4 +1,4 @@
-// The ideal reference (DESIGN §4): the same scene with the cage as one free rigid body of the
+// The ideal reference (docs/design.md §4): the same scene with the cage as one free rigid body of the
 // target's mass and inertia in a zero-g Bullet world: what the emulation imitates. The body
 // rests at the target's initial pose until the release (the first script entry `mode:
 // emulate`; t = 0 when there is none), then moves from the target's initial velocities.

@@ -1,4 +1,4 @@
-// One call for a run of a scene in any mode (DESIGN §4, §7):
+// One call for a run of a scene in any mode (docs/design.md §4, §7):
 //   emulated  the drone emulates the target (sim/trial.hpp)
 //   ideal     the target as a free rigid body in zero g (sim/ideal.hpp)
 //   both      both, into DIR/emulated and DIR/ideal, and DIR/summary.json with fidelity.*

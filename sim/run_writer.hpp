@@ -1,4 +1,4 @@
-// The files of one run (DESIGN §7): timeseries.csv, events.jsonl, summary.json, scene.yaml, and
+// The files of one run (docs/design.md §7): timeseries.csv, events.jsonl, summary.json, scene.yaml, and
 // contacts.csv (every contact point at each log tick: what `zerog render` replays).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Sweep files (DESIGN §7, §9): a base scene and parameter axes, expanded into a numbered list
+// Sweep files (docs/design.md §7, §9): a base scene and parameter axes, expanded into a numbered list
 // of trials, each a set of `--set` overrides of the base scene and its own seed.
 //
 //   name: sweep_contact

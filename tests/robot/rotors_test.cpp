@@ -14,7 +14,7 @@ class RotorsTest : public ::testing::Test {
 };
 
 TEST_F(RotorsTest, ThrottleMapDerivedFromStatedThrusts) {
-  // DESIGN §3 quotes C_m ≈ 3281 rad/s and Ω_m ≈ 346 rad/s, rounded to the rad/s.
+  // docs/design.md §3 quotes C_m ≈ 3281 rad/s and Ω_m ≈ 346 rad/s, rounded to the rad/s.
   EXPECT_NEAR(rotors.c_m_rad_s(), 3281.0, 1.0);
   EXPECT_NEAR(rotors.omega_idle_rad_s(), 346.0, 1.0);
   // And the stated figures come back exactly: 30 N at full, 9 N at half throttle.
@@ -25,7 +25,7 @@ TEST_F(RotorsTest, ThrottleMapDerivedFromStatedThrusts) {
 TEST_F(RotorsTest, HoverEquilibrium) {
   const double weight = 0.898 * 9.81;
   const double omega = std::sqrt(weight / 4.0 / spec.k_thrust_N_s2);
-  EXPECT_NEAR(omega, 1966.0, 1.0);                      // DESIGN §3: Ω ≈ 1966 rad/s
+  EXPECT_NEAR(omega, 1966.0, 1.0);                      // docs/design.md §3: Ω ≈ 1966 rad/s
   EXPECT_NEAR(rotors.ThrottleFor(omega), 0.49, 0.005);  // δ ≈ 0.49
 }
 

@@ -70,7 +70,7 @@ TEST(Ideal, FreeDriftEmulationIsFaithful) {
   const RunResult r = RunScene(scene, RunMode::kBoth);
   ASSERT_EQ(r.status, "ok");
   const Json& f = r.summary["fidelity"];
-  // DESIGN / issue figures: emulated cage within 5 mm and 0.5° RMS of the ideal free body.
+  // docs/design.md §4 figures: emulated cage within 5 mm and 0.5° RMS of the ideal free body.
   EXPECT_LT(f["pre_contact_pos_err_rms_m"].get<double>(), 5e-3);
   EXPECT_LT(f["pre_contact_att_err_rms_deg"].get<double>(), 0.5);
   EXPECT_TRUE(r.summary["emulated"]["envelope"]["ok"].get<bool>());

@@ -31,7 +31,7 @@ TEST(Trial, ThrustStandReproducesFigureThreeA) {
   ASSERT_EQ(s["status"], "ok");
   const Json& steady = s["thrust"]["steady_N"];
   ASSERT_EQ(steady.size(), 3u);
-  // The paper's "≈9 N at half, ≈30 N at full throttle", within the 5 %.
+  // The paper's "≈9 N at half, ≈30 N at full throttle", within 5 % (the paper rounds both figures).
   EXPECT_NEAR(steady[1].get<double>(), 9.0, 0.05 * 9.0);
   EXPECT_NEAR(steady[2].get<double>(), 30.0, 0.05 * 30.0);
   // Motor lag: 63.2 % of the speed change at T_m = 0.127 s, ± one 1 ms step.
@@ -80,7 +80,7 @@ TEST(Trial, ServoFeedforwardReducesTheCageRotationDisturbance) {
   const Json on_s = RunScene("cage_rotation.yaml", moves_only);
   const Json off_s = RunScene("cage_rotation.yaml", off);
   for (const char* k : {"cage_move_roll_err_mean_deg", "cage_move_pitch_err_mean_deg"}) {
-    // Measured ratio ≈ 1.4–1.6 (README); 1.2 leaves room for retuning, not for no effect.
+    // Measured ratio ≈ 1.4–1.6 (docs/validation.md); 1.2 leaves room for retuning, not for no effect.
     EXPECT_GT(off_s["tracking"][k].get<double>(), 1.2 * on_s["tracking"][k].get<double>()) << k;
   }
 }

@@ -15,7 +15,7 @@ contact:
   stiffness_N_m: 1.0e3
   damping_Ns_m: 2.0
   friction: 0.3
-  friction_model: regularized   # the model these strikes were characterised with (README)
+  friction_model: regularized   # the model these strikes were characterised with (docs/contact.md)
 probe:
   enabled: true
   radius_m: 0.03
