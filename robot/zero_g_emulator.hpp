@@ -35,6 +35,10 @@ struct EmulationSpec {
   // Below this angle between the cage x axis and the plane normal to the vehicle's yaw axis
   // (the gimbal-lock neighbourhood of the allocator) the yaw is held and the violation logged.
   double lock_threshold_deg{5.0};
+  // Before the release the script brings the cage (servos and yaw) to the target's initial
+  // attitude along minimum-jerk moves of this length, ending at the release, so that a target
+  // that starts tilted or yawed is released without a step in the servo and yaw commands.
+  double align_s{2.0};
 };
 
 // One limit of the vehicle that the references asked past, over the whole trial.

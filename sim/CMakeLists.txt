@@ -19,6 +19,7 @@ add_library(zerog_sim
   divergence_guard.cpp
   fault_injector.cpp
   faults.cpp
+  feasibility.cpp
   ideal.cpp
   probe.cpp
   recorder.cpp

@@ -31,11 +31,69 @@ void PositionMove::At(double t, Vec3& p, Vec3& v, Vec3& a) const {
 }
 
 ScriptRunner::ScriptRunner(const std::vector<ScriptEntry>& script, const TargetSpec& target,
-                           double dt_s, const Vec3& p0_W)
-    : script_(script), target_(target), dt_s_(dt_s), position_move_{p0_W, p0_W, 0.0, 0.0} {}
+                           const DroneSpec& drone, const EmulationSpec& emulation, double dt_s,
+                           const Vec3& p0_W)
+    : script_(script),
+      target_(target),
+      dt_s_(dt_s),
+      position_move_{p0_W, p0_W, 0.0, 0.0},
+      allocator_(drone.servo1, drone.servo2, DegToRad(emulation.lock_threshold_deg)),
+      align_s_(emulation.align_s) {
+  for (const ScriptEntry& e : script) {
+    if (e.mode == FlightMode::kEmulate) {
+      release_s_ = e.t_s;
+      break;
+    }
+  }
+}
+
+bool ScriptRunner::Due(double t) const {
+  if (release_s_ && !aligned_ && t >= *release_s_ - align_s_ - 0.5 * dt_s_) return true;
+  return next_ < script_.size() && script_[next_].t_s <= t + 0.5 * dt_s_;
+}
+
+bool ScriptRunner::Align(double t, double release_s, const References& refs) {
+  aligned_ = true;
+  // The servo and yaw commands that give the cage the target's attitude with the vehicle level
+  // (it hovers level before the release), from the commands in force (the nearby branch).
+  const auto& a = target_.attitude_deg;
+  const Mat3 R_WC = RotationFromEuler({DegToRad(a[0]), DegToRad(a[1]), DegToRad(a[2])});
+  Allocation from;
+  from.yaw_rad = refs.yaw_rad;
+  from.alpha_rad = servo_moves_[0].At(t);
+  from.beta_rad = servo_moves_[1].At(t);
+  const Allocation to = allocator_.Solve(R_WC, 0.0, 0.0, from);
+  const double duration = std::max(0.0, release_s - t);
+  // Only what must move moves: a target released at the attitude in force changes nothing
+  // (differences below a microradian are the allocator's round-off, not a move).
+  constexpr double kTiny_rad = 1e-6;
+  bool moves = false;
+  for (std::size_t j = 0; j < 2; ++j) {
+    const double a0 = j == 0 ? from.alpha_rad : from.beta_rad;
+    const double a1 = j == 0 ? to.alpha_rad : to.beta_rad;
+    if (std::abs(a1 - a0) > kTiny_rad) {
+      servo_moves_[j] = {a0, a1, t, duration};
+      moves = true;
+    }
+  }
+  const double dyaw = WrapAngle(to.yaw_rad - from.yaw_rad);
+  if (std::abs(dyaw) > kTiny_rad) {
+    yaw_move_ = ServoMove{from.yaw_rad, from.yaw_rad + dyaw, t, duration};
+    moves = true;
+  }
+  return moves;
+}
 
 void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, References& refs,
                          TrialMetrics& metrics, ZeroGEmulator& emulator, const EventSink& event) {
+  if (release_s_ && !aligned_ && t >= *release_s_ - align_s_ - 0.5 * dt_s_) {
+    if (Align(t, *release_s_, refs)) {
+      event({{"t_s", t},
+             {"type", "align"},
+             {"attitude_deg", target_.attitude_deg},
+             {"release_s", *release_s_}});
+    }
+  }
   while (next_ < script_.size() && script_[next_].t_s <= t + 0.5 * dt_s_) {
     const ScriptEntry& e = script_[next_++];
     Json ev = {{"t_s", t}, {"type", "script"}, {"label", e.label}};
@@ -44,6 +102,7 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
       metrics.OnModeChange(t, refs.mode, s);
       if (*e.mode == FlightMode::kAttitude) refs.thrust_N.reset();
       if (*e.mode == FlightMode::kEmulate) {
+        yaw_move_.reset();  // the allocator takes the yaw from here
         emulator.Release(t, target_, refs);
         ev["release"] = true;
       }
@@ -59,7 +118,10 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
       }
       position_move_ = {refs.p_W, p, t, e.position_move_s};
     }
-    if (e.yaw_deg) refs.yaw_rad = DegToRad(*e.yaw_deg);
+    if (e.yaw_deg) {
+      refs.yaw_rad = DegToRad(*e.yaw_deg);
+      yaw_move_.reset();  // a scripted yaw wins over the alignment
+    }
     auto attitude_step = [&](int axis, const std::optional<double>& deg, double& ref) {
       if (!deg) return;
       const double r = DegToRad(*deg);
@@ -87,6 +149,7 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
 
 void ScriptRunner::Moves(double t, References& refs) const {
   for (std::size_t j = 0; j < 2; ++j) refs.servo_rad[j] = servo_moves_[j].At(t);
+  if (yaw_move_) refs.yaw_rad = yaw_move_->At(t);
   position_move_.At(t, refs.p_W, refs.v_W, refs.a_W);
 }
 

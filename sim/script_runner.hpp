@@ -6,8 +6,10 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
+#include "robot/allocator.hpp"
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
 #include "robot/zero_g_emulator.hpp"
@@ -35,18 +37,18 @@ struct PositionMove {
 class ScriptRunner {
  public:
   // p0_W: the vehicle's position at t = 0 (the first position setpoint).
-  ScriptRunner(const std::vector<ScriptEntry>& script, const TargetSpec& target, double dt_s,
+  ScriptRunner(const std::vector<ScriptEntry>& script, const TargetSpec& target,
+               const DroneSpec& drone, const EmulationSpec& emulation, double dt_s,
                const Vec3& p0_W);
 
-  // Entries are due at t (Apply would change something).
-  bool Due(double t_s) const {
-    return next_ < script_.size() && script_[next_].t_s <= t_s + 0.5 * dt_s_;
-  }
+  // Entries (or the alignment before the release) are due at t: Apply would change something.
+  bool Due(double t_s) const;
   // What the entries due at t change. s: the vehicle now; omega1: rotor 1's speed (an
   // open-loop segment starts from it).
   void Apply(double t_s, const DroneState& s, double omega1_rad_s, References& refs,
              TrialMetrics& metrics, ZeroGEmulator& emulator, const EventSink& event);
-  // References outside emulation: servo commands and the position along their moves.
+  // References outside emulation: servo commands, the yaw while the cage is aligned to the
+  // target before the release, and the position, along their moves.
   void Moves(double t_s, References& refs) const;
   // A scripted servo move is in progress at t, or ended less than 0.5 s ago.
   bool CageMoving(double t_s) const;
@@ -56,8 +58,17 @@ class ScriptRunner {
   const TargetSpec& target_;
   double dt_s_;
   std::size_t next_{0};
+  // Starts the moves that bring the cage to the target's attitude by the release at release_s.
+  // Returns whether anything has to move.
+  bool Align(double t_s, double release_s, const References& refs);
+
   std::array<ServoMove, 2> servo_moves_;
   PositionMove position_move_;
+  AttitudeAllocator allocator_;
+  double align_s_;
+  std::optional<double> release_s_;  // the first `mode: emulate` entry
+  bool aligned_{false};
+  std::optional<ServoMove> yaw_move_;  // while aligning (a yaw angle, rad)
 };
 
 }  // namespace zerog

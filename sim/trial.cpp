@@ -50,7 +50,8 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
   omega_.fill(rotors_.omega_idle_rad_s());
   const DroneState s0 = drone_->State();
   refs_.p_W = s0.p_W;
-  script_ = std::make_unique<ScriptRunner>(scene_.script, scene_.target, dt_s_, s0.p_W);
+  script_ = std::make_unique<ScriptRunner>(scene_.script, scene_.target, scene_.drone,
+                                           scene_.emulation, dt_s_, s0.p_W);
   refs_.yaw_rad = DegToRad(scene.drone.initial_yaw_deg);
   prev_v_W_ = s0.v_W;
   sensors_->Update(0, s0, Vec3::Zero());
@@ -442,6 +443,7 @@ Json Trial::Run() {
 Json Trial::Summary() const {
   Json j = SummaryHead();
   j["success"] = Success(status_, actors());
+  j["feasibility"] = FeasibilityJson(CheckFeasibility(scene_));
   j["tracking"] = metrics_.TrackingSummary();
   j["thrust"] = metrics_.ThrustSummary();
   auto opt = [](const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); };

@@ -32,6 +32,7 @@
 #include "robot/servo.hpp"
 #include "robot/zero_g_emulator.hpp"
 #include "sim/fault_injector.hpp"
+#include "sim/feasibility.hpp"
 #include "sim/script_runner.hpp"
 #include "sim/trial_base.hpp"
 #include "sim/trial_metrics.hpp"

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "sim/batch.hpp"
+#include "sim/feasibility.hpp"
 #include "sim/key_reference.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/run.hpp"
@@ -110,6 +111,15 @@ int Plot(const char* argv0, const PlotOptions& o) {
   return 2;
 }
 
+// What the scene asks of the vehicle: every note (check), or only the warnings (run), on stderr.
+void PrintFeasibility(const std::vector<zerog::FeasibilityNote>& notes, bool all) {
+  for (const zerog::FeasibilityNote& n : notes) {
+    if (!all && !n.warning) continue;
+    std::fprintf(stderr, "zerog: %s %s: %s\n", n.warning ? "warning:" : "note:", n.what.c_str(),
+                 n.text.c_str());
+  }
+}
+
 // zerog run: one trial of a scene, its outputs in --out.
 struct RunOptions {
   std::string scene, out, mode = "emulated";
@@ -141,6 +151,7 @@ int Run(const RunOptions& o) {
   for (const auto& [name, m] : zerog::kRunModeNames) {
     if (o.mode == name) mode = m;
   }
+  PrintFeasibility(zerog::CheckFeasibility(scene), false);
   const zerog::RunResult r = zerog::RunScene(scene, mode, std::filesystem::path(o.out));
   PrintHeadline(r.summary, o.out);
   if (r.diverged) {
@@ -173,6 +184,7 @@ int Check(const CheckOptions& o) {
   const zerog::SceneSpec scene = zerog::LoadScene(o.scene, o.sets);
   std::cout << zerog::SceneToYaml(scene);
   std::fprintf(stderr, "zerog: %s is valid\n", o.scene.c_str());
+  PrintFeasibility(zerog::CheckFeasibility(scene), true);
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "sim/run.hpp"
 #include "test_util.hpp"
 
 namespace zerog {
@@ -80,7 +81,8 @@ TEST(Trial, ServoFeedforwardReducesTheCageRotationDisturbance) {
   const Json on_s = RunScene("cage_rotation.yaml", moves_only);
   const Json off_s = RunScene("cage_rotation.yaml", off);
   for (const char* k : {"cage_move_roll_err_mean_deg", "cage_move_pitch_err_mean_deg"}) {
-    // Measured ratio ≈ 1.4–1.6 (docs/validation.md); 1.2 leaves room for retuning, not for no effect.
+    // Measured ratio ≈ 1.4–1.6 (docs/validation.md); 1.2 leaves room for retuning, not for no
+    // effect.
     EXPECT_GT(off_s["tracking"][k].get<double>(), 1.2 * on_s["tracking"][k].get<double>()) << k;
   }
 }
@@ -206,6 +208,36 @@ TEST(Trial, NominalFlightsStayInsideTheEnergyBound) {
     EXPECT_EQ(s["status"], "ok") << scene;
     EXPECT_LT(s["guard"]["energy_excess_max_J"].get<double>(), 0.05) << scene;
     EXPECT_GT(s["guard"]["energy_input_J"].get<double>(), 5.0) << scene;  // it did work
+  }
+}
+
+}  // namespace
+}  // namespace zerog
+
+namespace zerog {
+namespace {
+
+// A target that starts tilted or yawed: before the release the script brings the cage to its
+// attitude (servos and yaw along minimum-jerk moves over emulation.align_s), so the release
+// asks for no step of the servos or the yaw, and the emulation is as good as from level.
+TEST(Release, FromTheTargetsAttitudeWithoutAStep) {
+  auto both = [](const std::string& attitude) {
+    return RunScene(LoadScene(test::ScenePath("free_drift.yaml"),
+                              {"duration_s=14", "target.attitude_deg=" + attitude}),
+                    RunMode::kBoth)
+        .summary;
+  };
+  const Json level = both("[0, 0, 0]");
+  const double pos0 = level["fidelity"]["pre_contact_pos_err_rms_m"].get<double>();
+  const double att0 = level["fidelity"]["pre_contact_att_err_rms_deg"].get<double>();
+  for (const char* a : {"[10, 0, 0]", "[0, -15, 0]", "[0, 0, 90]", "[20, 10, 45]"}) {
+    const Json s = both(a);
+    EXPECT_TRUE(s["emulated"]["envelope"]["ok"].get<bool>())
+        << a << ": " << s["emulated"]["envelope"].dump();
+    // Measured: within 4 % of the level release's 2.2 mm and 0.27°, the seed's noise; 25 % is
+    // a release that has to settle, not one that cannot follow.
+    EXPECT_LT(s["fidelity"]["pre_contact_pos_err_rms_m"].get<double>(), 1.25 * pos0) << a;
+    EXPECT_LT(s["fidelity"]["pre_contact_att_err_rms_deg"].get<double>(), 1.25 * att0) << a;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sim/batch.hpp"
+#include "sim/feasibility.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"
 
@@ -139,6 +140,38 @@ TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
   bool spin = false;
   for (const Json& x : both.summary["fidelity"]["reasons"]) spin |= x["what"] == "delta_w_err_rel";
   EXPECT_TRUE(spin) << both.summary["fidelity"]["reasons"].dump();
+}
+
+TEST(Feasibility, TargetsOutsideTheValidatedMassRangeAreFlaggedWithNumbers) {
+  auto mass_note = [](const std::string& mass) {
+    const SceneSpec s =
+        LoadScene(test::ScenePath("capture_static.yaml"), {"target.mass_kg=" + mass});
+    for (const FeasibilityNote& n : CheckFeasibility(s)) {
+      if (n.what == "target mass") return n;
+    }
+    return FeasibilityNote{};
+  };
+  for (const char* m : {"100", "0.2"}) {
+    const FeasibilityNote n = mass_note(m);
+    EXPECT_TRUE(n.warning) << m << ": " << n.text;
+    EXPECT_NE(n.text.find(std::string("target ") + m + " kg"), std::string::npos) << n.text;
+    EXPECT_NE(n.text.find("validated from 0.898 to 1.8 kg"), std::string::npos) << n.text;
+  }
+  EXPECT_FALSE(mass_note("0.9").warning);
+  // A drift the arm cannot match, and a tumble near the servos' speed, are warned of too.
+  const SceneSpec fast = LoadScene(
+      test::ScenePath("capture_static.yaml"),
+      {"target.velocity_m_s=[0.2, 0.0, 0.0]", "target.angular_velocity_deg_s=[300.0, 0.0, 0.0]"});
+  int warnings = 0;
+  for (const FeasibilityNote& n : CheckFeasibility(fast)) warnings += n.warning;
+  EXPECT_EQ(warnings, 2);
+  // And an emulated run records them in its summary.
+  const RunResult r = RunScene(
+      LoadScene(test::ScenePath("free_drift.yaml"), {"duration_s=5", "target.mass_kg=100"}),
+      RunMode::kEmulated);
+  bool recorded = false;
+  for (const Json& n : r.summary["feasibility"]) recorded |= n["warning"] == true;
+  EXPECT_TRUE(recorded) << r.summary["feasibility"].dump();
 }
 
 }  // namespace
