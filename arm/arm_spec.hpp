@@ -67,8 +67,12 @@ struct ArmSpec {
   double match_tolerance_m{0.01};
   double match_tolerance_deg{3.0};
   double match_speed_tolerance_m_s{0.01};
-  double match_s{0.5};                // tolerances held this long before closing in
-  double timeout_s{25.0};             // from start_s to a confirmed capture
+  double match_s{0.5};     // tolerances held this long before closing in
+  double timeout_s{25.0};  // from start_s to a confirmed capture
+  // Abort as stalled when the approach makes no progress toward the pre-grasp pose (1 mm or
+  // 0.5 deg closer than ever) for this long: several times the approach's own duration in the
+  // shipped captures (2-4 s), so a slow but steady approach never trips it.
+  double stall_s{8.0};
   double max_contact_force_N{40.0};   // abort above
   double max_contact_torque_Nm{4.0};  // abort above (about the cage centre)
   double hold_s{1.0};                 // after capture, before detumbling
@@ -135,6 +139,7 @@ void Visit(A& a, ArmSpec& s) {
   a.Field("match_speed_tolerance_m_s", s.match_speed_tolerance_m_s, Check::Positive());
   a.Field("match_s", s.match_s, Check::NonNegative());
   a.Field("timeout_s", s.timeout_s, Check::Positive());
+  a.Field("stall_s", s.stall_s, Check::Positive());
   a.Field("max_contact_force_N", s.max_contact_force_N, Check::Positive());
   a.Field("max_contact_torque_Nm", s.max_contact_torque_Nm, Check::Positive());
   a.Field("hold_s", s.hold_s, Check::NonNegative());

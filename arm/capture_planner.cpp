@@ -150,13 +150,13 @@ bool CapturePlanner::AbortOnCommonConditions(const PlannerInputs& in) {
     return true;
   }
   if (in.cage_force_N > spec_.max_contact_force_N) {
-    Abort(t, Fmt("excessive contact force: %.1f N (limit %.1f N)", in.cage_force_N,
-                 spec_.max_contact_force_N));
+    Abort(t, "excessive contact force: " +
+                 FormatExceeds(in.cage_force_N, spec_.max_contact_force_N, "N"));
     return true;
   }
   if (in.cage_torque_Nm > spec_.max_contact_torque_Nm) {
-    Abort(t, Fmt("excessive contact torque: %.2f N m (limit %.2f N m)", in.cage_torque_Nm,
-                 spec_.max_contact_torque_Nm));
+    Abort(t, "excessive contact torque: " +
+                 FormatExceeds(in.cage_torque_Nm, spec_.max_contact_torque_Nm, "N m"));
     return true;
   }
   const bool before_capture = !captured_s_.has_value();
@@ -237,9 +237,27 @@ PlannerCommand CapturePlanner::TrackStandoff(const PlannerInputs& in, Vec6& V_ff
   return cmd;
 }
 
+bool CapturePlanner::Stalled(double t) {
+  // Progress: the tool a millimetre or half a degree closer to the pre-grasp pose than it ever
+  // was since the approach began.
+  if (!best_s_ || pos_err_ < best_pos_err_m_ - 1e-3 || att_err_deg_ < best_att_err_deg_ - 0.5) {
+    best_s_ = t;
+    best_pos_err_m_ = std::min(best_pos_err_m_, pos_err_);
+    best_att_err_deg_ = std::min(best_att_err_deg_, att_err_deg_);
+    return false;
+  }
+  if (t - *best_s_ < spec_.stall_s) return false;
+  Abort(t, std::string("stalled in ") + PhaseName(phase_) +
+               Fmt(": no progress toward the pre-grasp pose for %.1f s (tool %.4f m / %.2f deg "
+                   "from it)",
+                   spec_.stall_s, pos_err_, att_err_deg_));
+  return true;
+}
+
 PlannerCommand CapturePlanner::Approach(const PlannerInputs& in) {
   Vec6 V_ff;
   PlannerCommand cmd = TrackStandoff(in, V_ff);
+  if (Stalled(in.t_s)) return {};
   // Matched: at the stand-off, and the tool moves with the fixture's pre-grasp point.
   const bool matched =
       pos_err_ < spec_.match_tolerance_m && att_err_deg_ < spec_.match_tolerance_deg &&

@@ -110,6 +110,9 @@ class CapturePlanner {
   // per phase, each returning the tick's command.
   bool AbortOnCommonConditions(const PlannerInputs& in);
   PlannerCommand Observe(const PlannerInputs& in);
+  // No progress toward the pre-grasp pose for arm.stall_s: aborts with the phase and the
+  // remaining errors (returns true).
+  bool Stalled(double t_s);
   PlannerCommand Approach(const PlannerInputs& in);
   PlannerCommand Match(const PlannerInputs& in);
   PlannerCommand CloseIn(const PlannerInputs& in);
@@ -134,6 +137,9 @@ class CapturePlanner {
   CapturePhase phase_{CapturePhase::kIdle};
   double phase_start_s_{0.0};
   double matched_since_s_{-1.0};
+  // Stall detection in the approach: the best errors so far and when they were reached.
+  std::optional<double> best_s_;
+  double best_pos_err_m_{1e300}, best_att_err_deg_{1e300};
   double close_in_s_{0.0};
   double confirm_since_s_{-1.0};
   double rest_since_s_{-1.0};

@@ -21,4 +21,17 @@ std::string Check::Describe() const {
   return os.str();
 }
 
+std::string FormatExceeds(double value, double limit, const char* unit) {
+  auto fmt = [](double v, int digits) {
+    std::ostringstream os;
+    os.precision(digits);
+    os << v;
+    return os.str();
+  };
+  int digits = 3;
+  while (digits < 15 && value != limit && fmt(value, digits) == fmt(limit, digits)) ++digits;
+  const std::string u = *unit ? std::string(" ") + unit : std::string();
+  return fmt(value, digits) + u + " (limit " + fmt(limit, digits) + u + ")";
+}
+
 }  // namespace zerog

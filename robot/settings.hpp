@@ -39,6 +39,10 @@ struct Check {
   std::string Describe() const;
 };
 
+// "value unit (limit limit unit)" with the fewest significant digits (at least 3) at which value
+// and limit print differently: never "4.00 N m (limit 4.00 N m)" for a value past its limit.
+std::string FormatExceeds(double value, double limit, const char* unit);
+
 template <class E>
 using EnumNames = std::vector<std::pair<const char*, E>>;
 

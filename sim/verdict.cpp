@@ -7,23 +7,8 @@
 
 namespace zerog {
 
-namespace {
-
-std::string Fmt(double v, int digits) {
-  std::ostringstream os;
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
-
 std::string Exceeds(double value, double limit, const char* unit) {
-  // The fewest significant digits (at least 3) at which value and limit print differently.
-  int digits = 3;
-  while (digits < 15 && value != limit && Fmt(value, digits) == Fmt(limit, digits)) ++digits;
-  const std::string u = *unit ? std::string(" ") + unit : std::string();
-  return Fmt(value, digits) + u + " (limit " + Fmt(limit, digits) + u + ")";
+  return FormatExceeds(value, limit, unit);
 }
 
 Json FidelityReason::ToJson() const {

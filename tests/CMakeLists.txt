@@ -25,6 +25,7 @@ zerog_test_executable(robot_tests
   robot/state_estimator_test.cpp)
 
 zerog_test_executable(arm_tests
+  arm/capture_planner_test.cpp
   arm/kinematics_test.cpp)
 
 zerog_test_executable(sim_tests
