@@ -58,12 +58,17 @@ void FidelityMonitor::TrackWindow(Window& w, const char* name, double t_s, doubl
   ++w.n;
   // The running RMS, once a quarter second of the window is in (one sample is not a figure).
   if (static_cast<double>(w.n) * dt_s < 0.25) return;
-  const std::string p = std::string(name) + "_pos_err_rms_m";
-  const std::string a = std::string(name) + "_att_err_rms_deg";
-  Check(t_s, *w.pos_rms() > spec_.max_tracking_pos_err_m, w.pos_exceeded_s, p.c_str(), *w.pos_rms(),
-        spec_.max_tracking_pos_err_m, "m", event);
-  Check(t_s, *w.att_rms_deg() > spec_.max_tracking_att_err_deg, w.att_exceeded_s, a.c_str(),
-        *w.att_rms_deg(), spec_.max_tracking_att_err_deg, "deg", event);
+  // The names are made only when an event is due: no allocation in the step otherwise.
+  if (!w.pos_exceeded_s && *w.pos_rms() > spec_.max_tracking_pos_err_m) {
+    const std::string what = std::string(name) + "_pos_err_rms_m";
+    Check(t_s, true, w.pos_exceeded_s, what.c_str(), *w.pos_rms(), spec_.max_tracking_pos_err_m,
+          "m", event);
+  }
+  if (!w.att_exceeded_s && *w.att_rms_deg() > spec_.max_tracking_att_err_deg) {
+    const std::string what = std::string(name) + "_att_err_rms_deg";
+    Check(t_s, true, w.att_exceeded_s, what.c_str(), *w.att_rms_deg(),
+          spec_.max_tracking_att_err_deg, "deg", event);
+  }
 }
 
 void FidelityMonitor::Sample(double t_s, double dt_s, double window_from_s, double pos_err_m,
