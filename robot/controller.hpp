@@ -61,8 +61,8 @@ struct PositionGainsSpec {
   double tilt_filter_hz{10.0};
 };
 // Default gains: tuned on scenes/cage_rotation.yaml (grid over rate-loop bandwidth, D/P ratio
-// and attitude gain; docs/controller.md, "Tuning"). The rate gains are J·ω_c with ω_c = 40 rad/s, K_D/K_P =
-// 0.10 s (close to T_m, so the D term cancels most of the motor lag) and K_I = 2 K_P.
+// and attitude gain; docs/controller.md, "Tuning"). The rate gains are J·ω_c with ω_c = 40 rad/s,
+// K_D/K_P = 0.10 s (close to T_m, so the D term cancels most of the motor lag) and K_I = 2 K_P.
 struct AttitudeGainsSpec {
   std::array<double, 3> kp_1_s{12.0, 12.0, 12.0};  // K_P of eq. (18), roll, pitch, yaw
   double max_rate_deg_s{360.0};

@@ -1,5 +1,5 @@
-// Contact pipeline (docs/design.md §6): FCL answers the geometric queries, a compliant law turns each
-// contact into forces.
+// Contact pipeline (docs/design.md §6): FCL answers the geometric queries, a compliant law turns
+// each contact into forces.
 //
 // Geometry is convex primitives only (spheres, boxes, capsules, cylinders): FCL's mesh–mesh
 // penetration depth is not meaningful. Broadphase: every pair of shapes of different bodies and

@@ -1,5 +1,5 @@
-// The ideal reference (docs/design.md §4): the same scene with the cage as one free rigid body of the
-// target's mass and inertia in a zero-g Bullet world: what the emulation imitates. The body
+// The ideal reference (docs/design.md §4): the same scene with the cage as one free rigid body of
+// the target's mass and inertia in a zero-g Bullet world: what the emulation imitates. The body
 // rests at the target's initial pose until the release (the first script entry `mode:
 // emulate`; t = 0 when there is none), then moves from the target's initial velocities.
 // Bullet's btRigidBody integrates the gyroscopic term only with

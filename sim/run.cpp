@@ -78,7 +78,8 @@ std::vector<FidelityReason> CompareVerdict(const Json& f, const Json& emulated, 
     if (!f.contains(key) || !f[key].is_number()) return;
     const double v = f[key].get<double>();
     if (v > limit)
-      out.push_back({key, v, limit, unit, t, std::string(what) + " " + Exceeds(v, limit, unit)});
+      out.push_back(
+          {key, v, limit, unit, t, std::string(what) + " " + FormatExceeds(v, limit, unit)});
   };
   check("pre_contact_pos_err_rms_m", tol.max_pre_contact_pos_err_m, "m", t_contact,
         "cage off the ideal body before contact by");
@@ -113,12 +114,12 @@ std::vector<FidelityReason> CompareVerdict(const Json& f, const Json& emulated, 
         ci["final_speed_m_s"].get<double>() < v_lim && ci["final_rate_deg_s"].get<double>() < w_lim;
     if (ideal_rests && ve >= v_lim) {
       out.push_back({"final_speed_m_s", ve, v_lim, "m/s", t_end,
-                     "the held target ends moving at " + Exceeds(ve, v_lim, "m/s") +
+                     "the held target ends moving at " + FormatExceeds(ve, v_lim, "m/s") +
                          " where the ideal one rests"});
     }
     if (ideal_rests && we >= w_lim) {
       out.push_back({"final_rate_deg_s", we, w_lim, "deg/s", t_end,
-                     "the held target ends turning at " + Exceeds(we, w_lim, "deg/s") +
+                     "the held target ends turning at " + FormatExceeds(we, w_lim, "deg/s") +
                          " where the ideal one rests"});
     }
   }
@@ -242,18 +243,12 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   }
   // The verdict: the emulated trial's own reasons, and the comparison's; none where nothing
   // was emulated (a scene that never releases the virtual body).
-  const bool emulated_any = emulated["fidelity"].is_object();
+  const bool emulated_any = trial.emulator().released();
   const std::vector<FidelityReason> compared =
       emulated_any ? CompareVerdict(f, emulated, ideal_summary, scene, std::min(to, trial.time_s()),
                                     trial.time_s())
                    : std::vector<FidelityReason>();
-  FidelityVerdict verdict;
-  if (emulated["fidelity"].is_object()) {
-    for (const Json& x : emulated["fidelity"]["reasons"]) {
-      verdict.reasons.push_back(
-          {x["what"], x["value"], x["limit"], x["unit"], x["t_s"], x["reason"]});
-    }
-  }
+  FidelityVerdict verdict = trial.verdict();
   for (const FidelityReason& x : compared) verdict.reasons.push_back(x);
   verdict.faithful = verdict.reasons.empty();
   f["faithful"] = emulated_any ? Json(verdict.faithful) : Json(nullptr);

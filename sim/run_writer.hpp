@@ -1,5 +1,5 @@
-// The files of one run (docs/design.md §7): timeseries.csv, events.jsonl, summary.json, scene.yaml, and
-// contacts.csv (every contact point at each log tick: what `zerog render` replays).
+// The files of one run (docs/design.md §7): timeseries.csv, events.jsonl, summary.json, scene.yaml,
+// and contacts.csv (every contact point at each log tick: what `zerog render` replays).
 #pragma once
 
 #include <cstdio>

@@ -48,7 +48,7 @@ ScriptRunner::ScriptRunner(const std::vector<ScriptEntry>& script, const TargetS
 }
 
 bool ScriptRunner::Due(double t) const {
-  if (release_s_ && !aligned_ && t >= *release_s_ - align_s_ - 0.5 * dt_s_) return true;
+  if (AlignDue(t)) return true;
   return next_ < script_.size() && script_[next_].t_s <= t + 0.5 * dt_s_;
 }
 
@@ -86,7 +86,7 @@ bool ScriptRunner::Align(double t, double release_s, const References& refs) {
 
 void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, References& refs,
                          TrialMetrics& metrics, ZeroGEmulator& emulator, const EventSink& event) {
-  if (release_s_ && !aligned_ && t >= *release_s_ - align_s_ - 0.5 * dt_s_) {
+  if (AlignDue(t)) {
     if (Align(t, *release_s_, refs)) {
       event({{"t_s", t},
              {"type", "align"},

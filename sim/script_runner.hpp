@@ -59,6 +59,10 @@ class ScriptRunner {
   double dt_s_;
   std::size_t next_{0};
   // Starts the moves that bring the cage to the target's attitude by the release at release_s.
+  // The alignment before the release has not started and its time has come.
+  bool AlignDue(double t_s) const {
+    return release_s_ && !aligned_ && t_s >= *release_s_ - align_s_ - 0.5 * dt_s_;
+  }
   // Returns whether anything has to move.
   bool Align(double t_s, double release_s, const References& refs);
 

@@ -1,5 +1,5 @@
-// Sweep files (docs/design.md §7, §9): a base scene and parameter axes, expanded into a numbered list
-// of trials, each a set of `--set` overrides of the base scene and its own seed.
+// Sweep files (docs/design.md §7, §9): a base scene and parameter axes, expanded into a numbered
+// list of trials, each a set of `--set` overrides of the base scene and its own seed.
 //
 //   name: sweep_contact
 //   base: capture_tumble.yaml     # relative to the sweep file

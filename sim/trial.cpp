@@ -46,6 +46,7 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       metrics_(scene.metrics, scene.drone.airframe.cage_radius_m, scene.physics.dt_s),
       faults_(scene.faults, scene.fault_recovery, scene.physics.dt_s),
       fidelity_(scene.fidelity) {
+  sink_ = [this](Json e) { Event(std::move(e)); };
   // Motors armed at idle (δ = 0 gives Ω_m, eq. 10).
   omega_.fill(rotors_.omega_idle_rad_s());
   const DroneState s0 = drone_->State();
@@ -85,14 +86,14 @@ bool Trial::Step() {
     Log(s1);
     return false;
   }
-  AfterStep(s1, s.v_W);  // 9
+  AfterStep(s1);  // 9
   const bool aborted = status_.outcome == Outcome::kAborted;
   if (step_ % log_every_ == 0 || aborted) Log(s1);  // 10
   return !aborted && step_ < total_steps_;
 }
 
 void Trial::ApplyScriptAndFaults(double t) {
-  const EventSink sink = [this](Json e) { Event(std::move(e)); };
+  const EventSink& sink = sink_;
   if (script_->Due(t)) {
     script_->Apply(t, drone_->State(), omega_[0], refs_, metrics_, emulator_, sink);
   }
@@ -162,15 +163,16 @@ bool Trial::Guard(const DroneState& before, const DroneState& after) {
   return !diverged() && !crashed();
 }
 
-void Trial::AfterStep(const DroneState& s1, const Vec3& /*v_before_W*/) {
-  const EventSink sink = [this](Json e) { Event(std::move(e)); };
+void Trial::AfterStep(const DroneState& s1) {
+  const EventSink& sink = sink_;
   const Vec3 accel_W = (s1.v_W - prev_v_W_) / dt_s_;
   prev_v_W_ = s1.v_W;
   sensors_->Update(step_, s1, accel_W);
   if (!faults_.empty()) faults_.Track(time_s(), s1, refs_, emulator_.phantom_v_W(), sink);
   metrics_.Update(time_s(), s1, controller_->output(), refs_,
                   {servos_[0].flags().any(), servos_[1].flags().any()},
-                  script_->CageMoving(time_s()), omega_[0], total_thrust_N(), sink);
+                  script_->CageMoving(time_s()), omega_[0],
+                  metrics_.sampling_thrust() ? total_thrust_N() : 0.0, sink);
   if (emulating()) {
     emulator_.Track(time_s(), s1.p_W, s1.R_WC(), refs_, controller_->output().mix.saturated(),
                     scene_.metrics.from_s);
@@ -408,8 +410,9 @@ void Trial::FinalStatus() {
     // not follow the body there).
     std::vector<FidelityReason> extra;
     for (const EnvelopeViolation& v : emulator_.violations()) {
-      extra.push_back({"envelope: " + v.what, v.worst, v.limit, v.unit, v.first_s,
-                       "envelope: " + v.what + " " + Exceeds(v.worst, v.limit, v.unit.c_str())});
+      extra.push_back(
+          {"envelope: " + v.what, v.worst, v.limit, v.unit, v.first_s,
+           "envelope: " + v.what + " " + FormatExceeds(v.worst, v.limit, v.unit.c_str())});
     }
     verdict_ = fidelity_.Verdict(extra);
   }

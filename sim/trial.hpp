@@ -73,7 +73,7 @@ class Trial : public TrialBase {
   void ApplyActuators(const DroneState& s, const ControlOutput& u);
   void SenseAndAdmit(const DroneState& s);
   bool Guard(const DroneState& before, const DroneState& after);
-  void AfterStep(const DroneState& s, const Vec3& v_before_W);
+  void AfterStep(const DroneState& s);
   void Log(const DroneState& s);
 
   // Divergence guard: every body, the contact wrench, then the runaway-energy bound.
@@ -103,6 +103,7 @@ class Trial : public TrialBase {
   FidelityMonitor fidelity_;
   FidelityVerdict verdict_;  // decided at the end of Run
 
+  EventSink sink_;  // the parts' events, to events.jsonl
   References refs_;
   std::array<double, 4> omega_{};
   std::array<double, 2> servo_torque_{};

@@ -34,6 +34,8 @@ class TrialMetrics {
   void Update(double t_s, const DroneState& s, const ControlOutput& u, const References& refs,
               const std::array<bool, 2>& servo_saturated, bool cage_moving, double omega1_rad_s,
               double thrust_N, const EventSink& event);
+  // An open-loop segment is sampling rotor 1's speed and the total thrust (Update's last two).
+  bool sampling_thrust() const { return segment_.has_value(); }
   // Closes what is still open at the end (refs: the references in force).
   void Close(double t_s, const DroneState& s, const References& refs);
 

@@ -7,10 +7,6 @@
 
 namespace zerog {
 
-std::string Exceeds(double value, double limit, const char* unit) {
-  return FormatExceeds(value, limit, unit);
-}
-
 Json FidelityReason::ToJson() const {
   return {{"what", what}, {"value", value}, {"limit", limit},
           {"unit", unit}, {"t_s", t_s},     {"reason", text}};
@@ -97,27 +93,28 @@ FidelityVerdict FidelityMonitor::Verdict(const std::vector<FidelityReason>& extr
   if (energy_injected_J_ > spec_.max_energy_injected_J) {
     add("energy_injected_J", energy_injected_J_, spec_.max_energy_injected_J, "J",
         energy_exceeded_s_,
-        "the emulator injected " + Exceeds(energy_injected_J_, spec_.max_energy_injected_J, "J"));
+        "the emulator injected " +
+            FormatExceeds(energy_injected_J_, spec_.max_energy_injected_J, "J"));
   }
   auto window = [&](const Window& w, const char* name, const char* phrase) {
     if (auto p = w.pos_rms(); p && *p > spec_.max_tracking_pos_err_m) {
       add((std::string(name) + "_pos_err_rms_m").c_str(), *p, spec_.max_tracking_pos_err_m, "m",
           w.pos_exceeded_s,
           std::string("cage off the virtual body ") + phrase + " by " +
-              Exceeds(*p, spec_.max_tracking_pos_err_m, "m") + " RMS");
+              FormatExceeds(*p, spec_.max_tracking_pos_err_m, "m") + " RMS");
     }
     if (auto a = w.att_rms_deg(); a && *a > spec_.max_tracking_att_err_deg) {
       add((std::string(name) + "_att_err_rms_deg").c_str(), *a, spec_.max_tracking_att_err_deg,
           "deg", w.att_exceeded_s,
           std::string("cage attitude off the virtual body ") + phrase + " by " +
-              Exceeds(*a, spec_.max_tracking_att_err_deg, "deg") + " RMS");
+              FormatExceeds(*a, spec_.max_tracking_att_err_deg, "deg") + " RMS");
     }
   };
   window(pre_, "pre_contact_tracking", "before contact");
   window(contact_, "contact_tracking", "through contact");
   if (saturation_s_ > spec_.max_saturation_s) {
     add("saturation_s", saturation_s_, spec_.max_saturation_s, "s", saturation_exceeded_s_,
-        "rotors saturated for " + Exceeds(saturation_s_, spec_.max_saturation_s, "s"));
+        "rotors saturated for " + FormatExceeds(saturation_s_, spec_.max_saturation_s, "s"));
   }
   for (const FidelityReason& r : extra) v.reasons.push_back(r);
   v.faithful = v.reasons.empty();

@@ -79,10 +79,6 @@ struct FidelityVerdict {
   Json ToJson() const;  // {"faithful": …, "reasons": [...]}
 };
 
-// A figure against its tolerance, formatted with enough digits that value and limit differ when
-// they do ("4.0012 N m (limit 4 N m)", never "4.00 (limit 4.00)").
-std::string Exceeds(double value, double limit, const char* unit);
-
 // Follows an emulated trial step by step and decides its verdict at the end.
 class FidelityMonitor {
  public:

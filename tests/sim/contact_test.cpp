@@ -128,7 +128,8 @@ TEST_F(ProbeScenes, EmulatedImpactIsCloseAndPassivityControlRemovesTheCreatedEne
   const Json on = Both("probe_impact.yaml", pc);
   const Json& a = off["fidelity"];
   const Json& b = on["fidelity"];
-  // Measured 5 % / 1 % (docs/validation.md); 10 % / 5 % leave room for retuning, not for a broken loop.
+  // Measured 5 % / 1 % (docs/validation.md); 10 % / 5 % leave room for retuning, not for a broken
+  // loop.
   EXPECT_LT(a["delta_v_err_rel"].get<double>(), 0.10);
   EXPECT_LT(a["impulse_err_rel"].get<double>(), 0.05);
   // Without the controller the emulated impact creates energy (restitution above the ideal);

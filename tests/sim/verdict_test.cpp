@@ -27,9 +27,9 @@ std::vector<Json> Events(const fs::path& p) {
 
 TEST(Verdict, ExceededLimitsPrintEnoughDigitsToShowIt) {
   // Never "4.00 N m (limit 4.00 N m)": as many digits as it takes for the two to differ.
-  EXPECT_EQ(Exceeds(4.0012, 4.0, "N m"), "4.001 N m (limit 4 N m)");
-  EXPECT_EQ(Exceeds(0.0191, 0.002, "J"), "0.0191 J (limit 0.002 J)");
-  const std::string close = Exceeds(2.0000001, 2.0, "s");
+  EXPECT_EQ(FormatExceeds(4.0012, 4.0, "N m"), "4.001 N m (limit 4 N m)");
+  EXPECT_EQ(FormatExceeds(0.0191, 0.002, "J"), "0.0191 J (limit 0.002 J)");
+  const std::string close = FormatExceeds(2.0000001, 2.0, "s");
   EXPECT_NE(close.substr(0, close.find(' ')), "2") << close;
 }
 
