@@ -49,9 +49,11 @@ void FlightController::PositionLoop(const References& ref, const Measurements& m
   if (ref.mode == FlightMode::kAttitude && ref.thrust_N) {
     out_.thrust_N = *ref.thrust_N;
   } else {
-    z_integral_m_s2_ =
-        std::clamp(z_integral_m_s2_ + g.ki_z_1_s3 * e_p.z() * position_every_ * dt_s_,
-                   -g.max_integral_m_s2, g.max_integral_m_s2);
+    if (std::abs(ref.a_W.z()) <= g.integral_hold_accel_m_s2) {
+      z_integral_m_s2_ =
+          std::clamp(z_integral_m_s2_ + g.ki_z_1_s3 * e_p.z() * position_every_ * dt_s_,
+                     -g.max_integral_m_s2, g.max_integral_m_s2);
+    }
     const double a_z =
         ref.a_W.z() + g.kd_z_1_s * e_v.z() + g.kp_z_1_s2 * e_p.z() + z_integral_m_s2_;
     out_.thrust_N = std::max(0.0, mass_kg_ * (gravity_ + a_z));
@@ -90,7 +92,14 @@ void FlightController::AttitudeLoop(const References& ref, const Measurements& m
                WrapAngle(r.yaw_rad - m.attitude.yaw_rad));
   const auto& kp = spec_.attitude.kp_1_s;
   const double max_rate = DegToRad(spec_.attitude.max_rate_deg_s);
-  for (int i = 0; i < 3; ++i) out_.rate_ref_B[i] = std::clamp(kp[i] * e[i], -max_rate, max_rate);
+  // The yaw rate's feedforward as body rates (Euler rates (0, 0, ψ̇) through the measured roll
+  // and pitch).
+  const double sr = std::sin(m.attitude.roll_rad), cr = std::cos(m.attitude.roll_rad);
+  const double sp = std::sin(m.attitude.pitch_rad), cp = std::cos(m.attitude.pitch_rad);
+  const Vec3 ff = ref.yaw_rate_rad_s * Vec3(-sp, sr * cp, cr * cp);
+  for (int i = 0; i < 3; ++i) {
+    out_.rate_ref_B[i] = std::clamp(kp[i] * e[i] + ff[i], -max_rate, max_rate);
+  }
 }
 
 void FlightController::RateLoop(const References& ref, const Measurements& m) {

@@ -51,9 +51,18 @@ struct PositionGainsSpec {
   double kd_z_1_s{3.0};    // K_D of eq. (15)
   // Not in the paper (0 = its PD): integral on the altitude error. Rotor-speed noise costs
   // mean thrust (K_T⟨Ω²⟩ > K_T⟨Ω⟩² only helps the sensed side), which a PD leaves as a few
-  // millimetres of steady sag; the integral removes it. Clamped at ±max_integral_m_s2.
-  double ki_z_1_s3{0.0};
+  // millimetres of steady sag; the integral removes it. K_I = 1 /s³ with the K_P = K_D = 3 of
+  // eq. (15) puts the altitude loop's three poles together at −1 rad/s ((s + 1)³: no
+  // overshoot of its own); 2 /s³ gave a lightly damped pair (ζ = 0.5, ω = 1 rad/s) whose
+  // 7 s swing outlasted the settling before a release. Clamped at ±max_integral_m_s2.
+  double ki_z_1_s3{1.0};
   double max_integral_m_s2{2.0};
+  // Conditional integration: the integral holds while the reference accelerates vertically by
+  // more than this (a scripted climb). Integrated through a climb, it stores the tracking lag
+  // of the move and gives it back as an overshoot the altitude loop takes seconds to bleed off
+  // (2 cm, 2 s after a 0.82 m take-off in 2 s); a thrust deficit, which the integral is for,
+  // persists when the reference is still.
+  double integral_hold_accel_m_s2{0.1};
   double max_tilt_deg{20.0};
   // Low-pass, run at the attitude rate, on the roll/pitch demand the position loop holds for
   // a whole position period: without it each 100 Hz update is a small attitude step that the
@@ -104,6 +113,7 @@ void Visit(A& a, PositionGainsSpec& s) {
   a.Field("kd_z_1_s", s.kd_z_1_s, Check::NonNegative());
   a.Field("ki_z_1_s3", s.ki_z_1_s3, Check::NonNegative());
   a.Field("max_integral_m_s2", s.max_integral_m_s2, Check::NonNegative());
+  a.Field("integral_hold_accel_m_s2", s.integral_hold_accel_m_s2, Check::NonNegative());
   a.Field("max_tilt_deg", s.max_tilt_deg, Check{0.0, 80.0, true, false});
   a.Field("tilt_filter_hz", s.tilt_filter_hz, Check::Positive());
 }
@@ -139,6 +149,9 @@ struct References {
   Vec3 v_W{Vec3::Zero()};
   Vec3 a_W{Vec3::Zero()};
   double yaw_rad{0.0};
+  // Feedforward of the yaw reference's rate (world z): the attitude loop's P on the angle alone
+  // lags a turning reference by ψ̇/K_P (0.22° at the 2.6°/s of free_drift's tumble).
+  double yaw_rate_rad_s{0.0};
   double roll_rad{0.0};  // attitude mode
   double pitch_rad{0.0};
   std::optional<double> thrust_N;     // attitude mode; unset: altitude held by eq. (15)

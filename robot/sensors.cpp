@@ -1,5 +1,6 @@
 #include "robot/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,25 @@ Sensors::Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, doubl
     for (int i = 0; i < 3; ++i) attitude_error_rad_[i] = s * att_rng_.Normal();
   }
   history_.resize(static_cast<size_t>(std::max(attitude_delay_steps_, mocap_delay_steps_) + 1));
+  if (spec.enabled && spec.estimator.enabled) {
+    estimator_ = std::make_unique<StateEstimator>(EstimatorSpecOf(spec), imu_every_ * dt_s);
+  }
+}
+
+Sensors::~Sensors() = default;
+
+StateEstimatorSpec EstimatorSpecOf(const SensorsSpec& spec) {
+  StateEstimatorSpec e;
+  e.accel_noise_m_s2_rt_hz = spec.imu.accel_noise_m_s2_rt_hz;
+  e.accel_model_noise_m_s2_rt_hz = spec.estimator.accel_model_noise_m_s2_rt_hz;
+  e.accel_bias_m_s2 = spec.imu.accel_bias_m_s2;
+  e.accel_bias_walk_m_s3_rt_hz = spec.estimator.accel_bias_walk_m_s3_rt_hz;
+  // A filter told the samples are exact would divide by zero in its gain; 1 µm stands for
+  // "exact" and weights them fully.
+  e.mocap_noise_m = std::max(spec.mocap.noise_m, 1e-6);
+  // The history must reach back past the latency, with a mocap period to spare.
+  e.history_s = spec.mocap.latency_s + 1.0 / spec.mocap.rate_hz + 0.01;
+  return e;
 }
 
 void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W) {
@@ -95,6 +115,19 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
     m_.attitude = att;
   }
 
+  // The estimator advances on every IMU tick, with the held sample when the IMU is out: its
+  // clock must keep the physics' for the mocap time stamps to find their states. The
+  // accelerometer is rotated by the attitude estimate carried forward over its delay by the
+  // gyro (constant rate over the delay).
+  if (estimator_ && step > 0 && step % imu_every_ == 0) {
+    const double delay_s = attitude_delay_steps_ * dt_s_;
+    const Vec3 turn = m_.gyro_B * delay_s;
+    Mat3 R_WB = RotationFromEuler(m_.attitude);
+    if (turn.norm() > 0.0) R_WB = R_WB * Eigen::AngleAxisd(turn.norm(), turn.normalized()).matrix();
+    estimator_accel_W_ = StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_);
+    estimator_->Propagate(estimator_accel_W_);
+  }
+
   // Servo encoders, read with the IMU.
   const SensorFault encoder_fault = fault(SensorChannel::kEncoder);
   if (step % imu_every_ == 0 && encoder_fault != SensorFault::kDropout) {
@@ -132,6 +165,14 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
       Vec3 p = past(mocap_delay_steps_).p_W;
       for (int i = 0; i < 3; ++i) p[i] += spec_.mocap.noise_m * mocap_rng_.Normal();
       if (frozen) p = frozen_p_W_;
+      if (estimator_) {
+        const double t_meas_s = static_cast<double>(step - mocap_delay_steps_) * dt_s_;
+        if (step == 0) {
+          estimator_->Reset(0.0, p);
+        } else {
+          estimator_->CorrectPosition(t_meas_s, p);
+        }
+      }
       if (have_mocap_) {
         const Vec3 raw = (p - last_mocap_p_) / dt_mocap;
         m_.v_W += LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap) * (raw - m_.v_W);
@@ -140,6 +181,10 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
       have_mocap_ = true;
       m_.p_W = p;
     }
+  }
+  if (estimator_) {
+    m_.p_W = estimator_->p_W();
+    m_.v_W = estimator_->v_W();
   }
 }
 

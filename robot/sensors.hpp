@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "robot/drone.hpp"
@@ -13,6 +14,7 @@
 #include "robot/random.hpp"
 #include "robot/rotation.hpp"
 #include "robot/settings.hpp"
+#include "robot/state_estimator.hpp"
 
 namespace zerog {
 
@@ -39,6 +41,18 @@ struct MocapSpec {
   double noise_m{1e-4};            // 1σ per axis (sub-millimetre lab systems)
   double velocity_cutoff_hz{8.0};  // low-pass on the differenced velocity
 };
+// The vehicle's translational estimator (robot/state_estimator.hpp): position and velocity from
+// the 1 kHz accelerometer fused with motion capture, its latency compensated. Its noise model
+// takes the IMU's and the motion capture's from their sections; what it adds is the
+// acceleration error those do not describe (the attitude estimate's error × g, vibration) and
+// the bias's walk. With `enabled: false` the controller reads the mocap position as sampled
+// (held between samples) and its velocity as the difference of samples low-passed at
+// mocap.velocity_cutoff_hz.
+struct EstimatorSpec {
+  bool enabled{true};
+  double accel_model_noise_m_s2_rt_hz{5e-3};
+  double accel_bias_walk_m_s3_rt_hz{3e-3};
+};
 struct EncoderSpec {
   double resolution_deg{0.022};     // 14-bit magnetic encoder
   double velocity_cutoff_hz{50.0};  // low-pass on the differenced rate
@@ -50,6 +64,7 @@ struct SensorsSpec {
   MocapSpec mocap;
   EncoderSpec encoder;
   ForceTorqueSpec force_torque;
+  EstimatorSpec estimator;
 };
 
 template <class A>
@@ -75,6 +90,12 @@ void Visit(A& a, MocapSpec& s) {
   a.Field("velocity_cutoff_hz", s.velocity_cutoff_hz, Check::Positive());
 }
 template <class A>
+void Visit(A& a, EstimatorSpec& s) {
+  a.Field("enabled", s.enabled);
+  a.Field("accel_model_noise_m_s2_rt_hz", s.accel_model_noise_m_s2_rt_hz, Check::NonNegative());
+  a.Field("accel_bias_walk_m_s3_rt_hz", s.accel_bias_walk_m_s3_rt_hz, Check::NonNegative());
+}
+template <class A>
 void Visit(A& a, EncoderSpec& s) {
   a.Field("resolution_deg", s.resolution_deg, Check::NonNegative());
   a.Field("velocity_cutoff_hz", s.velocity_cutoff_hz, Check::Positive());
@@ -87,6 +108,7 @@ void Visit(A& a, SensorsSpec& s) {
   a.Section("mocap", s.mocap);
   a.Section("encoder", s.encoder);
   a.Section("force_torque", s.force_torque);
+  a.Section("estimator", s.estimator);
 }
 
 // What the flight controller sees.
@@ -94,8 +116,8 @@ struct Measurements {
   Vec3 gyro_B{Vec3::Zero()};          // rad/s
   Vec3 accel_B{Vec3::Zero()};         // specific force, m/s²
   Euler attitude;                     // estimate
-  Vec3 p_W{Vec3::Zero()};             // mocap position, m
-  Vec3 v_W{Vec3::Zero()};             // velocity from mocap, m/s
+  Vec3 p_W{Vec3::Zero()};             // position estimate (or mocap position), m
+  Vec3 v_W{Vec3::Zero()};             // velocity estimate (or from mocap), m/s
   std::array<double, 2> servo_rad{};  // encoders
   std::array<double, 2> servo_rate_rad_s{};
 };
@@ -126,6 +148,9 @@ double LowPassGain(double fc_hz, double dt_s);
 class Sensors {
  public:
   Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, double gravity_m_s2);
+  ~Sensors();
+  Sensors(const Sensors&) = delete;
+  Sensors& operator=(const Sensors&) = delete;
 
   // Called once per physics step, after the step, with the true state and the true linear
   // acceleration over the step. Sensors sample at their own rates.
@@ -156,6 +181,12 @@ class Sensors {
   Vec3 frozen_p_W_{Vec3::Zero()};       // what a frozen mocap keeps reporting
   std::array<double, 2> frozen_encoder_{};
   Measurements m_;
+  // Present when sensors and estimator are enabled.
+  std::unique_ptr<StateEstimator> estimator_;
+  Vec3 estimator_accel_W_{Vec3::Zero()};  // the last IMU sample in the world frame
 };
+
+// The estimator's spec from the sensors' own noise figures and its section.
+StateEstimatorSpec EstimatorSpecOf(const SensorsSpec& spec);
 
 }  // namespace zerog

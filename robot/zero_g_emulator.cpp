@@ -20,6 +20,7 @@ void ZeroGEmulator::Release(double t_s, const TargetSpec& target, const Referenc
   alloc_.yaw_rad = refs.yaw_rad;
   alloc_.alpha_rad = refs.servo_rad[0];
   alloc_.beta_rad = refs.servo_rad[1];
+  level_alloc_ = alloc_;
   prev_servo_ref_ = refs.servo_rad;
   prev_yaw_ref_ = refs.yaw_rad;
 }
@@ -34,6 +35,14 @@ void ZeroGEmulator::SetReferences(const Vec3& force_C, const Euler& tilt, Refere
   refs.a_W = virtual_->a_W() - virtual_->state().q_WC * force_C / limits_.vehicle_mass_kg;
   alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), tilt.roll_rad, tilt.pitch_rad, alloc_);
   refs.yaw_rad = alloc_.yaw_rad;
+  // The reference's rate over the last step (half a step late, 0.5 ms), from the level
+  // solution, bounded by the vehicle's yaw rate so that a branch change of the allocator is not
+  // fed forward as a spike.
+  const double level_yaw_before = level_alloc_.yaw_rad;
+  level_alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), 0.0, 0.0, level_alloc_);
+  const double max_yaw_rate = DegToRad(limits_.yaw_rate_deg_s);
+  refs.yaw_rate_rad_s = std::clamp(WrapAngle(level_alloc_.yaw_rad - level_yaw_before) / dt_s_,
+                                   -max_yaw_rate, max_yaw_rate);
   refs.servo_rad = {alloc_.alpha_rad, alloc_.beta_rad};
 }
 

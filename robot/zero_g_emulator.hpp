@@ -132,6 +132,10 @@ class ZeroGEmulator {
   std::optional<FreeBody> virtual_;
   AttitudeAllocator allocator_;
   Allocation alloc_;
+  // The allocation with the vehicle level, whose yaw is differentiated for the yaw-rate
+  // feedforward: the measured tilt's noise, which the tilted solution carries, would come out
+  // of the difference multiplied by the step rate.
+  Allocation level_alloc_;
   std::array<double, 2> prev_servo_ref_{};
   double prev_yaw_ref_{0.0};
   double rotor_sat_run_s_{0.0};  // length of the current run of saturated steps

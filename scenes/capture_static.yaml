@@ -5,9 +5,6 @@
 name: capture_static
 duration_s: 20.0
 seed: 1
-control:
-  position:
-    ki_z_1_s3: 2.0     # altitude integral, as in free_drift
 drone:
   fixture:
     enabled: true

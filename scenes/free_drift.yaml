@@ -7,11 +7,6 @@ seed: 1
 drone:
   servo2:
     continuous: true   # declared: the cage may roll all the way round
-control:
-  position:
-    # Altitude integral (an option beside the paper's PD, which leaves ~5 mm of sag here from
-    # the mean thrust that rotor-speed noise costs).
-    ki_z_1_s3: 2.0
 target:
   mass_kg: 0.9
   inertia_kg_m2: [4.0e-3, 6.0e-3, 8.0e-3]

@@ -4,9 +4,6 @@
 name: probe_offset
 duration_s: 14.0
 seed: 1
-control:
-  position:
-    ki_z_1_s3: 2.0     # altitude integral, as in free_drift
 target:
   mass_kg: 0.9
   inertia_kg_m2: [4.0e-3, 6.0e-3, 8.0e-3]

@@ -14,20 +14,32 @@ double ServoMove::At(double t) const {
 }
 
 void PositionMove::At(double t, Vec3& p, Vec3& v, Vec3& a) const {
-  if (duration_s <= 0.0 || t >= t0_s + duration_s || t < t0_s) {
+  if (t < t0_s || duration_s <= 0.0) {
     p = t < t0_s ? from_W : to_W;
-    v.setZero();
+    v = t < t0_s ? Vec3::Zero() : v_to_W;
     a.setZero();
     return;
   }
-  const double T = duration_s, s = (t - t0_s) / T;
-  const double b = MinJerk(s);
-  const double db = 30.0 * s * s * (1.0 - s) * (1.0 - s) / T;
-  const double ddb = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T);
-  const Vec3 d = to_W - from_W;
-  p = from_W + b * d;
-  v = db * d;
-  a = ddb * d;
+  const double T = duration_s;
+  if (t >= t0_s + T) {
+    p = to_W + v_to_W * (t - t0_s - T);
+    v = v_to_W;
+    a.setZero();
+    return;
+  }
+  // p(s) = Σ c_k s^k, s = (t − t0)/T, from the boundary states (end acceleration zero).
+  const Vec3 D = to_W - from_W - v_from_W * T - 0.5 * a_from_W * T * T;
+  const Vec3 V = (v_to_W - v_from_W - a_from_W * T) * T;
+  const Vec3 A = -a_from_W * T * T;
+  const Vec3 c2 = 0.5 * a_from_W * T * T;
+  const Vec3 c3 = 10.0 * D - 4.0 * V + 0.5 * A;
+  const Vec3 c4 = -15.0 * D + 7.0 * V - A;
+  const Vec3 c5 = 6.0 * D - 3.0 * V + 0.5 * A;
+  const Vec3 c1 = v_from_W * T;
+  const double s = (t - t0_s) / T;
+  p = from_W + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))));
+  v = (c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / T;
+  a = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (T * T);
 }
 
 ScriptRunner::ScriptRunner(const std::vector<ScriptEntry>& script, const TargetSpec& target,
@@ -75,6 +87,19 @@ bool ScriptRunner::Align(double t, double release_s, const References& refs) {
       servo_moves_[j] = {a0, a1, t, duration};
       moves = true;
     }
+  }
+  // The vehicle arrives at the target's initial position with its initial velocity at the
+  // release, from the position reference in force (a run-up for a drifting target): the
+  // virtual body then starts where and as the cage is, instead of a step the position loop
+  // takes seconds to absorb.
+  Vec3 p, v, acc;
+  position_move_.At(t, p, v, acc);
+  const Vec3 p0(target_.position_m[0], target_.position_m[1], target_.position_m[2]);
+  const Vec3 v0(target_.velocity_m_s[0], target_.velocity_m_s[1], target_.velocity_m_s[2]);
+  constexpr double kTiny_m = 1e-9;
+  if ((p0 - p).norm() > kTiny_m || (v0 - v).norm() > kTiny_m || acc.norm() > kTiny_m) {
+    position_move_ = {p, p0, t, duration, v, acc, v0};
+    moves = true;
   }
   const double dyaw = WrapAngle(to.yaw_rad - from.yaw_rad);
   if (std::abs(dyaw) > kTiny_rad) {

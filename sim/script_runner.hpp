@@ -27,9 +27,13 @@ struct ServoMove {
   double from_rad{0.0}, to_rad{0.0}, t0_s{0.0}, duration_s{0.0};
   double At(double t) const;
 };
+// A quintic from (from_W, v_from_W, a_from_W) at t0_s to (to_W, v_to_W, 0) at t0_s + duration_s:
+// with the velocities and the acceleration zero, the minimum-jerk move. Before t0_s it holds
+// from_W; after its end it goes on at v_to_W (a run-up to a drifting target's release).
 struct PositionMove {
   Vec3 from_W{Vec3::Zero()}, to_W{Vec3::Zero()};
   double t0_s{0.0}, duration_s{0.0};
+  Vec3 v_from_W{Vec3::Zero()}, a_from_W{Vec3::Zero()}, v_to_W{Vec3::Zero()};
   // Reference position, velocity and acceleration at t.
   void At(double t, Vec3& p, Vec3& v, Vec3& a) const;
 };
