@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace zerog {
@@ -46,6 +47,7 @@ TEST(Sensors, AttitudeDelayAndMocapLatency) {
   spec.attitude.delay_s = 0.02;
   spec.mocap.noise_m = 0.0;
   spec.mocap.latency_s = 0.005;
+  spec.estimator.enabled = false;  // the mocap samples as they arrive, not the estimate
   const double dt = 0.001;
   Sensors s(spec, 42, dt, 9.81);
   for (int k = 0; k <= 500; ++k) {
@@ -101,7 +103,9 @@ TEST(Sensors, RateMustDivideThePhysicsRate) {
 }
 
 // Injected faults. Truth moves at 1 m/s along x; with noise and latency off the mocap's
-// differenced velocity is exact once its 8 Hz low-pass has settled (time constant 20 ms).
+// differenced velocity is exact once its 8 Hz low-pass has settled (time constant 20 ms). These
+// tests read the mocap channel itself, with the estimator off; the estimator's answer to the
+// same faults is tested after them.
 DroneState Moving(double t) {
   DroneState s = Truth(0.0);
   s.p_W = Vec3(t, 0.0, 1.0);
@@ -113,6 +117,7 @@ SensorsSpec Quiet() {
   SensorsSpec spec;
   spec.mocap.noise_m = 0.0;
   spec.mocap.latency_s = 0.0;
+  spec.estimator.enabled = false;
   return spec;
 }
 
@@ -162,6 +167,74 @@ TEST(SensorFaults, ImuAndAttitudeHoldTheirLastValue) {
   EXPECT_EQ(s.measured().gyro_B, before.gyro_B);
   EXPECT_EQ(s.measured().attitude.yaw_rad, before.attitude.yaw_rad);
   EXPECT_NE(s.measured().servo_rad[0], before.servo_rad[0]);  // the encoders still read
+}
+
+// The estimator in the loop (its defaults: the IMU and mocap noise of SensorsSpec). Truth flies
+// a horizontal circle of radius 0.3 m at 1 rad/s, level, with its acceleration handed to the
+// sensors as the physics would (the accelerometer then measures it, with noise and bias).
+DroneState Circle(double t) {
+  DroneState s = Truth(0.0);
+  s.p_W = Vec3(0.3 * std::cos(t), 0.3 * std::sin(t), 1.0);
+  s.v_W = Vec3(-0.3 * std::sin(t), 0.3 * std::cos(t), 0.0);
+  s.R_WB = Mat3::Identity();
+  s.w_B.setZero();
+  s.w_W.setZero();
+  return s;
+}
+Vec3 CircleAccel(double t) { return Vec3(-0.3 * std::cos(t), -0.3 * std::sin(t), 0.0); }
+
+// Velocity RMS error over 2–6 s against truth. The mocap's 0.1 mm at 200 Hz differenced and
+// low-passed at 8 Hz lags a 0.3 m/s rotating velocity by its 5 ms latency plus the filter's
+// 20 ms (≈ 7.5 mm/s); the estimator lags by neither and its noise is the accelerometer's
+// integrated between mocap samples. Bound: a quarter of the filter's error.
+double VelocityRmsError(bool estimator) {
+  SensorsSpec spec;
+  spec.estimator.enabled = estimator;
+  const double dt = 0.001;
+  Sensors s(spec, 3, dt, 9.81);
+  double sum2 = 0.0;
+  int n = 0;
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = k * dt;
+    s.Update(k, Circle(t), k == 0 ? Vec3::Zero() : CircleAccel(t - 0.5 * dt));
+    if (t < 2.0) continue;
+    sum2 += (s.measured().v_W - Circle(t).v_W).squaredNorm();
+    ++n;
+  }
+  return std::sqrt(sum2 / n);
+}
+
+TEST(SensorsEstimator, TheEstimateBeatsTheDifferencedMocapInTheLoop) {
+  const double filter = VelocityRmsError(false), estimate = VelocityRmsError(true);
+  EXPECT_GT(filter, 3e-3) << "the raw channel's lag is what the estimator removes";
+  EXPECT_LT(estimate, 0.25 * filter) << estimate << " vs " << filter;
+}
+
+// A 0.3 s mocap dropout: the raw channel holds a sample 9 cm behind (0.3 m/s × 0.3 s), the
+// estimate coasts on the accelerometer. Its drift over 0.3 s is that of the residual bias and
+// noise: ½ b t² with b ≲ 2e-2 m/s² is under 1 mm; 5 mm leaves room for the velocity error at
+// the dropout's start.
+TEST(SensorsEstimator, ADropoutIsBridgedByTheAccelerometer) {
+  SensorsSpec spec;
+  const double dt = 0.001;
+  Sensors s(spec, 4, dt, 9.81);
+  int k = 0;
+  auto step = [&] {
+    const double t = k * dt;
+    s.Update(k, Circle(t), k == 0 ? Vec3::Zero() : CircleAccel(t - 0.5 * dt));
+    ++k;
+  };
+  while (k <= 3000) step();
+  s.SetFault(SensorChannel::kMocap, SensorFault::kDropout);
+  double worst = 0.0;
+  while (k <= 3300) {
+    step();
+    worst = std::max(worst, (s.measured().p_W - Circle((k - 1) * dt).p_W).norm());
+  }
+  EXPECT_LT(worst, 5e-3);
+  s.SetFault(SensorChannel::kMocap, SensorFault::kNone);
+  while (k <= 3500) step();
+  EXPECT_LT((s.measured().p_W - Circle((k - 1) * dt).p_W).norm(), 1e-3);
 }
 
 }  // namespace
