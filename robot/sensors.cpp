@@ -47,6 +47,11 @@ Sensors::Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, doubl
     for (int i = 0; i < 3; ++i) attitude_error_rad_[i] = s * att_rng_.Normal();
   }
   history_.resize(static_cast<size_t>(std::max(attitude_delay_steps_, mocap_delay_steps_) + 1));
+  fusing_ = spec.enabled && spec.attitude.gyro_fusion_hz > 0.0;
+  if (fusing_) {
+    fused_delay_ticks_ = static_cast<std::size_t>(attitude_delay_steps_ / imu_every_);
+    fused_history_.resize(std::max<std::size_t>(fused_delay_ticks_, 1));
+  }
   if (spec.enabled && spec.estimator.enabled) {
     estimator_ = std::make_unique<StateEstimator>(EstimatorSpecOf(spec), imu_every_ * dt_s);
   }
@@ -113,6 +118,18 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
       att.yaw_rad = WrapAngle(att.yaw_rad + attitude_error_rad_[2]);
     }
     m_.attitude = att;
+    raw_attitude_ = att;
+  }
+  // Without fresh gyro samples (a dropout, or a freeze: a flight stack's stale-sample check
+  // sees a noisy MEMS repeat itself) the fusion would integrate a stale rate: the controller
+  // reads the estimate as it comes until the gyro is back, and the fusion restarts from it.
+  if (fusing_ && step % imu_every_ == 0) {
+    if (fault(SensorChannel::kImu) == SensorFault::kNone) {
+      Fuse(raw_attitude_);
+    } else {
+      fused_started_ = false;
+      m_.attitude = raw_attitude_;
+    }
   }
 
   // The estimator advances on every IMU tick, with the held sample when the IMU is out: its
@@ -122,7 +139,7 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
   if (estimator_ && step > 0 && step % imu_every_ == 0) {
     const double delay_s = attitude_delay_steps_ * dt_s_;
     const Vec3 turn = m_.gyro_B * delay_s;
-    Mat3 R_WB = RotationFromEuler(m_.attitude);
+    Mat3 R_WB = RotationFromEuler(fusing_ ? raw_attitude_ : m_.attitude);
     if (turn.norm() > 0.0) R_WB = R_WB * Eigen::AngleAxisd(turn.norm(), turn.normalized()).matrix();
     estimator_accel_W_ = StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_);
     estimator_->Propagate(estimator_accel_W_);
@@ -186,6 +203,38 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
     m_.p_W = estimator_->p_W();
     m_.v_W = estimator_->v_W();
   }
+}
+
+void Sensors::Fuse(const Euler& estimate) {
+  const Quat q_est(RotationFromEuler(estimate));
+  const std::size_t n = fused_history_.size();
+  if (!fused_started_) {
+    fused_started_ = true;
+    fused_q_WB_ = q_est;
+    fused_count_ = 0;
+  } else {
+    // Propagate with the bias-corrected gyro over the IMU period.
+    const double dt = imu_every_ * dt_s_;
+    const Vec3 turn = (m_.gyro_B - fused_gyro_bias_) * dt;
+    if (turn.norm() > 0.0) fused_q_WB_ *= Quat(Eigen::AngleAxisd(turn.norm(), turn.normalized()));
+    // The estimate stands for the attitude `delay` ago: compare it with the fused attitude of
+    // that time (before the history reaches back so far, the oldest there is).
+    const std::size_t D = fused_delay_ticks_;
+    const Quat then =
+        D == 0 ? fused_q_WB_ : fused_history_[(fused_count_ - std::min(fused_count_, D)) % n];
+    Quat d = then.conjugate() * q_est;
+    if (d.w() < 0.0) d.coeffs() = -d.coeffs();
+    const Vec3 e_B = 2.0 * d.vec();  // small rotation from the fused to the estimate, body
+    // Second-order complementary filter: K_P = 2π f_c, K_I = K_P²/4 (critically damped).
+    const double kp = 2.0 * kPi * spec_.attitude.gyro_fusion_hz, ki = 0.25 * kp * kp;
+    const Vec3 corr = kp * e_B * dt;
+    if (corr.norm() > 0.0) fused_q_WB_ *= Quat(Eigen::AngleAxisd(corr.norm(), corr.normalized()));
+    fused_q_WB_.normalize();
+    fused_gyro_bias_ -= ki * e_B * dt;
+  }
+  fused_history_[fused_count_ % n] = fused_q_WB_;
+  ++fused_count_;
+  m_.attitude = EulerFromRotation(fused_q_WB_.toRotationMatrix());
 }
 
 void Sensors::SetFault(SensorChannel channel, SensorFault fault) {

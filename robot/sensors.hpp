@@ -34,6 +34,14 @@ struct AttitudeEstimateSpec {
   // looks like: correlated, not white at the sample rate) of this stationary 1σ ...
   double noise_deg{0.05};
   double noise_correlation_s{0.05};  // ... and this correlation time
+  // What the controller reads is this estimate fused with the gyro (0 = the estimate as it
+  // comes): the gyro, bias-corrected, carries the attitude at 1 kHz and the estimate, compared
+  // with the fused attitude of its own time stamp, corrects it below this crossover and
+  // estimates the gyro bias (a complementary filter; the output predictor of flight stacks
+  // such as PX4's EKF2 does the same to put the delayed filter's state at the present). It
+  // removes the estimate's delay, and its noise above the crossover, from the attitude the
+  // controller, the allocator and the position estimator use.
+  double gyro_fusion_hz{0.5};
 };
 struct MocapSpec {
   double rate_hz{200.0};
@@ -81,6 +89,7 @@ void Visit(A& a, AttitudeEstimateSpec& s) {
   a.Field("delay_s", s.delay_s, Check::Range(0, 1));
   a.Field("noise_deg", s.noise_deg, Check::NonNegative());
   a.Field("noise_correlation_s", s.noise_correlation_s, Check::Positive());
+  a.Field("gyro_fusion_hz", s.gyro_fusion_hz, Check::NonNegative());
 }
 template <class A>
 void Visit(A& a, MocapSpec& s) {
@@ -181,6 +190,15 @@ class Sensors {
   Vec3 frozen_p_W_{Vec3::Zero()};       // what a frozen mocap keeps reporting
   std::array<double, 2> frozen_encoder_{};
   Measurements m_;
+  // The gyro-fused attitude (AttitudeEstimateSpec::gyro_fusion_hz): its state, the gyro bias
+  // it estimates, and its past values back to the estimate's delay.
+  bool fusing_{false}, fused_started_{false};
+  Quat fused_q_WB_{Quat::Identity()};
+  Vec3 fused_gyro_bias_{Vec3::Zero()};
+  std::vector<Quat> fused_history_;
+  std::size_t fused_count_{0}, fused_delay_ticks_{0};
+  Euler raw_attitude_;  // the estimate as it comes (held through its faults)
+  void Fuse(const Euler& estimate);
   // Present when sensors and estimator are enabled.
   std::unique_ptr<StateEstimator> estimator_;
   Vec3 estimator_accel_W_{Vec3::Zero()};  // the last IMU sample in the world frame

@@ -10,4 +10,4 @@ target:
   velocity_m_s: [0.05, 0.0, 0.0]
 script:
   - {t_s: 0.0, label: take-off, mode: position, position_m: [-0.4, 0.0, 1.0], position_move_s: 2.0}
-  - {t_s: 4.0, label: release, mode: emulate}
+  - {t_s: 6.0, label: release, mode: emulate}

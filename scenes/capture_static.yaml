@@ -3,7 +3,7 @@
 # stand-off in front of the handle bar on the cage, matches, closes in at 2 cm/s, grips, holds
 # and detumbles. The arm stands on a pedestal 1.25 m away along +x.
 name: capture_static
-duration_s: 20.0
+duration_s: 22.0
 seed: 1
 drone:
   fixture:
@@ -21,11 +21,11 @@ contact:
   friction: 0.5
 arm:
   enabled: true
-  start_s: 4.5
+  start_s: 6.5
   approach_speed_m_s: 0.02
   standoff_m: 0.06
 metrics:
-  from_s: 4.5
+  from_s: 6.5
 script:
   - {t_s: 0.0, label: take-off, mode: position, position_m: [0.0, 0.0, 1.0], position_move_s: 2.0}
-  - {t_s: 4.0, label: release, mode: emulate}
+  - {t_s: 6.0, label: release, mode: emulate}

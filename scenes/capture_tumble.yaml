@@ -10,4 +10,4 @@ target:
   angular_velocity_deg_s: [2.0, 2.5, 3.8]   # |w| = 5.0 deg/s, body frame, off every principal axis
 script:
   - {t_s: 0.0, label: take-off, mode: position, position_m: [-0.15, 0.0, 1.0], position_move_s: 2.0}
-  - {t_s: 4.0, label: release, mode: emulate}
+  - {t_s: 6.0, label: release, mode: emulate}

@@ -47,7 +47,8 @@ TEST(Sensors, AttitudeDelayAndMocapLatency) {
   spec.attitude.delay_s = 0.02;
   spec.mocap.noise_m = 0.0;
   spec.mocap.latency_s = 0.005;
-  spec.estimator.enabled = false;  // the mocap samples as they arrive, not the estimate
+  spec.estimator.enabled = false;      // the mocap samples as they arrive, not the estimate
+  spec.attitude.gyro_fusion_hz = 0.0;  // the attitude estimate as it comes
   const double dt = 0.001;
   Sensors s(spec, 42, dt, 9.81);
   for (int k = 0; k <= 500; ++k) {

@@ -264,7 +264,7 @@ TEST(Batch, ShardsMergeToTheWholeBatch) {
 TEST(Batch, AFailedTrialIsRecordedAndTheBatchGoesOn) {
   // A tumble beyond the arm's limits aborts that capture; the other trial still runs.
   const Sweep s = FromText(
-      "base: capture_static.yaml\nmode: ideal\nset: [\"duration_s=6.0\"]\ngrid:\n"
+      "base: capture_static.yaml\nmode: ideal\nset: [\"duration_s=8.0\"]\ngrid:\n"
       "  - {key: target.angular_velocity_deg_s, values: [[0, 0, 60], [0, 0, 0]]}\n");
   const fs::path d = Fresh("failed");
   const BatchReport r = RunBatch(s, d, Quiet(2));

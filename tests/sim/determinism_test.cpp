@@ -29,7 +29,7 @@ std::string Read(const std::filesystem::path& p) {
   return s.str();
 }
 
-constexpr std::uint64_t kGolden = 3856345601592646675ULL;
+constexpr std::uint64_t kGolden = 4974986020359146514ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden";
@@ -46,7 +46,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
 
 // The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
 // same figures again when that trial runs inside a two-job batch.
-constexpr std::uint64_t kGoldenCapture = 5926397520914082592ULL;
+constexpr std::uint64_t kGoldenCapture = 11270263510532457570ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";

@@ -238,7 +238,7 @@ TEST(Faults, AnFtBiasBelowTheDeadbandIsRiddenOutOneAboveIsNot) {
 TEST(Faults, AWildTorqueBiasSpinsTheVirtualBodyIntoTheGuard) {
   Trial trial(
       LoadScene(test::ScenePath("free_drift.yaml"),
-                {"duration_s=8", "faults=[{type: ft_bias, t_s: 5.0, torque_Nm: [0, 0, 10]}]"}));
+                {"duration_s=10", "faults=[{type: ft_bias, t_s: 7.0, torque_Nm: [0, 0, 10]}]"}));
   const Json s = trial.Run();
   EXPECT_TRUE(trial.diverged());
   const std::string status = s["status"];
@@ -246,7 +246,7 @@ TEST(Faults, AWildTorqueBiasSpinsTheVirtualBodyIntoTheGuard) {
   EXPECT_NE(status.find("virtual body: |w_C| = "), std::string::npos) << status;
   EXPECT_NE(status.find("rad/s exceeds 500 rad/s"), std::string::npos) << status;
   EXPECT_EQ(OnlyFault(s)["outcome"], "diverged");
-  EXPECT_LT(s["sim_time_s"].get<double>(), 6.0);  // within a second of the bias
+  EXPECT_LT(s["sim_time_s"].get<double>(), 8.0);  // within a second of the bias
 }
 
 // Several faults: each acts at its own time whatever the list order, and the summary keeps

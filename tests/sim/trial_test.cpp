@@ -223,7 +223,7 @@ namespace {
 TEST(Release, FromTheTargetsAttitudeWithoutAStep) {
   auto both = [](const std::string& attitude) {
     return RunScene(LoadScene(test::ScenePath("free_drift.yaml"),
-                              {"duration_s=14", "target.attitude_deg=" + attitude}),
+                              {"duration_s=16", "target.attitude_deg=" + attitude}),
                     RunMode::kBoth)
         .summary;
   };

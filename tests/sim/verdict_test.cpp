@@ -131,15 +131,18 @@ TEST(Verdict, FreeDriftIsFaithfulAndANonEmulatingSceneHasNoVerdict) {
 
 TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
   // probe_offset alone looks faithful (its own figures are inside their tolerances); against the
-  // ideal body its spin-up is 37 % off, outside the 30 % tolerance.
+  // ideal body its spin-up is 16 % short, and the attitude it leaves drifts 2° RMS off the ideal
+  // body's after the strike, outside the 0.5° tolerance: a reason only the comparison can give.
   const SceneSpec scene = LoadScene(test::ScenePath("probe_offset.yaml"));
   const RunResult alone = RunScene(scene, RunMode::kEmulated);
   EXPECT_TRUE(alone.summary["fidelity"]["faithful"].get<bool>()) << alone.status;
   const RunResult both = RunScene(scene, RunMode::kBoth);
   EXPECT_EQ(both.outcome.outcome, Outcome::kUnfaithful) << both.status;
-  bool spin = false;
-  for (const Json& x : both.summary["fidelity"]["reasons"]) spin |= x["what"] == "delta_w_err_rel";
-  EXPECT_TRUE(spin) << both.summary["fidelity"]["reasons"].dump();
+  bool attitude = false;
+  for (const Json& x : both.summary["fidelity"]["reasons"]) {
+    attitude |= x["what"] == "post_contact_att_err_rms_deg";
+  }
+  EXPECT_TRUE(attitude) << both.summary["fidelity"]["reasons"].dump();
 }
 
 TEST(Feasibility, TargetsOutsideTheValidatedMassRangeAreFlaggedWithNumbers) {

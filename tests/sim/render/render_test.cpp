@@ -65,7 +65,7 @@ void ExpectLooksLike(const std::vector<std::uint8_t>& got, const std::vector<std
   EXPECT_LT(d.share_over_32, 0.005) << what;
 }
 
-// Frames of capture_static at 14 s: the arm holds the cage (contacts, arrows, ghost, trails).
+// Frames of capture_static at 16 s: the arm holds the cage (contacts, arrows, ghost, trails).
 struct Held {
   SceneSpec scene;
   FrameState frame;
@@ -76,7 +76,7 @@ const Held& HeldFrame() {
     x.scene = LoadScene(test::ScenePath("capture_static.yaml"));
     LiveFrames live(x.scene, RunMode::kEmulated, std::nullopt);
     // Trails are built from the frames shown: feed a second of them before the one we keep.
-    for (double t = 0.0; t <= 14.0 + 1e-9; t += 0.5) live.At(t, x.frame);
+    for (double t = 0.0; t <= 16.0 + 1e-9; t += 0.5) live.At(t, x.frame);
     return x;
   }();
   return h;
@@ -115,12 +115,12 @@ TEST(Render, ContextIsCoreProfileOnAFastRasterizer) {
 TEST(Render, GoldenImagesOfAHeldCage) {
   const Held& h = HeldFrame();
   ASSERT_EQ(h.frame.phase.empty(), false);
-  ASSERT_FALSE(h.frame.contacts.empty()) << "the cage should be held at 14 s";
+  ASSERT_FALSE(h.frame.contacts.empty()) << "the cage should be held at 16 s";
   const fs::path dir = fs::path(ZEROG_SOURCE_DIR) / "tests/data/golden";
   const bool update = std::getenv("ZEROG_UPDATE_GOLDEN") != nullptr;
   for (const char* camera : {"overview", "follow", "gripper"}) {
     const std::vector<std::uint8_t> rgb = Draw(h.scene, h.frame, camera, Context());
-    const fs::path golden = dir / (std::string("capture_static_14s_") + camera + ".png");
+    const fs::path golden = dir / (std::string("capture_static_16s_") + camera + ".png");
     if (update) {
       WritePng(golden, kW, kH, rgb);
       continue;
@@ -176,18 +176,18 @@ TEST(Render, ReplayOfARecordedRunDrawsWhatTheLiveTrialDrew) {
   live.width = kW;
   live.height = kH;
   live.camera = "follow";
-  live.until_s = 14.0;
+  live.until_s = 16.0;
   live.video = false;
   live.quiet = true;
   const Json a = Render(live);
-  EXPECT_EQ(a["frames"], 29);
+  EXPECT_EQ(a["frames"], 33);
   EXPECT_TRUE(test::RanToEnd(a["trial_status"])) << a["trial_status"];
   RenderRequest replay = live;
   replay.input = (out / "live" / "run").string();
   replay.out = out / "replay";
   const Json b = Render(replay);
   EXPECT_EQ(b["source"], "replay");
-  EXPECT_EQ(b["frames"], 29);
+  EXPECT_EQ(b["frames"], 33);
   for (const char* frame : {"frame_000000.png", "frame_000020.png", "frame_000028.png"}) {
     int w = 0, h = 0;
     const auto x = ReadPng(out / "live/frames" / frame, w, h);
