@@ -58,6 +58,12 @@ void FreeBody::Step(double dt, const Vec3& force_W, const Vec3& torque_C) {
   x_.w_C += dt / 6.0 * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
 }
 
+void FreeBody::ApplyImpulse(const Vec3& linear_Ns_W, const Vec3& angular_Nms_W) {
+  x_.v_W += linear_Ns_W / mass_kg_;
+  // Δω = J⁻¹ Δh, in the body frame where J is diagonal (the same as I_W⁻¹ Δh in the world).
+  x_.w_C += (x_.q_WC.conjugate() * angular_Nms_W).cwiseQuotient(J_);
+}
+
 double FreeBody::KineticEnergy_J() const {
   return 0.5 * mass_kg_ * x_.v_W.squaredNorm() + 0.5 * x_.w_C.dot(J_.cwiseProduct(x_.w_C));
 }

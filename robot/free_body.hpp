@@ -51,6 +51,12 @@ class FreeBody {
   // Advances dt_s with the wrench held constant over the step: force in the world frame,
   // torque in the body frame, about the centre of mass.
   void Step(double dt_s, const Vec3& force_W = Vec3::Zero(), const Vec3& torque_C = Vec3::Zero());
+  // Changes the momenta at once by a linear impulse (N s) and an angular one about the centre
+  // of mass (N m s), both in the world frame; the pose stays. With Step(dt) after it this is
+  // the kick-then-drift (symplectic Euler) step for a wrench sampled once a step, which keeps
+  // a stiff contact spring from gaining energy (sim/ideal.cpp); Step with the wrench held
+  // instead moves the body by v dt + a dt²/2 and does not.
+  void ApplyImpulse(const Vec3& linear_Ns_W, const Vec3& angular_Nms_W);
 
   const FreeBodyState& state() const { return x_; }
   Vec3 a_W() const { return last_force_W_ / mass_kg_; }  // acceleration over the last step

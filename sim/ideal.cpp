@@ -1,72 +1,40 @@
 #include "sim/ideal.hpp"
 
-#include <BulletCollision/CollisionShapes/btSphereShape.h>
-#include <BulletDynamics/Dynamics/btRigidBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-
+#include <algorithm>
 #include <cmath>
-#include <limits>
-#include <sstream>
-
-#include "robot/bullet_eigen.hpp"
 
 namespace zerog {
 
+namespace {
+
+// The target at its initial pose, at rest: the body before the release.
+FreeBody AtRest(const TargetSpec& t) {
+  FreeBodyState x = FreeBody::FromSpec(t).state();
+  x.v_W = Vec3::Zero();
+  x.w_C = Vec3::Zero();
+  return FreeBody(t.mass_kg, Vec3(t.inertia_kg_m2[0], t.inertia_kg_m2[1], t.inertia_kg_m2[2]), x);
+}
+
+}  // namespace
+
 IdealTrial::IdealTrial(const SceneSpec& scene, const std::optional<std::filesystem::path>& out)
-    : TrialBase(scene, RunMode::kIdeal, out) {
+    : TrialBase(scene, RunMode::kIdeal, out), body_(AtRest(scene.target)) {
   for (const ScriptEntry& e : scene.script) {
     if (e.mode == FlightMode::kEmulate) {
       release_s_ = e.t_s;
       break;
     }
   }
-  const TargetSpec& t = scene.target;
-  inertia_kg_m2_ = Vec3(t.inertia_kg_m2[0], t.inertia_kg_m2[1], t.inertia_kg_m2[2]);
-
-  world_ = std::make_unique<World>(scene.physics, World::Kind::kSpace);
-
-  shape_ = std::make_unique<btSphereShape>(scene.drone.airframe.cage_radius_m);
-  const FreeBody initial = FreeBody::FromSpec(t);
-  btTransform tr;
-  tr.setOrigin(ToBt(initial.state().p_W));
-  tr.setRotation(ToBt(initial.state().q_WC));
-  btRigidBody::btRigidBodyConstructionInfo info(t.mass_kg, nullptr, shape_.get(),
-                                                ToBt(inertia_kg_m2_));
-  info.m_startWorldTransform = tr;
-  info.m_linearDamping = 0.0;
-  info.m_angularDamping = 0.0;
-  info.m_linearSleepingThreshold = 0.0;
-  info.m_angularSleepingThreshold = 0.0;
-  body_ = std::make_unique<btRigidBody>(info);
-  body_->setFlags(body_->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-  body_->setActivationState(DISABLE_DEACTIVATION);
-  world_->bullet()->addRigidBody(body_.get());
-
   Log();
 }
 
-IdealTrial::~IdealTrial() { world_->bullet()->removeRigidBody(body_.get()); }
+IdealTrial::~IdealTrial() = default;
 
-FreeBodyState IdealTrial::state() const {
-  FreeBodyState x;
-  const btTransform& tr = body_->getCenterOfMassTransform();
-  x.p_W = FromBt(tr.getOrigin());
-  x.q_WC = FromBt(tr.getRotation()).normalized();
-  x.v_W = FromBt(body_->getLinearVelocity());
-  x.w_C = x.q_WC.conjugate() * FromBt(body_->getAngularVelocity());
-  return x;
-}
+FreeBodyState IdealTrial::state() const { return body_.state(); }
 
-Vec3 IdealTrial::AngularMomentum_W() const {
-  const FreeBodyState x = state();
-  return x.q_WC * inertia_kg_m2_.cwiseProduct(x.w_C);
-}
+Vec3 IdealTrial::AngularMomentum_W() const { return body_.AngularMomentum_W(); }
 
-double IdealTrial::KineticEnergy_J() const {
-  const FreeBodyState x = state();
-  return 0.5 * scene_.target.mass_kg * x.v_W.squaredNorm() +
-         0.5 * x.w_C.dot(inertia_kg_m2_.cwiseProduct(x.w_C));
-}
+double IdealTrial::KineticEnergy_J() const { return body_.KineticEnergy_J(); }
 
 void IdealTrial::CheckDivergence() {
   using G = DivergenceGuard;
@@ -84,9 +52,8 @@ void IdealTrial::CheckDivergence() {
 bool IdealTrial::Step() {
   if (!status_.ok() || step_ >= total_steps_) return false;
   if (!released_ && time_s() >= release_s_ - 0.5 * dt_s_) {
-    const FreeBody initial = FreeBody::FromSpec(scene_.target);
-    body_->setLinearVelocity(ToBt(initial.state().v_W));
-    body_->setAngularVelocity(ToBt(initial.w_W()));
+    // The body has waited at the initial pose: the release gives it the initial velocities.
+    body_ = FreeBody::FromSpec(scene_.target);
     released_ = true;
     H0_W_ = AngularMomentum_W();
     T0_J_ = KineticEnergy_J();
@@ -101,14 +68,35 @@ bool IdealTrial::Step() {
     contacts_.Compute(x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C);
   }
   if (released_) {
-    const FreeBodyState x = state();
     if (contacts_.in_contact()) {
-      body_->applyCentralForce(ToBt(contacts_.force_W()));
-      body_->applyTorque(ToBt(contacts_.torque_W()));
-      energy_J_ +=
-          (contacts_.force_W().dot(x.v_W) + contacts_.torque_W().dot(x.q_WC * x.w_C)) * dt_s_;
+      const FreeBodyState x = state();
+      const Vec3& force_W = contacts_.force_W();
+      const Vec3& torque_W = contacts_.torque_W();
+      energy_J_ += (force_W.dot(x.v_W) + torque_W.dot(x.q_WC * x.w_C)) * dt_s_;
+      // The wrench of the step, evaluated at its start, as an impulse before the step's
+      // motion: symplectic Euler (kick, then drift with the new velocity), which is what
+      // Bullet does to the emulated trial's real cage and to the Bullet body this one replaced.
+      // Passing the wrench to Step, held over the step, instead moves the body by
+      // v dt + a dt²/2: a spring sampled once a step then acts dt/2 late, the step's map has
+      // determinant 1 + (ω dt)²/2 and a contact half-cycle gains ΔE/E ≈ π ω dt / 2. Measured
+      // on probe_impact (ideal restitution, dt = 1 ms / 0.1 ms): 1e4 N/m, held 1.0722 /
+      // 0.9950, kick 0.9878 / 0.9868 (the contact law's exact value: 0.98684); 1e3 N/m, held
+      // 0.9457 / 0.9238, kick 0.9215 / 0.9214.
+      body_.ApplyImpulse(force_W * dt_s_, torque_W * dt_s_);
     }
-    world_->Step();
+    // Torque-free motion over the step, sub-stepped. Measured as the largest relative drift
+    // of H / T over 36 s of the intermediate-axis tumble (J = [0.01, 0.02, 0.03] kg m²,
+    // ω = s·[1, 30, 1] °/s, dt = 1 ms):
+    //   s = 1 (30°/s):     N = 1: 2.0e-14 / 1.1e-14   N = 4: 8.6e-14 / 4.0e-14 (round-off)
+    //   s = 20 (600°/s):   N = 1: 1.5e-10 / 1.3e-11   N = 4: 5.8e-13 / 5.0e-14
+    //   s = 120 (3600°/s): N = 1: 2.4e-7 / 3.2e-7     N = 2: 1.3e-8 / 1.0e-8
+    //                      N = 4: 7.5e-10 / 3.4e-10   N = 8: 4.6e-11 / 1.2e-11
+    // N = 1 is the virtual body's own accuracy; N = 4 keeps the reference below 1e-9 up to the
+    // fastest spin a scene admits (3600°/s), 300 times below the virtual body there, for four
+    // RK4 evaluations a step (capture_tumble's ideal run: 0.19 s against Bullet's 0.21 s,
+    // best of 12 wall times).
+    const double h_s = dt_s_ / kSubsteps;
+    for (int i = 0; i < kSubsteps; ++i) body_.Step(h_s);
   }
   ++step_;
   // Contact events; an abort of the capture ends the trial (after the guard has looked: a
@@ -171,8 +159,8 @@ Json IdealTrial::Run() {
   }
   Json j = SummaryHead();
   j["release_s"] = release_s_;
-  // How well Bullet's integrator keeps the invariants of torque-free motion.
-  // Drifts are those of torque-free motion, counted until the first contact.
+  // How well the reference's integrator keeps the invariants of torque-free motion, counted
+  // from the release until the first contact.
   j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
                 {"kinetic_energy_drift_rel", max_t_drift_}};
   j["contact"] = contacts_.Summary();

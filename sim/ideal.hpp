@@ -1,13 +1,19 @@
 // The ideal reference (docs/design.md §4): the same scene with the cage as one free rigid body of
-// the target's mass and inertia in a zero-g Bullet world: what the emulation imitates. The body
-// rests at the target's initial pose until the release (the first script entry `mode:
-// emulate`; t = 0 when there is none), then moves from the target's initial velocities.
-// Bullet's btRigidBody integrates the gyroscopic term only with
-// BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY set, which is set here.
+// the target's mass and inertia in zero g: what the emulation imitates. The body rests at the
+// target's initial pose until the release (the first script entry `mode: emulate`; t = 0 when
+// there is none), then moves from the target's initial velocities.
+// The body is the project's FreeBody (robot/free_body.hpp), stepped as symplectic Euler: the
+// step's contact wrench, sampled once at the start of the step, is a kick to the momenta, then
+// the body moves torque-free over the step under RK4, sub-stepped kSubsteps times. The
+// translation is then Bullet's semi-implicit Euler, the step of the emulated trial's real cage
+// (probe_impact's logged cage states are those of Bullet's body to the last of the 10 digits
+// logged, at 1e3 and 1e4 N/m), and the rotation between the kicks is fourth order: a Bullet
+// btRigidBody, with its first-order implicit gyroscopic step, drifted the angular momentum of
+// an intermediate-axis tumble by 3.3e-4 in 36 s; this body keeps it to round-off
+// (tests/sim/ideal_test.cpp).
 #pragma once
 
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -16,10 +22,6 @@
 #include "sim/run_writer.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial_base.hpp"
-#include "sim/world.hpp"
-
-class btCollisionShape;
-class btRigidBody;
 
 namespace zerog {
 
@@ -28,6 +30,9 @@ class IdealTrial : public TrialBase {
   explicit IdealTrial(const SceneSpec& scene,
                       const std::optional<std::filesystem::path>& out_dir = std::nullopt);
   ~IdealTrial() override;
+
+  // RK4 sub-steps of the torque-free motion per physics step (measured in sim/ideal.cpp).
+  static constexpr int kSubsteps = 4;
 
   bool Step() override;
   Json Run() override;
@@ -45,10 +50,7 @@ class IdealTrial : public TrialBase {
   double release_s_{0.0};
   bool released_{false};
   double energy_J_{0.0};  // work of the contact on the body
-  Vec3 inertia_kg_m2_;
-  std::unique_ptr<World> world_;
-  std::unique_ptr<btCollisionShape> shape_;
-  std::unique_ptr<btRigidBody> body_;
+  FreeBody body_;         // at rest at the initial pose until the release
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};

@@ -82,6 +82,23 @@ TEST(FreeBody, ConstantForceGivesTheParabola) {
   EXPECT_NEAR(b.state().v_W.y(), 0.2, 1e-12);
 }
 
+TEST(FreeBody, ImpulseChangesTheMomentaAndNotThePose) {
+  FreeBodyState x;
+  x.p_W = Vec3(0.1, 0.2, 0.3);
+  x.q_WC = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  x.v_W = Vec3(0.05, 0, 0);
+  x.w_C = Vec3(0.1, -0.2, 0.3);
+  FreeBody b(2.0, Vec3(1e-3, 2e-3, 3e-3), x);
+  const Vec3 H0 = b.AngularMomentum_W();
+  const Vec3 linear_Ns_W(0.02, -0.04, 0.06), angular_Nms_W(1e-4, 2e-4, -3e-4);
+  b.ApplyImpulse(linear_Ns_W, angular_Nms_W);
+  EXPECT_EQ(b.state().p_W, x.p_W);
+  EXPECT_EQ(b.state().q_WC.coeffs(), x.q_WC.coeffs());
+  // m Δv = J and ΔH = angular impulse, both in the world frame, to round-off.
+  EXPECT_LT((2.0 * (b.state().v_W - x.v_W) - linear_Ns_W).norm(), 1e-15);
+  EXPECT_LT((b.AngularMomentum_W() - H0 - angular_Nms_W).norm(), 1e-15);
+}
+
 TEST(FreeBody, FromSpecUsesBodyFrameAngularVelocity) {
   TargetSpec s;
   s.attitude_deg = {0, 0, 90};
