@@ -80,7 +80,7 @@ set_tests_properties(cli.bad_fault_message PROPERTIES PASS_REGULAR_EXPRESSION
                      "bad_fault.yaml:6: faults.0.rotor: '5' must be in \\[1, 4\\]")
 # A diverged run (a contact law 1e6 times too stiff for the 1 ms step blows up at the strike)
 # exits 1 with its one-line reason on stderr, and a batch records the diverged trial and goes on.
-set(stiff "--set contact.stiffness_N_m=1e9 --set probe.start_s=4.2 --set probe.speed_m_s=1 --set duration_s=5")
+set(stiff "--set contact.stiffness_N_m=1e9 --set probe.start_s=6.2 --set probe.speed_m_s=1 --set duration_s=7")
 add_test(NAME cli.diverged_run_exits_1_with_its_reason
          COMMAND sh -c "rm -rf cdiv && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/probe_impact.yaml ${stiff} --out cdiv 2>cdiv.err >/dev/null; rc=$?; cat cdiv.err; test $rc -eq 1 && test $(wc -l < cdiv.err) -eq 1")
 set_tests_properties(cli.diverged_run_exits_1_with_its_reason PROPERTIES PASS_REGULAR_EXPRESSION

@@ -212,7 +212,7 @@ TEST(Batch, ResumeRefusesADifferentSweep) {
   BatchOptions o = Quiet(1);
   o.stop_after = 1;
   RunBatch(s, d, o);
-  const Sweep other = FromText("base: probe_impact.yaml\nset: [\"duration_s=6.5\"]\n");
+  const Sweep other = FromText("base: probe_impact.yaml\nset: [\"duration_s=8.5\"]\n");
   o.resume = true;
   o.stop_after = -1;
   EXPECT_THROW(RunBatch(other, d, o), std::runtime_error);
@@ -283,7 +283,7 @@ TEST(Batch, AFailedTrialIsRecordedAndTheBatchGoesOn) {
 TEST(Batch, RecordsADivergedTrialAndGoesOn) {
   const Sweep sweep = FromText(
       "base: probe_impact.yaml\nmode: emulated\nseed: 2\n"
-      "set: [\"duration_s=5\", \"probe.start_s=4.2\", \"probe.speed_m_s=1\"]\n"
+      "set: [\"duration_s=7\", \"probe.start_s=6.2\", \"probe.speed_m_s=1\"]\n"
       "grid:\n  - {key: contact.stiffness_N_m, values: [1.0e9, 1.0e3]}\n");
   const fs::path dir = Fresh("diverged");
   BatchOptions options;

@@ -96,7 +96,7 @@ TEST(SweepExpansion, IsPinned) {
                            here)},
   };
   const std::map<std::string, std::string> pinned = {
-      {"sweep_contact", "54:6d9f21eb5b61f25b"}, {"sweep_small", "8:c946b127d5b14653"},
+      {"sweep_contact", "54:6d9f21eb5b61f25b"}, {"sweep_small", "8:147d1b3d0b2fb732"},
       {"uniform_vector", "4:7eec1ee9b4b47b53"}, {"latin", "6:d2a1fcc866d46bf9"},
       {"normal", "6:a96fd9f2261688ee"},         {"grid_and_random", "48:f5f46e5b78557a29"},
       {"one_step_log", "1:f16999cca3dc5c88"},
