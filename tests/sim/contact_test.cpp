@@ -128,18 +128,18 @@ TEST_F(ProbeScenes, EmulatedImpactIsCloseAndPassivityControlRemovesTheCreatedEne
   const Json on = Both("probe_impact.yaml", pc);
   const Json& a = off["fidelity"];
   const Json& b = on["fidelity"];
-  // Measured 2.4 % / 1.2 % with the state estimator in the loop (docs/validation.md); 5 % / 3 %
+  // Measured 2.5 % / 0.8 % with the state estimator in the loop (docs/validation.md); 5 % / 3 %
   // leave room for retuning, not for a broken loop (the 8 Hz differenced mocap gave 5.3 %).
   EXPECT_LT(a["delta_v_err_rel"].get<double>(), 0.05);
   EXPECT_LT(a["impulse_err_rel"].get<double>(), 0.03);
-  // Restitution within the fidelity target's 0.03 of the ideal (measured 0.023; 0.057 with the
+  // Restitution within the fidelity target's 0.03 of the ideal (measured 0.002; 0.057 with the
   // differenced mocap).
   const double ei = a["restitution_ideal"].get<double>();
   EXPECT_LT(std::abs(a["restitution_emulated"].get<double>() - ei), 0.03);
   // Without the controller the emulated impact creates energy (the rebound is pushed by the
   // sensor's delay); with it the observer's excess is dissipated. It dissipates it from the
   // virtual body's whole motion, so the rebound comes out damped (restitution below the ideal:
-  // measured 0.107 below at seed 1): passivity is a guarantee, not an accuracy lever.
+  // measured 0.026 below): passivity is a guarantee, not an accuracy lever.
   EXPECT_GT(a["energy_injected_J"].get<double>(), 0.0);
   EXPECT_LT(std::abs(b["energy_injected_J"].get<double>()),
             0.1 * a["energy_injected_J"].get<double>());
