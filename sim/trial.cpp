@@ -244,7 +244,10 @@ void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
     g.Vector("virtual body", "p_W", x.p_W, "m", G::kUnbounded);
     g.Vector("virtual body", "v_W", x.v_W, "m/s", G::kMaxSpeed_m_s);
     g.Vector("virtual body", "w_C", x.w_C, "rad/s", G::kMaxRate_rad_s);
-    g.Finite("virtual body", "q_WC", x.q_WC.coeffs().allFinite(), G::Num(Vec3(x.q_WC.vec())));
+    // The value is formatted only for the message: formatting it every step cost 12 % of a step.
+    const bool q_finite = x.q_WC.coeffs().allFinite();
+    g.Finite("virtual body", "q_WC", q_finite,
+             q_finite ? std::string() : G::Num(Vec3(x.q_WC.vec())));
   }
   if (g.failed()) return Diverged();
 
