@@ -3,9 +3,10 @@
 //   zerog check SCENE [--set KEY=VALUE]...
 //   zerog batch SWEEP --out DIR [--jobs N] [--resume] [--shard K/N]
 //   zerog merge SHARD_DIR... --out DIR
-//   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2]   (sim/plots/zerog_plot.py)
-//   zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera NAME]  (sim/render/)
-//   zerog keys [--markdown]   every scene and sweep key (docs/scene_keys.md is --markdown's)
+//   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2] [--metric KEY]...
+//   (sim/plots/zerog_plot.py) zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera
+//   NAME]  (sim/render/) zerog keys [--markdown]   every scene and sweep key (docs/scene_keys.md is
+//   --markdown's)
 // Exit status: 0 when the trial ran (whatever its status: ok, unfaithful, envelope, faulted,
 // aborted, crashed), 1 when it diverged, 2 for bad input; with `run --strict`, 3 when it ran but
 // its status is not ok (docs/verdicts.md).
@@ -80,6 +81,7 @@ std::string PlotScript(const char* argv0) {
 // zerog plot: figures of a run or a batch.
 struct PlotOptions {
   std::string dir, out, axes;
+  std::vector<std::string> metrics;
 };
 
 CLI::App* AddPlot(CLI::App& app, PlotOptions& o) {
@@ -87,6 +89,8 @@ CLI::App* AddPlot(CLI::App& app, PlotOptions& o) {
   plot->add_option("dir", o.dir, "A zerog run or batch output folder")->required();
   plot->add_option("--out", o.out, "Where the figures go (default: DIR/plots)");
   plot->add_option("--axes", o.axes, "Batch heat map axes: KEY1,KEY2");
+  plot->add_option("--metric", o.metrics,
+                   "A batch figure (a results.csv column) to map over the axes; repeatable");
   return plot;
 }
 
@@ -101,6 +105,7 @@ int Plot(const char* argv0, const PlotOptions& o) {
   std::vector<std::string> args = {python, script, o.dir};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.axes.empty()) args.insert(args.end(), {"--axes", o.axes});
+  for (const std::string& m : o.metrics) args.insert(args.end(), {"--metric", m});
   std::vector<char*> cargs;
   for (auto& a : args) cargs.push_back(a.data());
   cargs.push_back(nullptr);

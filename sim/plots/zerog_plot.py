@@ -206,7 +206,7 @@ def flatten(j, prefix=""):
     return out
 
 
-def batch_figures(folder, out, axes_arg):
+def batch_figures(folder, out, axes_arg, metrics=()):
     info = json.load(open(os.path.join(folder, "batch.json")))
     rows = [json.loads(line) for line in open(os.path.join(folder, "results.jsonl")) if line.strip()]
     if not rows:
@@ -225,30 +225,88 @@ def batch_figures(folder, out, axes_arg):
             return "[" + ",".join(f"{x:g}" for x in v) + "]"
         return f"{v:g}" if isinstance(v, (int, float)) else str(v)
 
-    if len(axes) >= 2 and cap_key:
-        xs = sorted({value(r, axes[0]) for r in rows}, key=lambda s: json.loads(s) if s[0] != "[" else json.loads(s))
-        ys = sorted({value(r, axes[1]) for r in rows}, key=lambda s: json.loads(s))
+    def number(r, k):
+        """A trial's figure k as a number (a verdict or flag as 0/1), or None."""
+        v = r["figures"].get(k)
+        if isinstance(v, bool):
+            return float(v)
+        return float(v) if isinstance(v, (int, float)) else None
+
+    def grid_of(metric, ax_x, ax_y):
+        xs = sorted({value(r, ax_x) for r in rows}, key=json.loads)
+        ys = sorted({value(r, ax_y) for r in rows}, key=json.loads)
         grid = np.full((len(ys), len(xs)), np.nan)
         for i, yv in enumerate(ys):
             for j, xv in enumerate(xs):
-                sel = [r["figures"].get(cap_key) for r in rows if value(r, axes[0]) == xv and value(r, axes[1]) == yv]
-                sel = [s for s in sel if isinstance(s, bool)]
-                if sel:
+                sel = [number(r, metric) for r in rows if value(r, ax_x) == xv and value(r, ax_y) == yv]
+                sel = [v for v in sel if v is not None]
+                if sel:  # the mean over the other axes and the repeats
                     grid[i, j] = sum(sel) / len(sel)
-        fig, ax = plt.subplots(figsize=(6.5, 4.5))
-        im = ax.imshow(grid, origin="lower", vmin=0, vmax=1, cmap="RdYlGn", aspect="auto")
+        return xs, ys, grid
+
+    def flag(metric):
+        return all(isinstance(r["figures"].get(metric), bool) for r in rows if metric in r["figures"])
+
+    def heat(ax, metric, ax_x, ax_y, small=False):
+        xs, ys, grid = grid_of(metric, ax_x, ax_y)
+        is_flag = flag(metric)
+        fin = grid[np.isfinite(grid)]
+        vmin, vmax = (0.0, 1.0) if is_flag or fin.size == 0 else (float(fin.min()), float(fin.max()))
+        im = ax.imshow(grid, origin="lower", vmin=vmin, vmax=vmax, aspect="auto",
+                       cmap="RdYlGn" if is_flag else "viridis_r")
         for i in range(len(ys)):
             for j in range(len(xs)):
                 if np.isfinite(grid[i, j]):
-                    ax.text(j, i, f"{grid[i, j]:.2f}", ha="center", va="center", fontsize=8)
-        ax.set_xticks(range(len(xs)), [label(x) for x in xs], fontsize=7, rotation=20)
-        ax.set_yticks(range(len(ys)), [label(y) for y in ys], fontsize=7)
-        ax.set_xlabel(axes[0])
-        ax.set_ylabel(axes[1])
-        fig.colorbar(im, ax=ax, label=f"capture rate ({cap_key})")
-        ax.set_title(f"{info['sweep']}: capture rate over {len(rows)} trials", fontsize=10)
+                    ax.text(j, i, f"{grid[i, j]:.2f}" if is_flag else f"{grid[i, j]:.3g}",
+                            ha="center", va="center", fontsize=6 if small else 8)
+        ax.set_xticks(range(len(xs)), [label(x) for x in xs], fontsize=6, rotation=20)
+        ax.set_yticks(range(len(ys)), [label(y) for y in ys], fontsize=6)
+        ax.set_xlabel(ax_x, fontsize=7)
+        ax.set_ylabel(ax_y, fontsize=7)
+        return im, is_flag
+
+    def one_map(metric, name):
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        im, is_flag = heat(ax, metric, axes[0], axes[1])
+        what = "share of trials" if is_flag else "mean"
+        fig.colorbar(im, ax=ax, label=f"{metric} ({what})")
+        ax.set_title(f"{info['sweep']}: {metric} over {len(rows)} trials", fontsize=10)
         fig.tight_layout()
-        save(fig, out, "capture_rate.png", made)
+        save(fig, out, name, made)
+
+    def pair_maps(metric, name):
+        """The metric over every pair of the sweep's axes, each cell averaged over the others."""
+        names = [a for a in info.get("axes", []) if len({value(r, a) for r in rows}) > 1]
+        pairs = [(names[a], names[b]) for a in range(len(names)) for b in range(a + 1, len(names))]
+        if len(pairs) < 2:
+            return
+        cols = min(4, len(pairs))
+        rows_n = (len(pairs) + cols - 1) // cols
+        fig, axs = plt.subplots(rows_n, cols, figsize=(3.6 * cols, 3.0 * rows_n), squeeze=False)
+        im = None
+        for k, (ax_x, ax_y) in enumerate(pairs):
+            im, _ = heat(axs[k // cols][k % cols], metric, ax_x, ax_y, small=True)
+        for k in range(len(pairs), rows_n * cols):
+            axs[k // cols][k % cols].axis("off")
+        fig.suptitle(f"{info['sweep']}: {metric} over every pair of axes ({len(rows)} trials; "
+                     "each cell the mean over the other axes)", fontsize=10)
+        fig.tight_layout()
+        if im is not None:
+            fig.colorbar(im, ax=axs, shrink=0.6, label=metric)
+        save(fig, out, name, made)
+
+    if len(axes) >= 2 and cap_key:
+        one_map(cap_key, "capture_rate.png")
+    # The verdicts: faithful (fidelity.faithful, --mode both) and inside the vehicle's envelope.
+    verdicts = [k for k in ("fidelity.faithful", "emulated.envelope.ok", "envelope.ok")
+                if any(isinstance(r["figures"].get(k), bool) for r in rows)]
+    for k in verdicts + [m for m in metrics if m not in verdicts]:
+        if not any(number(r, k) is not None for r in rows):
+            raise NotAnOutput(f"{folder}: no trial has a figure '{k}' (see results.csv's columns)")
+        safe = k.replace(".", "_")
+        if len(axes) >= 2:
+            one_map(k, f"map_{safe}.png")
+        pair_maps(k, f"pairs_{safe}.png")
 
     main = [k for k in ("emulated.capture.time_s", "capture.time_s", "emulated.contact.peak_force_N",
                         "contact.peak_force_N", "fidelity.trajectory_pos_err_rms_m",
@@ -315,13 +373,15 @@ def main(argv):
     ap.add_argument("dir", help="a run folder (zerog run) or a batch folder (zerog batch)")
     ap.add_argument("--out", help="where the figures go (default: DIR/plots)")
     ap.add_argument("--axes", help="batch heat map axes, 'KEY1,KEY2' (default: the first two)")
+    ap.add_argument("--metric", action="append", default=[],
+                    help="a batch figure to map over the axes (a results.csv column; repeatable)")
     a = ap.parse_args(argv)
     d = a.dir
     out = a.out or os.path.join(d, "plots")
     try:
         if os.path.exists(os.path.join(d, "batch.json")) and os.path.exists(os.path.join(d, "results.jsonl")):
             os.makedirs(out, exist_ok=True)
-            made, table, text = batch_figures(d, out, a.axes)
+            made, table, text = batch_figures(d, out, a.axes, a.metric)
             title = f"zerog batch {table['sweep']}"
         elif os.path.exists(os.path.join(d, "summary.json")):
             summary = json.load(open(os.path.join(d, "summary.json")))

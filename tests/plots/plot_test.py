@@ -71,6 +71,14 @@ for f in ("distributions.png",):
     png = os.path.join(batch, "plots", f)
     check(os.path.exists(png) and not_blank(png), f"batch: {f} missing or blank")
 check(os.path.exists(os.path.join(batch, "plots", "report.html")), "batch: no report")
+# A metric map over the two axes and over every pair (sweep_small has two axes: one pair, so the
+# pair grid is left out), the envelope verdict's map, and a metric no trial has refused.
+run("plot", batch, "--metric", "contact.peak_force_N")
+for f in ("map_contact_peak_force_N.png", "map_envelope_ok.png"):
+    png = os.path.join(batch, "plots", f)
+    check(os.path.exists(png) and not_blank(png), f"batch --metric: {f} missing or blank")
+p = run("plot", batch, "--metric", "no.such.figure", expect=2)
+check("no trial has a figure 'no.such.figure'" in p.stderr, f"unknown metric message: {p.stderr!r}")
 
 p = run("plot", os.path.join(src, "scenes"), expect=2)
 check("is not a zerog run or batch folder" in p.stderr, f"not-a-run message: {p.stderr!r}")
