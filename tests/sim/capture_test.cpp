@@ -100,6 +100,23 @@ TEST(Capture, StaticTargetIsCapturedInBothModes) {
   EXPECT_LT(std::abs(r.summary["fidelity"]["capture_time_diff_s"].get<double>()), 0.5);
 }
 
+// The emulated held target comes to rest as the ideal one does: below 5 mm/s and 2 °/s at the
+// end of each capture scene (the fidelity target for a held target). Measured at the scenes'
+// seed: 0.6 / 2.6 / 1.1 mm/s and 1.52 / 0.96 / 1.61 °/s (static, drift, tumble); over seeds 1–5
+// one tumble seed in five still ends at 24 mm/s (docs/fidelity_levers.md), so this pins the
+// scenes as shipped, not the emulation at every seed. Before the state estimator and the
+// gyro-fused attitude, capture_tumble ended at 29.5 mm/s and 5 °/s.
+TEST(Capture, AHeldEmulatedTargetComesToRest) {
+  for (const char* scene : {"capture_static.yaml", "capture_drift.yaml", "capture_tumble.yaml"}) {
+    const RunResult r = RunScene(LoadScene(test::ScenePath(scene)), RunMode::kEmulated);
+    const Json& c = r.summary["capture"];
+    ASSERT_TRUE(c["captured"].get<bool>()) << scene << ": " << r.status;
+    EXPECT_TRUE(c["detumbled"].get<bool>()) << scene;
+    EXPECT_LT(c["final_speed_m_s"].get<double>(), 5e-3) << scene;
+    EXPECT_LT(c["final_rate_deg_s"].get<double>(), 2.0) << scene;
+  }
+}
+
 TEST(Capture, ConfirmedByEnclosureAndGripNotByTime) {
   Trial trial(Static());
   bool enclosed_before_capture = false;
