@@ -40,4 +40,10 @@ Eigen::Isometry3d Isometry(const Vec3& p, const Quat& q) {
   return X;
 }
 
+Eigen::AngleAxisd RotationVector(const Vec3& phi) {
+  const double angle = phi.norm();
+  return angle > 0.0 ? Eigen::AngleAxisd(angle, phi / angle)
+                     : Eigen::AngleAxisd(0.0, Vec3::UnitX());
+}
+
 }  // namespace zerog

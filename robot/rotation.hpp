@@ -34,6 +34,8 @@ Euler EulerFromRotation(const Mat3& R);
 Mat3 RotX(double angle_rad);
 // The rigid transform with rotation q (normalised) and translation p.
 Eigen::Isometry3d Isometry(const Vec3& p, const Quat& q);
+// The rotation by a rotation vector φ (angle |φ| about φ/|φ|); the identity for φ = 0.
+Eigen::AngleAxisd RotationVector(const Vec3& phi);
 Mat3 RotY(double angle_rad);
 Mat3 RotZ(double angle_rad);
 

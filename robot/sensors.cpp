@@ -137,12 +137,9 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
   // accelerometer is rotated by the attitude estimate carried forward over its delay by the
   // gyro (constant rate over the delay).
   if (estimator_ && step > 0 && step % imu_every_ == 0) {
-    const double delay_s = attitude_delay_steps_ * dt_s_;
-    const Vec3 turn = m_.gyro_B * delay_s;
-    Mat3 R_WB = RotationFromEuler(fusing_ ? raw_attitude_ : m_.attitude);
-    if (turn.norm() > 0.0) R_WB = R_WB * Eigen::AngleAxisd(turn.norm(), turn.normalized()).matrix();
-    estimator_accel_W_ = StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_);
-    estimator_->Propagate(estimator_accel_W_);
+    const Mat3 R_WB = RotationFromEuler(raw_attitude_) *
+                      RotationVector(m_.gyro_B * (attitude_delay_steps_ * dt_s_)).matrix();
+    estimator_->Propagate(StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_));
   }
 
   // Servo encoders, read with the IMU.
@@ -215,8 +212,7 @@ void Sensors::Fuse(const Euler& estimate) {
   } else {
     // Propagate with the bias-corrected gyro over the IMU period.
     const double dt = imu_every_ * dt_s_;
-    const Vec3 turn = (m_.gyro_B - fused_gyro_bias_) * dt;
-    if (turn.norm() > 0.0) fused_q_WB_ *= Quat(Eigen::AngleAxisd(turn.norm(), turn.normalized()));
+    fused_q_WB_ *= Quat(RotationVector((m_.gyro_B - fused_gyro_bias_) * dt));
     // The estimate stands for the attitude `delay` ago: compare it with the fused attitude of
     // that time (before the history reaches back so far, the oldest there is).
     const std::size_t D = fused_delay_ticks_;
@@ -227,8 +223,7 @@ void Sensors::Fuse(const Euler& estimate) {
     const Vec3 e_B = 2.0 * d.vec();  // small rotation from the fused to the estimate, body
     // Second-order complementary filter: K_P = 2π f_c, K_I = K_P²/4 (critically damped).
     const double kp = 2.0 * kPi * spec_.attitude.gyro_fusion_hz, ki = 0.25 * kp * kp;
-    const Vec3 corr = kp * e_B * dt;
-    if (corr.norm() > 0.0) fused_q_WB_ *= Quat(Eigen::AngleAxisd(corr.norm(), corr.normalized()));
+    fused_q_WB_ *= Quat(RotationVector(kp * e_B * dt));
     fused_q_WB_.normalize();
     fused_gyro_bias_ -= ki * e_B * dt;
   }

@@ -201,7 +201,6 @@ class Sensors {
   void Fuse(const Euler& estimate);
   // Present when sensors and estimator are enabled.
   std::unique_ptr<StateEstimator> estimator_;
-  Vec3 estimator_accel_W_{Vec3::Zero()};  // the last IMU sample in the world frame
 };
 
 // The estimator's spec from the sensors' own noise figures and its section.

@@ -94,11 +94,10 @@ bool ScriptRunner::Align(double t, double release_s, const References& refs) {
   // takes seconds to absorb.
   Vec3 p, v, acc;
   position_move_.At(t, p, v, acc);
-  const Vec3 p0(target_.position_m[0], target_.position_m[1], target_.position_m[2]);
-  const Vec3 v0(target_.velocity_m_s[0], target_.velocity_m_s[1], target_.velocity_m_s[2]);
+  const FreeBodyState x0 = FreeBody::FromSpec(target_).state();
   constexpr double kTiny_m = 1e-9;
-  if ((p0 - p).norm() > kTiny_m || (v0 - v).norm() > kTiny_m || acc.norm() > kTiny_m) {
-    position_move_ = {p, p0, t, duration, v, acc, v0};
+  if ((x0.p_W - p).norm() > kTiny_m || (x0.v_W - v).norm() > kTiny_m || acc.norm() > kTiny_m) {
+    position_move_ = {p, x0.p_W, t, duration, v, acc, x0.v_W};
     moves = true;
   }
   const double dyaw = WrapAngle(to.yaw_rad - from.yaw_rad);
