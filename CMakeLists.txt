@@ -48,6 +48,7 @@ endif()
 # Bit-identical results across builds of the same source: no fused multiply-add contraction.
 add_compile_options(-ffp-contract=off)
 
+add_subdirectory(core)
 add_subdirectory(robot)
 add_subdirectory(arm)
 add_subdirectory(sim)

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

@@ -1,12 +1,12 @@
 // Scene settings of the arm, its gripper, its target sensing and the capture planner (the
-// `arm:` section of a scene). Visit() names every field once (robot/settings.hpp).
+// `arm:` section of a scene). Visit() names every field once (core/settings.hpp).
 #pragma once
 
 #include <array>
 #include <string>
 #include <vector>
 
-#include "robot/settings.hpp"
+#include "core/settings.hpp"
 
 namespace zerog {
 

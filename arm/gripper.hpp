@@ -13,7 +13,7 @@
 #pragma once
 
 #include "arm/arm_spec.hpp"
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

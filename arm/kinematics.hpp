@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "arm/arm_model.hpp"
-#include "robot/random.hpp"
+#include "core/random.hpp"
 
 namespace KDL {
 class ChainFkSolverPos_recursive;

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "arm/arm_spec.hpp"
-#include "robot/random.hpp"
-#include "robot/rotation.hpp"
+#include "core/random.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

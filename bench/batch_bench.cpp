@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/batch.hpp"
-#include "sim/scene.hpp"
+#include "sim/batch/batch.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial.hpp"
 
 namespace {

@@ -15,7 +15,7 @@
 #include "sim/render/frame_source.hpp"
 #include "sim/render/gl_context.hpp"
 #include "sim/render/renderer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace {
 

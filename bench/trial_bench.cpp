@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "robot/drone.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial.hpp"
 #include "sim/world.hpp"
 

@@ -15,7 +15,7 @@
 // √(P² + Q²)); the nearest yaw is used and the case flagged the same way.
 #pragma once
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 #include "robot/servo.hpp"
 
 namespace zerog {

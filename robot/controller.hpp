@@ -14,12 +14,12 @@
 #include <cstdint>
 #include <optional>
 
+#include "core/settings.hpp"
 #include "robot/drone.hpp"
 #include "robot/mixer.hpp"
 #include "robot/rotors.hpp"
 #include "robot/sensors.hpp"
 #include "robot/servo.hpp"
-#include "robot/settings.hpp"
 
 namespace zerog {
 

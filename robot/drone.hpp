@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
+#include "core/settings.hpp"
 #include "robot/rotors.hpp"
 #include "robot/servo.hpp"
-#include "robot/settings.hpp"
 
 class btMultiBody;
 class btMultiBodyDynamicsWorld;

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "robot/random.hpp"
-#include "robot/rotation.hpp"
-#include "robot/settings.hpp"
+#include "core/random.hpp"
+#include "core/rotation.hpp"
+#include "core/settings.hpp"
 
 namespace zerog {
 

@@ -9,11 +9,11 @@
 #include <memory>
 #include <vector>
 
+#include "core/random.hpp"
+#include "core/rotation.hpp"
+#include "core/settings.hpp"
 #include "robot/drone.hpp"
 #include "robot/ft_sensor.hpp"
-#include "robot/random.hpp"
-#include "robot/rotation.hpp"
-#include "robot/settings.hpp"
 #include "robot/state_estimator.hpp"
 
 namespace zerog {

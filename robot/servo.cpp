@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

@@ -8,7 +8,7 @@
 // fuselage comes out of the dynamics.
 #pragma once
 
-#include "robot/settings.hpp"
+#include "core/settings.hpp"
 
 namespace zerog {
 

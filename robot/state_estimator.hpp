@@ -18,7 +18,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

@@ -1,19 +1,19 @@
 # The scene and sweep parsers on their own: what `zerog check` needs, and all that the fuzz
 # targets (tests/fuzz/) link, so their sanitizer build stays small.
 add_library(zerog_scene
-  key_reference.cpp
-  scene.cpp
-  sweep.cpp
-  yaml_archive.cpp)
+  scene/key_reference.cpp
+  scene/scene.cpp
+  scene/sweep.cpp
+  scene/yaml_archive.cpp)
 add_library(zerog::scene ALIAS zerog_scene)
-target_link_libraries(zerog_scene PUBLIC zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(zerog_scene PUBLIC zerog::core zerog::robot zerog::arm yaml-cpp nlohmann_json::nlohmann_json)
 zerog_warnings(zerog_scene)
 
 add_library(zerog_sim
   actors.cpp
   arm_rig.cpp
-  batch.cpp
-  batch_results.cpp
+  batch/batch.cpp
+  batch/batch_results.cpp
   cage_contacts.cpp
   contact.cpp
   divergence_guard.cpp
@@ -56,7 +56,7 @@ add_library(zerog::render ALIAS zerog_render)
 target_link_libraries(zerog_render PUBLIC zerog::sim PRIVATE PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS})
 zerog_warnings(zerog_render)
 
-add_executable(zerog zerog_main.cpp)
+add_executable(zerog cli/zerog_main.cpp)
 # zerog plot runs this script; the build puts a copy beside the program.
 configure_file(plots/zerog_plot.py ${PROJECT_BINARY_DIR}/zerog_plot.py COPYONLY)
 target_compile_definitions(zerog PRIVATE

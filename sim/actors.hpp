@@ -16,7 +16,7 @@
 #include "sim/contact.hpp"
 #include "sim/probe.hpp"
 #include "sim/run_writer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog {
 

@@ -18,7 +18,7 @@
 #include "arm/kinematics.hpp"
 #include "arm/target_observer.hpp"
 #include "sim/contact.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog {
 

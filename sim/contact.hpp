@@ -29,8 +29,8 @@
 #include <string>
 #include <vector>
 
-#include "robot/rotation.hpp"
-#include "robot/settings.hpp"
+#include "core/rotation.hpp"
+#include "core/settings.hpp"
 
 namespace fcl {
 template <typename S>

@@ -12,7 +12,7 @@
 #include <limits>
 #include <string>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "core/settings.hpp"
 #include "robot/sensors.hpp"
-#include "robot/settings.hpp"
 
 namespace zerog {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sim/run_writer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog {
 

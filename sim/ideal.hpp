@@ -20,7 +20,7 @@
 #include "robot/free_body.hpp"
 #include "sim/cage_contacts.hpp"
 #include "sim/run_writer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial_base.hpp"
 
 namespace zerog {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "robot/settings.hpp"
+#include "core/settings.hpp"
 
 namespace zerog {
 

@@ -6,8 +6,8 @@
 
 #include <array>
 
-#include "robot/rotation.hpp"
-#include "robot/settings.hpp"
+#include "core/rotation.hpp"
+#include "core/settings.hpp"
 
 namespace zerog {
 

@@ -10,7 +10,7 @@
 
 #include "sim/outcome.hpp"
 #include "sim/run_writer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial_base.hpp"
 
 namespace zerog {

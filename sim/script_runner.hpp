@@ -14,7 +14,7 @@
 #include "robot/drone.hpp"
 #include "robot/zero_g_emulator.hpp"
 #include "sim/events.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial_metrics.hpp"
 
 namespace zerog {

@@ -18,7 +18,7 @@
 #include "sim/outcome.hpp"
 #include "sim/recorder.hpp"
 #include "sim/run_writer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog {
 

@@ -12,7 +12,7 @@
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
 #include "sim/events.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog {
 

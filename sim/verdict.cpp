@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 

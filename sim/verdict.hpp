@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/settings.hpp"
+#include "core/settings.hpp"
 #include "sim/events.hpp"
 
 namespace zerog {

@@ -5,7 +5,7 @@
 
 #include <memory>
 
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 class btDefaultCollisionConfiguration;
 class btCollisionDispatcher;

@@ -18,29 +18,31 @@ zerog_test_executable(robot_tests
   robot/drone_test.cpp
   robot/ft_sensor_test.cpp
   robot/mixer_test.cpp
-  robot/rotation_test.cpp
   robot/rotors_test.cpp
   robot/sensors_test.cpp
   robot/servo_test.cpp
   robot/state_estimator_test.cpp)
+
+zerog_test_executable(core_tests
+  core/rotation_test.cpp)
 
 zerog_test_executable(arm_tests
   arm/capture_planner_test.cpp
   arm/kinematics_test.cpp)
 
 zerog_test_executable(sim_tests
-  sim/batch_test.cpp
+  sim/batch/batch_test.cpp
   sim/capture_test.cpp
   sim/contact_test.cpp
   sim/determinism_test.cpp
   sim/faults_test.cpp
   sim/ideal_test.cpp
-  sim/scene_test.cpp
+  sim/scene/scene_test.cpp
   sim/trial_test.cpp
   sim/verdict_test.cpp)
 
 # Sweep files and the generated key reference (docs/scene_keys.md): the parsers alone.
-add_executable(spec_tests sim/keys_test.cpp sim/sweep_test.cpp)
+add_executable(spec_tests sim/scene/keys_test.cpp sim/scene/sweep_test.cpp)
 target_link_libraries(spec_tests PRIVATE zerog::scene GTest::gtest_main)
 target_compile_definitions(spec_tests PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(spec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "sim/outcome.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog::test {
 

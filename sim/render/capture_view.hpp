@@ -16,7 +16,7 @@
 
 #include "sim/cage_contacts.hpp"
 #include "sim/render/renderer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial_base.hpp"
 
 namespace zerog::render {

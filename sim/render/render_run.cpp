@@ -11,7 +11,7 @@
 #include "sim/render/frame_io.hpp"
 #include "sim/render/frame_source.hpp"
 #include "sim/render/renderer.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog::render {
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "fuzz_common.hpp"
-#include "sim/sweep.hpp"
+#include "sim/scene/sweep.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

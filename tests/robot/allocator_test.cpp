@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/random.hpp"
+#include "core/random.hpp"
 
 namespace zerog {
 namespace {

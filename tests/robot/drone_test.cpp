@@ -3,8 +3,8 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <gtest/gtest.h>
 
+#include "core/random.hpp"
 #include "robot/bullet_eigen.hpp"
-#include "robot/random.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
 

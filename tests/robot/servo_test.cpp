@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 namespace zerog {
 namespace {

@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "robot/random.hpp"
+#include "core/random.hpp"
 #include "robot/sensors.hpp"
 
 namespace zerog {

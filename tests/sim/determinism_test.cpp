@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/batch.hpp"
+#include "sim/batch/batch.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"
 

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "sim/run.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial.hpp"
 #include "test_util.hpp"
 

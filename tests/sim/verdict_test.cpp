@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/batch.hpp"
+#include "sim/batch/batch.hpp"
 #include "sim/feasibility.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"

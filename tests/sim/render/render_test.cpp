@@ -17,8 +17,8 @@
 #include "sim/render/gl_context.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/render/renderer.hpp"
-#include "sim/scene.hpp"
-#include "sim/sweep.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/scene/sweep.hpp"
 #include "test_util.hpp"
 
 namespace zerog::render {

@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "sim/batch.hpp"
+#include "sim/batch/batch.hpp"
 #include "sim/feasibility.hpp"
-#include "sim/key_reference.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/run.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/key_reference.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/trial.hpp"
 
 namespace {
@@ -357,7 +357,7 @@ int Render(const RenderOptions& o) {
   return 0;
 }
 
-// zerog keys: the key reference, generated from the schema (sim/key_reference.hpp).
+// zerog keys: the key reference, generated from the schema (sim/scene/key_reference.hpp).
 struct KeysOptions {
   bool markdown = false;
 };

@@ -1,5 +1,5 @@
 // The key reference of scene and sweep files, generated from the schema: an archive of the
-// settings protocol (robot/settings.hpp) that, walking the Visit functions over default specs,
+// settings protocol (core/settings.hpp) that, walking the Visit functions over default specs,
 // lists each key with its type, default, admissible range, unit and rules. `zerog keys` prints
 // it; docs/scene_keys.md is its Markdown form (a test keeps the two the same).
 #pragma once

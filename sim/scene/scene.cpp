@@ -1,10 +1,10 @@
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 #include <filesystem>
 
 #include "arm/arm_model.hpp"
 #include "robot/sensors.hpp"
-#include "sim/yaml_archive.hpp"
+#include "sim/scene/yaml_archive.hpp"
 
 namespace zerog {
 

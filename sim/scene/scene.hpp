@@ -9,16 +9,16 @@
 #include <vector>
 
 #include "arm/arm_spec.hpp"
+#include "core/settings.hpp"
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
 #include "robot/free_body.hpp"
 #include "robot/sensors.hpp"
-#include "robot/settings.hpp"
 #include "robot/zero_g_emulator.hpp"
 #include "sim/contact.hpp"
 #include "sim/faults.hpp"
 #include "sim/probe.hpp"
-#include "sim/scene_error.hpp"
+#include "sim/scene/scene_error.hpp"
 #include "sim/verdict.hpp"
 
 namespace zerog {

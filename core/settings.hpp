@@ -9,7 +9,7 @@
 //   a.Require(cond, "inertia_kg_m2", "why");             // cross-field rule, reported at key
 // The same description drives YAML loading (strict: unknown keys, wrong types and values
 // outside a Check are errors naming file, line, key and value), `--set` overrides, and the
-// echo of the effective scene into each run's output (sim/yaml_archive.hpp).
+// echo of the effective scene into each run's output (sim/scene/yaml_archive.hpp).
 #pragma once
 
 #include <limits>

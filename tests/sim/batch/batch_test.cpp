@@ -1,6 +1,6 @@
 // Sweeps and batches: expansion, errors that name file, line and key, results independent of
 // the job count, and a resumed or sharded batch ending identical to an uninterrupted one.
-#include "sim/batch.hpp"
+#include "sim/batch/batch.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// The files of a batch folder, shared by the batch engine (sim/batch.cpp) and its results
-// (sim/batch_results.cpp): results.jsonl read back line by line, batch.json, atomic writes.
+// The files of a batch folder, shared by the batch engine (sim/batch/batch.cpp) and its results
+// (sim/batch/batch_results.cpp): results.jsonl read back line by line, batch.json, atomic writes.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "sim/run_writer.hpp"
-#include "sim/sweep.hpp"
+#include "sim/scene/sweep.hpp"
 
 namespace zerog::batch_detail {
 

@@ -1,4 +1,4 @@
-#include "sim/yaml_archive.hpp"
+#include "sim/scene/yaml_archive.hpp"
 
 #include <charconv>
 #include <cmath>

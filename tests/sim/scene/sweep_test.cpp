@@ -1,6 +1,6 @@
 // Sweep files: the expansion is pinned (batch outputs depend on every trial's seed and
 // parameter text), and every input of the fuzz corpus either loads or is a SceneError.
-#include "sim/sweep.hpp"
+#include "sim/scene/sweep.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/batch.hpp"
-#include "sim/batch_files.hpp"
+#include "sim/batch/batch.hpp"
+#include "sim/batch/batch_files.hpp"
 #include "sim/outcome.hpp"
 
 namespace zerog {

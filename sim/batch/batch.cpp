@@ -1,4 +1,4 @@
-#include "sim/batch.hpp"
+#include "sim/batch/batch.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

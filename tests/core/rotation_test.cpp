@@ -1,8 +1,8 @@
-#include "robot/rotation.hpp"
+#include "core/rotation.hpp"
 
 #include <gtest/gtest.h>
 
-#include "robot/random.hpp"
+#include "core/random.hpp"
 #include "test_util.hpp"
 
 namespace zerog {

@@ -1,18 +1,18 @@
-// The schema of a sweep file (sim/sweep.hpp has an example), described once with the settings
-// protocol of robot/settings.hpp: sim/yaml_archive.hpp loads it (file:line errors naming key
-// and value, unknown keys refused), sim/key_reference.hpp lists its keys. The rules here are
+// The schema of a sweep file (sim/scene/sweep.hpp has an example), described once with the settings
+// protocol of core/settings.hpp: sim/scene/yaml_archive.hpp loads it (file:line errors naming key
+// and value, unknown keys refused), sim/scene/key_reference.hpp lists its keys. The rules here are
 // those of the file alone; those that depend on the base scene's path or on the trial limit of
-// LoadSweepFromString are checked where the sweep is expanded (sim/sweep.cpp).
+// LoadSweepFromString are checked where the sweep is expanded (sim/scene/sweep.cpp).
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "robot/settings.hpp"
+#include "core/settings.hpp"
 #include "sim/run.hpp"
-#include "sim/spec_values.hpp"
-#include "sim/sweep.hpp"
+#include "sim/scene/spec_values.hpp"
+#include "sim/scene/sweep.hpp"
 
 namespace zerog {
 

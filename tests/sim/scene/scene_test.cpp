@@ -1,4 +1,4 @@
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 #include <gtest/gtest.h>
 

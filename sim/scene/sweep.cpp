@@ -1,4 +1,4 @@
-#include "sim/sweep.hpp"
+#include "sim/scene/sweep.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "robot/random.hpp"
-#include "sim/sweep_spec.hpp"
-#include "sim/yaml_archive.hpp"
+#include "core/random.hpp"
+#include "sim/scene/sweep_spec.hpp"
+#include "sim/scene/yaml_archive.hpp"
 
 namespace zerog {
 

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "sim/key_reference.hpp"
+#include "sim/scene/key_reference.hpp"
 
 namespace zerog {
 namespace {

@@ -17,7 +17,7 @@
 //       - {key: target.velocity_m_s.0, low: 0.0, high: 0.05}
 //       - {key: target.mass_kg, mean: 0.9, std: 0.05}   # normal only
 //
-// The keys and their rules: SweepSpec (sim/sweep_spec.hpp), read by the scenes' archive.
+// The keys and their rules: SweepSpec (sim/scene/sweep_spec.hpp), read by the scenes' archive.
 //
 // Trial k (0-based) is design point k / repeats, repeat k % repeats; its seed is derived from
 // (sweep seed, k) alone and its random samples from the sweep seed, so a trial's scene never
@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "sim/run.hpp"
-#include "sim/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace zerog {
 

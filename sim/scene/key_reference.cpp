@@ -1,4 +1,4 @@
-#include "sim/key_reference.hpp"
+#include "sim/scene/key_reference.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,11 +8,11 @@
 #include <optional>
 #include <utility>
 
-#include "robot/settings.hpp"
-#include "sim/scene.hpp"
-#include "sim/spec_values.hpp"
-#include "sim/sweep_spec.hpp"
-#include "sim/yaml_archive.hpp"
+#include "core/settings.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/scene/spec_values.hpp"
+#include "sim/scene/sweep_spec.hpp"
+#include "sim/scene/yaml_archive.hpp"
 
 namespace zerog {
 
@@ -331,7 +331,7 @@ std::string UnitOfKey(const std::string& name) {
 }
 
 std::vector<KeyRow> SceneKeys() {
-  // `extends` is read before the schema (sim/scene.cpp): the one key outside it.
+  // `extends` is read before the schema (sim/scene/scene.cpp): the one key outside it.
   const std::vector<KeyRow> before = {
       {"extends", "optional string", "unset", kNone, kNone,
        "a base scene, relative to this file: this file's keys go over its keys (mappings merge "
@@ -382,7 +382,7 @@ std::string KeysMarkdown() {
          "KEY=VALUE` (`script.2.t_s` for an entry of a list): " +
          std::to_string(scene.size()) + " keys.\n\n" + MarkdownTable(scene) +
          "\n## Sweep keys\n\n"
-         "A sweep file (`zerog batch`; sim/sweep.hpp has an example): " +
+         "A sweep file (`zerog batch`; sim/scene/sweep.hpp has an example): " +
          std::to_string(sweep.size()) + " keys.\n\n" + MarkdownTable(sweep);
 }
 

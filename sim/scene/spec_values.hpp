@@ -1,6 +1,6 @@
 // Value types a spec may use besides numbers, integers, booleans, strings, arrays and vectors
-// (robot/settings.hpp): what sweep files need. The archives of sim/yaml_archive.hpp and
-// sim/key_reference.hpp know them.
+// (core/settings.hpp): what sweep files need. The archives of sim/scene/yaml_archive.hpp and
+// sim/scene/key_reference.hpp know them.
 #pragma once
 
 #include <cstdint>

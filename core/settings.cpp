@@ -1,4 +1,4 @@
-#include "robot/settings.hpp"
+#include "core/settings.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-// YAML archives for the settings protocol of robot/settings.hpp: a strict reader (unknown key,
+// YAML archives for the settings protocol of core/settings.hpp: a strict reader (unknown key,
 // wrong type, value outside its Check → SceneError naming file, line, key and value) and a
 // writer that echoes the effective settings, defaults included.
 #pragma once
@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "robot/settings.hpp"
-#include "sim/scene_error.hpp"
-#include "sim/spec_values.hpp"
+#include "core/settings.hpp"
+#include "sim/scene/scene_error.hpp"
+#include "sim/scene/spec_values.hpp"
 
 namespace zerog {
 
