@@ -198,4 +198,38 @@ double DroneBody::KineticEnergy_J(const DroneState& s) const {
          spin(s.R_WC(), split_.cage_inertia_kg_m2, s.w_cage_W());
 }
 
+Mobility DroneBody::CageMobility(const DroneState& s) const {
+  // Generalised velocities u = (ω_B, α̇, β̇): ω_I = ω_B + a₁ α̇, ω_C = ω_I + a₂ β̇ (world
+  // frame), and the kinetic energy of the rotation ½ Σ ω_iᵀ J_i ω_i = ½ uᵀ M u with
+  // M = Σ G_iᵀ J_i G_i. A torque τ on the cage is the generalised force G_Cᵀ τ, so the cage's
+  // angular acceleration answers it by G_C M⁻¹ G_Cᵀ.
+  const Mat3 R_WI = s.R_WB * RotY(s.alpha_rad);
+  const Mat3 R_WC = s.R_WC();
+  const Vec3 a1_W = s.R_WB.col(1);  // servo 1 about B's y
+  const Vec3 a2_W = R_WI.col(0);    // servo 2 about I's x
+  auto world_inertia = [](const Mat3& R, const Vec3& J) {
+    return Mat3(R * J.asDiagonal() * R.transpose());
+  };
+  const Mat3 J_B = world_inertia(s.R_WB, split_.base_inertia_kg_m2);
+  const Mat3 J_I = world_inertia(R_WI, split_.inner_inertia_kg_m2);
+  const Mat3 J_C = world_inertia(R_WC, split_.cage_inertia_kg_m2);
+  Eigen::Matrix<double, 3, 5> G_I = Eigen::Matrix<double, 3, 5>::Zero();
+  G_I.leftCols<3>() = Mat3::Identity();
+  G_I.col(3) = a1_W;
+  Eigen::Matrix<double, 3, 5> G_C = G_I;
+  G_C.col(4) = a2_W;
+  Eigen::Matrix<double, 5, 5> M = G_I.transpose() * J_I * G_I + G_C.transpose() * J_C * G_C;
+  M.topLeftCorner<3, 3>() += J_B;
+  Mobility m;
+  if (spec_.fixed_base) {
+    // Only the servo angles move: u = (α̇, β̇).
+    const Eigen::Matrix<double, 3, 2> G = G_C.rightCols<2>();
+    m.inv_inertia_W = G * M.bottomRightCorner<2, 2>().ldlt().solve(G.transpose());
+    return m;
+  }
+  m.inv_mass_1_kg = 1.0 / spec_.airframe.mass_kg;
+  m.inv_inertia_W = G_C * M.ldlt().solve(G_C.transpose());
+  return m;
+}
+
 }  // namespace zerog

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mobility.hpp"
 #include "core/rotation.hpp"
 #include "core/settings.hpp"
 #include "robot/rotors.hpp"
@@ -161,6 +162,11 @@ class DroneBody {
   // Kinetic energy of the three bodies in state s (translation of the common COM plus each
   // body's spin), J.
   double KineticEnergy_J(const DroneState& s) const;
+  // The cage's mobility about its centre in state s: how it answers a wrench on it through the
+  // whole vehicle (the fuselage and both rings, joined by the servo joints, which are free on
+  // a contact's time scale). The centres of mass coincide, so translation (the whole mass) and
+  // rotation decouple; a clamped fuselage leaves the two servo angles only.
+  Mobility CageMobility(const DroneState& s) const;
 
   const MassSplit& mass_split() const { return split_; }
   btMultiBody* multibody() { return mb_.get(); }

@@ -5,7 +5,8 @@
 
 namespace zerog {
 
-CageContacts::CageContacts(const SceneSpec& scene) : spec_(scene.contact) {
+CageContacts::CageContacts(const SceneSpec& scene)
+    : spec_(scene.contact), dt_s_(scene.physics.dt_s) {
   world_.AddSphere(kCage, scene.drone.airframe.cage_radius_m);
   world_.SetGroup(kCage, kTargetGroup);
   const FixtureSpec& f = scene.drone.fixture;
@@ -39,7 +40,8 @@ CageContacts::CageContacts(const SceneSpec& scene) : spec_(scene.contact) {
 
 CageContacts::~CageContacts() = default;
 
-void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Vec3& w) {
+void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Vec3& w,
+                           const Mobility& mobility) {
   force_W_.setZero();
   torque_W_.setZero();
   in_contact_ = false;
@@ -84,6 +86,11 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
     const Vec3 r = c.point_W - p;
     const Vec3 v_cage_point = v + w.cross(r);
     const Vec3 v_other = c.body_b == kProbe ? probe_v : arm->PointVelocity(c.body_b, c.point_W);
+    // The law reads the relative velocity its dampers see at the end of the step (b, the probe
+    // or an arm body, is kinematic): given as the cage point's velocity that makes it.
+    const Vec3 v_damped =
+        ImplicitDampingVelocity(spec_, c, v_other - v_cage_point, mobility.AtPoint(r), dt_s_);
+    const Vec3 v_cage_point_law = v_other - v_damped;
     rank = (c.shape_a == prev_a && c.shape_b == prev_b) ? rank + 1 : 0;
     prev_a = c.shape_a;
     prev_b = c.shape_b;
@@ -91,9 +98,9 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
     if (spec_.friction_model == FrictionModel::kAnchored) {
       const Eigen::Isometry3d X_Wb =
           c.body_b == kProbe ? Isometry(probe_p, Quat::Identity()) : arm->PoseOf(c.body_b);
-      f = anchors_.Force(spec_, c, rank, X_WC, X_Wb, v_cage_point, v_other);
+      f = anchors_.Force(spec_, c, rank, X_WC, X_Wb, v_cage_point_law, v_other);
     } else {
-      f = ContactLaw(spec_, c, v_cage_point, v_other);
+      f = ContactLaw(spec_, c, v_cage_point_law, v_other);
     }
     const Vec3 on_cage = -f.force_on_b_W;
     force_W_ += on_cage;

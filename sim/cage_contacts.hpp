@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mobility.hpp"
 #include "sim/actors.hpp"
 #include "sim/arm_rig.hpp"
 #include "sim/contact.hpp"
@@ -38,7 +39,10 @@ class CageContacts {
   // The wrench on the cage at (p, q) moving with (v, w) (world frame), from the actors' poses
   // of this step: force, and torque about the cage centre. Moves nothing but the target's
   // shapes; then hands the actors what the capture's bookkeeping needs.
-  void Compute(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, const Vec3& w_W);
+  // mobility: how the target answers a wrench about its centre over the step (zero while it is
+  // held); the law's dampers are integrated implicitly with it.
+  void Compute(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, const Vec3& w_W,
+               const Mobility& mobility);
   const Vec3& force_W() const { return force_W_; }
   const Vec3& torque_W() const { return torque_W_; }
   bool in_contact() const { return in_contact_; }
@@ -77,6 +81,7 @@ class CageContacts {
 
  private:
   ContactSpec spec_;
+  double dt_s_;
   ContactWorld world_;
   // Made after the target's shapes are in the world, so that shape indices (and with them the
   // narrowphase order) are the cage's and the fixture's first.

@@ -255,4 +255,19 @@ ContactForce ContactLaw(const ContactSpec& k, const ContactPoint& c, const Vec3&
   return f;
 }
 
+Vec3 ImplicitDampingVelocity(const ContactSpec& k, const ContactPoint& c, const Vec3& v_rel,
+                             const Mat3& P_a, double dt_s) {
+  const Vec3& n = c.normal_W;
+  const double c_n = k.damping_Ns_m * std::min(1.0, c.depth_m / k.damping_ramp_m);
+  if (k.friction_model != FrictionModel::kAnchored || k.friction <= 0.0) {
+    // The normal damper alone: by Sherman–Morrison its component along n is scaled by
+    // 1 / (1 + dt c_n nᵀ P n); the tangential part stays.
+    const double v_n = n.dot(v_rel);
+    return v_rel + (v_n / (1.0 + dt_s * c_n * n.dot(P_a * n)) - v_n) * n;
+  }
+  const Mat3 nn = n * n.transpose();
+  const Mat3 D = c_n * nn + k.damping_Ns_m * (Mat3::Identity() - nn);
+  return (Mat3::Identity() + dt_s * P_a * D).partialPivLu().solve(v_rel);
+}
+
 }  // namespace zerog

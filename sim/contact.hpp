@@ -131,6 +131,19 @@ struct ContactForce {
 ContactForce ContactLaw(const ContactSpec& spec, const ContactPoint& c, const Vec3& v_a_W,
                         const Vec3& v_b_W);
 
+// The relative velocity (of b against a) that the law's dampers see at contact c, integrated
+// implicitly over the step dt: body a (the target) answers a force at the contact through its
+// point mobility P_a (core/mobility.hpp), b is kinematic. The dampers D (c s(δ) along the
+// normal; for the anchored friction also c across it) act on the velocity at the end of the
+// step, v' = (1 + dt P_a D)⁻¹ v, which is stable for any mobility. The explicit law, which
+// damps with the velocity at the start, overshoots once dt c nᵀP n nears 2: a light cage held
+// between two pads, whose rotation about the servo axes carries 60 g at 0.2 m, rang at the
+// step's Nyquist rate and spiked the contact force tenfold (docs/contact.md). For a heavy body
+// (nᵀ P n → 0) this is the explicit law. The regularized friction's tangential velocity is
+// passed through unchanged.
+Vec3 ImplicitDampingVelocity(const ContactSpec& spec, const ContactPoint& c, const Vec3& v_rel_W,
+                             const Mat3& P_a, double dt_s);
+
 // The anchors of the anchored friction model: one per contact, kept from step to step while the
 // contact lasts. A contact is known by its pair of bodies and its rank among that pair's points.
 class FrictionAnchors {

@@ -90,6 +90,42 @@ TEST(Drone, ServoReactionIsEqualAndOppositeOnFuselage) {
   EXPECT_GT(f.drone->State().alpha_rate_rad_s, 0.0);
 }
 
+// The cage's mobility, computed in closed form from the three bodies and the two servo joints,
+// against Bullet's Featherstone step: a wrench on the cage for one step changes the cage's
+// velocity and angular velocity by dt times the mobility. Random servo angles and fuselage
+// attitude, the bodies at rest (no gyroscopic terms). Both computations are exact; what is left
+// is that the step's end reads the joint rates in frames that turned by ω dt over the step
+// (1e-5 rad here), so the angular figure agrees to that order (1e-4 relative) and the linear
+// one, which no rotation touches, to round-off.
+TEST(Drone, CageMobilityMatchesBulletsStep) {
+  for (const bool fixed : {false, true}) {
+    Rng rng(fixed ? 11 : 7);
+    for (int i = 0; i < 20; ++i) {
+      DroneSpec spec;
+      spec.fixed_base = fixed;
+      DroneFixture f(0.0, spec);
+      btMultiBody* mb = f.drone->multibody();
+      mb->setJointPos(0, (rng.Uniform() * 2 - 1) * 2.0);
+      mb->setJointPos(1, (rng.Uniform() * 2 - 1) * 2.0);
+      const Quat q = Quat(Eigen::AngleAxisd(rng.Uniform() * kPi, Vec3(1, 2, 3).normalized()));
+      mb->setWorldToBaseRot(ToBt(q.conjugate()));
+      const DroneState s0 = f.drone->State();
+      const Mobility m = f.drone->CageMobility(s0);
+      const Vec3 force(0.3, -0.2, 0.5), torque(0.01, 0.02, -0.015);
+      f.drone->AddCageWrench_W(force, torque);
+      f.world.Step();
+      const DroneState s1 = f.drone->State();
+      const double dt = f.world.dt_s();
+      const Vec3 dw = s1.w_cage_W() - s0.w_cage_W();
+      const Vec3 dv = s1.v_W - s0.v_W;
+      const Vec3 dw_expected = dt * m.inv_inertia_W * torque;
+      EXPECT_LT((dw - dw_expected).norm(), 1e-4 * dw_expected.norm()) << "fixed " << fixed;
+      const Vec3 dv_expected = dt * m.inv_mass_1_kg * force;
+      EXPECT_LT((dv - dv_expected).norm(), 1e-9 * force.norm() * dt) << "fixed " << fixed;
+    }
+  }
+}
+
 TEST(Drone, ThrustAndTorqueSigns) {
   RotorSpec rs;
   RotorSet rotors(rs, 0.115);

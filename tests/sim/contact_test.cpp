@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/mobility.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"
 
@@ -75,6 +76,65 @@ TEST(ContactLaw, SpringDampingAndFriction) {
   // At touch-down the force starts from zero: no step in the damping term.
   c.depth_m = 0.0;
   EXPECT_EQ(ContactLaw(k, c, Vec3::Zero(), Vec3(-1.0, 0, 0)).normal_N, 0.0);
+}
+
+// The implicit dampers: the velocity the law is given is the one the damping force it then
+// produces leaves at the end of the step (self-consistent to round-off), whatever the body's
+// mobility; a body too light for the explicit damper (dt c / m = 4: each step would reverse
+// and double the velocity) comes to rest monotonically; and a heavy body sees the explicit law.
+TEST(ContactLaw, ImplicitDampingIsConsistentStableAndExplicitForHeavyBodies) {
+  ContactSpec k;
+  k.stiffness_N_m = 1e-9;  // the damper alone (the spring is explicit and not at issue here)
+  k.damping_Ns_m = 20.0;
+  k.friction = 0.5;
+  ContactPoint c;
+  c.normal_W = Vec3(1, 2, 2).normalized();
+  c.depth_m = 0.002;  // beyond the ramp: the full damping
+  const double dt = 1e-3;
+  const Vec3 r(0.2, -0.05, 0.1);  // contact point from the body's centre
+  Mobility light;
+  light.inv_mass_1_kg = 1.0 / 0.005;
+  light.inv_inertia_W = Vec3(1.0 / 2e-4, 1.0 / 3e-4, 1.0 / 4e-4).asDiagonal();
+  const Mat3 P = light.AtPoint(r);
+  const Vec3 v_rel(-0.02, 0.01, -0.03);  // b (kinematic) against a (the body)
+  for (const FrictionModel model : {FrictionModel::kAnchored, FrictionModel::kRegularized}) {
+    k.friction_model = model;
+    const Vec3 v_d = ImplicitDampingVelocity(k, c, v_rel, P, dt);
+    // Force on b from the law with v_d (friction: the anchored model's damper, on the anchors'
+    // tangential velocity; its spring at zero separation). The body takes −f.
+    const Vec3 n = c.normal_W;
+    Vec3 f_b = k.damping_Ns_m * std::max(0.0, -v_d.dot(n)) * n;
+    if (model == FrictionModel::kAnchored) f_b -= k.damping_Ns_m * (v_d - v_d.dot(n) * n);
+    const Vec3 v_end = v_rel + dt * P * f_b;  // b's velocity relative to a after the step
+    if (model == FrictionModel::kAnchored) {
+      EXPECT_LT((v_end - v_d).norm(), 1e-12);
+    } else {
+      EXPECT_NEAR(v_end.dot(n), v_d.dot(n), 1e-12);  // the normal damper only
+      EXPECT_LT(((v_d - v_rel) - (v_d - v_rel).dot(n) * n).norm(), 1e-15);
+    }
+  }
+  // A 5 g point body pushed by a kinematic wall: explicit damping overshoots, implicit decays.
+  Mobility point;
+  point.inv_mass_1_kg = 1.0 / 0.005;
+  k.friction_model = FrictionModel::kAnchored;
+  c.normal_W = Vec3::UnitX();
+  double v_explicit = -0.1, v_implicit = -0.1;  // relative normal velocity, approaching
+  for (int i = 0; i < 10; ++i) {
+    v_explicit += dt * point.inv_mass_1_kg * k.damping_Ns_m * std::max(0.0, -v_explicit);
+    const Vec3 v_d = ImplicitDampingVelocity(k, c, Vec3(v_implicit, 0, 0), point.AtPoint(r), dt);
+    const double v_next =
+        v_implicit + dt * point.inv_mass_1_kg * k.damping_Ns_m * std::max(0.0, -v_d.x());
+    EXPECT_LE(v_next, 0.0);  // never thrown back
+    EXPECT_GT(v_next, v_implicit);
+    v_implicit = v_next;
+  }
+  EXPECT_GT(v_explicit, 0.1);  // the explicit step threw it back faster than it came
+  // A body 10⁶ times heavier: the explicit law to 1e-5 relative.
+  Mobility heavy;
+  heavy.inv_mass_1_kg = 1.0 / 5e3;
+  heavy.inv_inertia_W = light.inv_inertia_W * 1e-6;
+  EXPECT_LT((ImplicitDampingVelocity(k, c, v_rel, heavy.AtPoint(r), dt) - v_rel).norm(),
+            1e-5 * v_rel.norm());
 }
 
 TEST(ContactLaw, OneDimensionalImpactMatchesTheRestitutionFormula) {

@@ -29,7 +29,7 @@ std::string Read(const std::filesystem::path& p) {
   return s.str();
 }
 
-constexpr std::uint64_t kGolden = 9474281915486443061ULL;
+constexpr std::uint64_t kGolden = 3183603123312192020ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden";
@@ -46,7 +46,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
 
 // The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
 // same figures again when that trial runs inside a two-job batch.
-constexpr std::uint64_t kGoldenCapture = 11270263510532457570ULL;
+constexpr std::uint64_t kGoldenCapture = 5221616739015518547ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";
