@@ -17,7 +17,25 @@ CageContacts::CageContacts(const SceneSpec& scene)
     // The bar along z_F; the stem from the bar back to the cage sphere along −x_F. Both are
     // given in the cage frame and move with the cage pose.
     const Quat q_CF(X_CF_.linear());
-    world_.AddCylinder(kFixture, f.radius_m, f.length_m, X_CF_.translation(), q_CF);
+    // The bar as kBarSegments cylinders end to end, each carrying its share of the law's
+    // stiffness and damping: a pad pressed along the bar is a line contact, which the
+    // narrowphase answers with one point per shape pair, at whichever end is deeper. One point
+    // for the whole bar jumped from end to end as the held bar rocked, a torque of the grip force
+    // times half the pad's width switching sign: a relay that rattled a held target, ideal or
+    // emulated, at ±5 deg/s. Segments give the pressure's distribution along the bar. A share
+    // is the segment's length over the length a pad covers (the finger's width, which lies
+    // along the bar in a grasp), so a pad pressed flat on the bar has the law's stiffness, as
+    // one point had: contact.stiffness_N_m keeps its meaning, per pad.
+    const Vec3 z_F = X_CF_.linear().col(2);
+    const double segment_m = f.length_m / kBarSegments;
+    const double covered_m =
+        scene.arm.enabled ? std::min(f.length_m, scene.arm.gripper.finger_width_m) : f.length_m;
+    for (int i = 0; i < kBarSegments; ++i) {
+      const Vec3 centre = X_CF_.translation() + z_F * (-0.5 * f.length_m + (i + 0.5) * segment_m);
+      const int shape = world_.AddCylinder(kFixture, f.radius_m, segment_m, centre, q_CF);
+      if (static_cast<int>(share_.size()) <= shape) share_.resize(shape + 1, 1.0);
+      share_[shape] = segment_m / covered_m;
+    }
     const Vec3 x_F = X_CF_.linear().col(0);
     const double r_cage = scene.drone.airframe.cage_radius_m;
     const double outward = X_CF_.translation().dot(x_F);
@@ -86,10 +104,16 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
     const Vec3 r = c.point_W - p;
     const Vec3 v_cage_point = v + w.cross(r);
     const Vec3 v_other = c.body_b == kProbe ? probe_v : arm->PointVelocity(c.body_b, c.point_W);
+    // The law of this shape pair: a bar segment's share of it.
+    ContactSpec law = spec_;
+    if (c.shape_a < static_cast<int>(share_.size()) && share_[c.shape_a] != 1.0) {
+      law.stiffness_N_m *= share_[c.shape_a];
+      law.damping_Ns_m *= share_[c.shape_a];
+    }
     // The law reads the relative velocity its dampers see at the end of the step (b, the probe
     // or an arm body, is kinematic): given as the cage point's velocity that makes it.
     const Vec3 v_damped =
-        ImplicitDampingVelocity(spec_, c, v_other - v_cage_point, mobility.AtPoint(r), dt_s_);
+        ImplicitDampingVelocity(law, c, v_other - v_cage_point, mobility.AtPoint(r), dt_s_);
     const Vec3 v_cage_point_law = v_other - v_damped;
     rank = (c.shape_a == prev_a && c.shape_b == prev_b) ? rank + 1 : 0;
     prev_a = c.shape_a;
@@ -98,9 +122,9 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
     if (spec_.friction_model == FrictionModel::kAnchored) {
       const Eigen::Isometry3d X_Wb =
           c.body_b == kProbe ? Isometry(probe_p, Quat::Identity()) : arm->PoseOf(c.body_b);
-      f = anchors_.Force(spec_, c, rank, X_WC, X_Wb, v_cage_point_law, v_other);
+      f = anchors_.Force(law, c, rank, X_WC, X_Wb, v_cage_point_law, v_other);
     } else {
-      f = ContactLaw(spec_, c, v_cage_point_law, v_other);
+      f = ContactLaw(law, c, v_cage_point_law, v_other);
     }
     const Vec3 on_cage = -f.force_on_b_W;
     force_W_ += on_cage;

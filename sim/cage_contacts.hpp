@@ -27,6 +27,7 @@ class CageContacts {
   static constexpr int kProbe = Actors::kProbe;
   static constexpr int kFixture = Actors::kFixture;
   static constexpr int kTargetGroup = 2000;  // the cage and its fixture
+  static constexpr int kBarSegments = 8;     // the fixture's bar, for contact (see the constructor)
 
   // The contact world with the cage, its fixture and the scene's actors (probe or arm).
   explicit CageContacts(const SceneSpec& scene);
@@ -87,6 +88,7 @@ class CageContacts {
   // narrowphase order) are the cage's and the fixture's first.
   std::unique_ptr<Actors> actors_;
   FrictionAnchors anchors_;
+  std::vector<double> share_;  // by shape index: its share of the law (bar segments), else 1
   // Culling: bounding radii of the target (cage and fixture, about the cage centre) and of each
   // arm body (about its origin). While every arm body is clear of the target's sphere, no
   // narrowphase or broadphase work is done at all.

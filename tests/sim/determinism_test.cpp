@@ -46,7 +46,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
 
 // The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
 // same figures again when that trial runs inside a two-job batch.
-constexpr std::uint64_t kGoldenCapture = 5221616739015518547ULL;
+constexpr std::uint64_t kGoldenCapture = 8761425743941872533ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";
