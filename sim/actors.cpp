@@ -73,51 +73,49 @@ void Actors::AfterContact(const ContactFindings& found, const Vec3& cage_force_W
   }
 }
 
-void Actors::Account(std::vector<Json>& events) {
+void Actors::Account(std::vector<ContactRecord>& events) {
   if (!arm_) return;
   for (const CapturePlanner::Transition& tr : arm_->planner().TakeTransitions()) {
-    Json e{
-        {"t_s", tr.t_s}, {"type", "phase"}, {"from", PhaseName(tr.from)}, {"to", PhaseName(tr.to)}};
-    if (tr.from == tr.to) e["type"] = "planner";
-    if (!tr.note.empty()) e["note"] = tr.note;
-    if (tr.to == CapturePhase::kHold && tr.from == CapturePhase::kGrasp) e["type"] = "capture";
-    if (tr.to == CapturePhase::kAborted) e["type"] = "abort";
+    PhaseEvent e{tr.t_s, PhaseEventType::kPhase, PhaseName(tr.from), PhaseName(tr.to), tr.note};
+    if (tr.from == tr.to) e.type = PhaseEventType::kPlanner;
+    if (tr.to == CapturePhase::kHold && tr.from == CapturePhase::kGrasp) {
+      e.type = PhaseEventType::kCapture;
+    }
+    if (tr.to == CapturePhase::kAborted) e.type = PhaseEventType::kAbort;
     events.push_back(std::move(e));
   }
 }
 
-Json Actors::CaptureSummary() const {
-  Json j;
-  if (!arm_) {
-    for (const char* k : {"captured", "time_s", "residual_lin_vel_m_s", "residual_ang_vel_deg_s",
-                          "phase", "abort_reason"}) {
-      j[k] = nullptr;
-    }
-    return j;
-  }
+CaptureSummary Actors::Capture() const {
+  CaptureSummary c;
+  if (!arm_) return c;
+  c.arm = true;
   const CapturePlanner& p = arm_->planner();
   const auto captured = p.captured_s();
-  j["captured"] = captured.has_value();
-  // From the start of the capture (arm.start_s) to the confirmed grasp.
-  j["time_s"] = captured ? Json(*captured - arm_spec_.start_s) : Json(nullptr);
-  j["captured_at_s"] = captured ? Json(*captured) : Json(nullptr);
-  const bool held = hold_samples_ > 0;
-  j["residual_lin_vel_m_s"] = held ? Json(hold_rel_v_sum_ / hold_samples_) : Json(nullptr);
-  j["residual_ang_vel_deg_s"] =
-      held ? Json(RadToDeg(hold_rel_w_sum_ / hold_samples_)) : Json(nullptr);
-  j["phase"] = PhaseName(p.phase());
-  j["abort_reason"] = p.abort_reason().empty() ? Json(nullptr) : Json(p.abort_reason());
+  c.captured = captured.has_value();
+  if (captured) {
+    c.time_s = *captured - arm_spec_.start_s;
+    c.captured_at_s = *captured;
+  }
+  if (hold_samples_ > 0) {
+    c.residual_lin_vel_m_s = hold_rel_v_sum_ / hold_samples_;
+    c.residual_ang_vel_deg_s = RadToDeg(hold_rel_w_sum_ / hold_samples_);
+  }
+  c.phase = PhaseName(p.phase());
+  if (!p.abort_reason().empty()) c.abort_reason = p.abort_reason();
   // Detumbled: the planner saw the target come to rest, and it really ends below both rest
   // thresholds (the planner decides on its noisy estimate; this is the truth).
   const bool at_rest = last_v_W_.norm() < arm_spec_.rest_speed_m_s &&
                        RadToDeg(last_w_W_.norm()) < arm_spec_.rest_rate_deg_s;
-  j["detumbled"] = captured ? Json(p.rest_s().has_value() && at_rest) : Json(nullptr);
-  j["rest_at_s"] = p.rest_s() ? Json(*p.rest_s()) : Json(nullptr);
-  j["final_speed_m_s"] = captured ? Json(last_v_W_.norm()) : Json(nullptr);
-  j["final_rate_deg_s"] = captured ? Json(RadToDeg(last_w_W_.norm())) : Json(nullptr);
-  j["peak_grip_N"] = captured ? Json(peak_grip_N_) : Json(nullptr);
-  j["arm_singular_time_s"] = arm_->singular_time_s();
-  return j;
+  if (captured) {
+    c.detumbled = p.rest_s().has_value() && at_rest;
+    c.final_speed_m_s = last_v_W_.norm();
+    c.final_rate_deg_s = RadToDeg(last_w_W_.norm());
+    c.peak_grip_N = peak_grip_N_;
+  }
+  c.rest_at_s = p.rest_s();
+  c.arm_singular_time_s = arm_->singular_time_s();
+  return c;
 }
 
 }  // namespace zerog

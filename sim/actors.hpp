@@ -14,6 +14,7 @@
 
 #include "sim/arm_rig.hpp"
 #include "sim/contact.hpp"
+#include "sim/events.hpp"
 #include "sim/probe.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene/scene.hpp"
@@ -27,6 +28,39 @@ struct ContactFindings {
   Vec3 force_on_arm_W{Vec3::Zero()};  // contact wrench of the target on the arm, about the tool
   Vec3 torque_on_arm_W{Vec3::Zero()};
 };
+
+// capture.* of summary.json. Without an arm, six nulls (captured, time_s, the residual
+// velocities, phase, abort_reason) and no other key.
+struct CaptureSummary {
+  bool arm{false};
+  std::optional<bool> captured;
+  std::optional<double> time_s;         // from arm.start_s to the confirmed grasp
+  std::optional<double> captured_at_s;  // arm only
+  std::optional<double> residual_lin_vel_m_s, residual_ang_vel_deg_s;
+  std::optional<std::string> phase, abort_reason;
+  // Arm only.
+  std::optional<bool> detumbled;
+  std::optional<double> rest_at_s, final_speed_m_s, final_rate_deg_s, peak_grip_N;
+  double arm_singular_time_s{0.0};
+};
+
+template <class A>
+void Visit(A& a, CaptureSummary& s) {
+  a.Field("captured", s.captured);
+  a.Field("time_s", s.time_s);
+  if (s.arm) a.Field("captured_at_s", s.captured_at_s);
+  a.Field("residual_lin_vel_m_s", s.residual_lin_vel_m_s);
+  a.Field("residual_ang_vel_deg_s", s.residual_ang_vel_deg_s);
+  a.Field("phase", s.phase);
+  a.Field("abort_reason", s.abort_reason);
+  if (!s.arm) return;
+  a.Field("detumbled", s.detumbled);
+  a.Field("rest_at_s", s.rest_at_s);
+  a.Field("final_speed_m_s", s.final_speed_m_s);
+  a.Field("final_rate_deg_s", s.final_rate_deg_s);
+  a.Field("peak_grip_N", s.peak_grip_N);
+  a.Field("arm_singular_time_s", s.arm_singular_time_s);
+}
 
 class Actors {
  public:
@@ -53,7 +87,7 @@ class Actors {
                     const Vec3& cage_torque_W, bool in_contact, const Vec3& p_W, const Vec3& v_W,
                     const Vec3& w_W, const Eigen::Isometry3d& X_WF, const ContactWorld& world);
   // Phase and planner events since the last call.
-  void Account(std::vector<Json>& events);
+  void Account(std::vector<ContactRecord>& events);
 
   bool any() const { return probe_.has_value() || arm_ != nullptr; }
   bool has_probe() const { return probe_.has_value(); }
@@ -68,7 +102,7 @@ class Actors {
   std::optional<double> captured_s() const;
 
   // capture.* of the summary (nulls without an arm).
-  Json CaptureSummary() const;
+  CaptureSummary Capture() const;
   // Extra timeseries columns of the arm (none without one): col(name, value).
   template <class F>
   void Columns(F&& col) const;

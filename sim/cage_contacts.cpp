@@ -117,11 +117,11 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
   actors_->AfterContact(found, force_W_, torque_W_, in_contact_, p, v, w, X_WF, world_);
 }
 
-void CageContacts::Account(double t, double dt, std::vector<Json>& events) {
+void CageContacts::Account(double t, double dt, std::vector<ContactRecord>& events) {
   const char* with = actors_->has_probe() ? "probe" : "arm";
   if (in_contact_ && !was_in_contact_) {
     episodes_.push_back({t - dt, -1.0, 0.0, Vec3::Zero()});
-    events.push_back({{"t_s", t - dt}, {"type", "contact_start"}, {"with", with}});
+    events.push_back(ContactEvent{t - dt, ContactEventType::kStart, with, 0.0, 0.0, 0.0});
   }
   if (in_contact_) {
     Episode& e = episodes_.back();
@@ -131,48 +131,39 @@ void CageContacts::Account(double t, double dt, std::vector<Json>& events) {
   if (!in_contact_ && was_in_contact_) {
     Episode& e = episodes_.back();
     e.end_s = t - dt;
-    events.push_back({{"t_s", t - dt},
-                      {"type", "contact_end"},
-                      {"with", with},
-                      {"duration_s", e.end_s - e.start_s},
-                      {"peak_force_N", e.peak_N},
-                      {"impulse_Ns", e.impulse_Ns.norm()}});
+    events.push_back(ContactEvent{t - dt, ContactEventType::kEnd, with, e.end_s - e.start_s,
+                                  e.peak_N, e.impulse_Ns.norm()});
   }
   was_in_contact_ = in_contact_;
   actors_->Account(events);
 }
 
-Json CageContacts::Summary() const {
-  Json j;
-  if (!actors_->any()) {
-    return {{"count", nullptr},
-            {"peak_force_N", nullptr},
-            {"impulse_Ns", nullptr},
-            {"rebounds", nullptr},
-            {"first_s", nullptr}};
-  }
+ContactSummary CageContacts::Summary() const {
+  ContactSummary c;
+  if (!actors_->any()) return c;
   double peak = 0.0;
   Vec3 impulse = Vec3::Zero();
   for (const Episode& e : episodes_) {
     peak = std::max(peak, e.peak_N);
     impulse += e.impulse_Ns;
   }
-  const bool any = !episodes_.empty();
-  j["count"] = episodes_.size();
-  j["peak_force_N"] = any ? Json(peak) : Json(nullptr);
-  j["impulse_Ns"] = any ? Json(impulse.norm()) : Json(nullptr);
+  const auto count = static_cast<std::int64_t>(episodes_.size());
+  c.count = count;
+  if (count == 0) return c;
+  c.peak_force_N = peak;
+  c.impulse_Ns = impulse.norm();
   if (actors_->has_arm()) {
     // Rebounds: contacts that ended (the target bounced off) before the capture closed on it.
     const double closed = actors_->captured_s().value_or(1e300);
     int rebounds = 0;
     for (const Episode& e : episodes_) rebounds += (e.end_s >= 0.0 && e.end_s < closed) ? 1 : 0;
-    j["rebounds"] = any ? Json(rebounds) : Json(nullptr);
+    c.rebounds = rebounds;
   } else {
     // The probe never closes on the cage: every contact after the first is a rebound.
-    j["rebounds"] = any ? Json(episodes_.size() - 1) : Json(nullptr);
+    c.rebounds = count - 1;
   }
-  j["first_s"] = any ? Json(episodes_.front().start_s) : Json(nullptr);
-  return j;
+  c.first_s = episodes_.front().start_s;
+  return c;
 }
 
 }  // namespace zerog

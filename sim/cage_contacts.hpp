@@ -6,6 +6,7 @@
 // ArmRig::kBase on: base, links, fingers).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,33 @@
 #include "sim/scene/scene.hpp"
 
 namespace zerog {
+
+// contact.* of summary.json: the episodes' count, peak force, impulse |sum of impulses|,
+// rebounds and first start (nulls without a probe or an arm, and but for the count without a
+// contact). With a probe or an arm the trial adds the contact's energy: the real cage's, and in
+// the emulated trial the virtual body's and the emulator's injection (null before the release).
+struct ContactSummary {
+  std::optional<std::int64_t> count;
+  std::optional<double> peak_force_N, impulse_Ns;
+  std::optional<std::int64_t> rebounds;
+  std::optional<double> first_s;
+  std::optional<double> energy_real_J;  // left out when empty
+  bool emulated_energy{false};          // energy_virtual_J and energy_injected_J are written
+  std::optional<double> energy_virtual_J, energy_injected_J;
+};
+
+template <class A>
+void Visit(A& a, ContactSummary& s) {
+  a.Field("count", s.count);
+  a.Field("peak_force_N", s.peak_force_N);
+  a.Field("impulse_Ns", s.impulse_Ns);
+  a.Field("rebounds", s.rebounds);
+  a.Field("first_s", s.first_s);
+  if (s.energy_real_J) a.Field("energy_real_J", s.energy_real_J);
+  if (!s.emulated_energy) return;
+  a.Field("energy_virtual_J", s.energy_virtual_J);
+  a.Field("energy_injected_J", s.energy_injected_J);
+}
 
 class CageContacts {
  public:
@@ -64,7 +92,7 @@ class CageContacts {
   const Eigen::Isometry3d& X_CF() const { return X_CF_; }
 
   // Episode bookkeeping after each step of dt: contact events (then the actors' phase events).
-  void Account(double t_s, double dt_s, std::vector<Json>& events);
+  void Account(double t_s, double dt_s, std::vector<ContactRecord>& events);
 
   struct Episode {
     double start_s{0.0}, end_s{-1.0};
@@ -72,8 +100,8 @@ class CageContacts {
     Vec3 impulse_Ns{Vec3::Zero()};
   };
   const std::vector<Episode>& episodes() const { return episodes_; }
-  // contact.* of the summary (nulls where no contact happened).
-  Json Summary() const;
+  // contact.* of the summary (nulls where no contact happened), without the energy figures.
+  ContactSummary Summary() const;
 
  private:
   ContactSpec spec_;

@@ -181,47 +181,45 @@ std::optional<std::string> FaultInjector::Unrecovered(bool has_virtual,
   return std::nullopt;
 }
 
-Json FaultInjector::Summary(Outcome ended, bool has_virtual, const Vec3& phantom_v_W) const {
-  Json list = Json::array();
+// What followed a fault, in one word: how the trial ended matters more than the fault's own
+// figure.
+std::string FaultInjector::Followed(const FaultRun& f, Outcome ended) {
+  if (!f.started) return "not reached";
+  if (ended == Outcome::kDiverged) return "diverged";
+  if (ended == Outcome::kCrashed) return "crashed";
+  if (f.recovered_s) return "recovered";
+  if (ended == Outcome::kAborted) return "aborted";
+  if (!f.assessed) return "not assessed";
+  return "not recovered";
+}
+
+std::vector<FaultSummary> FaultInjector::Summary(Outcome ended, bool has_virtual,
+                                                 const Vec3& phantom_v_W) const {
+  std::vector<FaultSummary> list;
   for (const FaultRun& f : faults_) {
     const FaultSpec& x = f.spec;
-    Json j;
-    j["type"] = x.TypeName();
-    j["target"] = x.Target();
-    j["t_s"] = *x.t_s;
-    j["duration_s"] = x.duration_s ? Json(*x.duration_s) : Json(nullptr);
-    if (x.thrust_fraction) j["thrust_fraction"] = *x.thrust_fraction;
-    if (x.type == FaultType::kServoStall) j["mode"] = x.mode == StallMode::kLimp ? "limp" : "hold";
-    if (x.force_N) j["force_N"] = *x.force_N;
-    if (x.torque_Nm) j["torque_Nm"] = *x.torque_Nm;
-    j["took_effect"] = f.started;
-    j["peak_pos_err_m"] = f.started && f.assessed ? Json(f.peak_pos_err_m) : Json(nullptr);
-    j["final_pos_err_m"] = f.started && f.assessed ? Json(f.last_pos_err_m) : Json(nullptr);
-    j["peak_servo_err_deg"] =
-        x.type == FaultType::kServoStall && f.started ? Json(f.peak_servo_err_deg) : Json(nullptr);
-    j["phantom_dv_m_s"] = x.type == FaultType::kFtBias && f.started && has_virtual
-                              ? Json((phantom_v_W - f.phantom_v0_W).norm())
-                              : Json(nullptr);
-    j["recovered"] = f.started && f.assessed ? Json(f.recovered_s.has_value()) : Json(nullptr);
-    j["recovered_s"] = f.recovered_s ? Json(*f.recovered_s) : Json(nullptr);
-    // What followed, in one word: how the trial ended matters more than the fault's own figure.
-    std::string outcome;
-    if (!f.started) {
-      outcome = "not reached";
-    } else if (ended == Outcome::kDiverged) {
-      outcome = "diverged";
-    } else if (ended == Outcome::kCrashed) {
-      outcome = "crashed";
-    } else if (f.recovered_s) {
-      outcome = "recovered";
-    } else if (ended == Outcome::kAborted) {
-      outcome = "aborted";
-    } else if (!f.assessed) {
-      outcome = "not assessed";
-    } else {
-      outcome = "not recovered";
+    FaultSummary j;
+    j.type = *x.type;
+    j.target = x.Target();
+    j.t_s = *x.t_s;
+    j.duration_s = x.duration_s;
+    j.thrust_fraction = x.thrust_fraction;
+    if (x.type == FaultType::kServoStall) j.mode = x.mode.value_or(StallMode::kHold);
+    j.force_N = x.force_N;
+    j.torque_Nm = x.torque_Nm;
+    j.took_effect = f.started;
+    const bool assessed = f.started && f.assessed;
+    if (assessed) {
+      j.peak_pos_err_m = f.peak_pos_err_m;
+      j.final_pos_err_m = f.last_pos_err_m;
+      j.recovered = f.recovered_s.has_value();
     }
-    j["outcome"] = outcome;
+    if (x.type == FaultType::kServoStall && f.started) j.peak_servo_err_deg = f.peak_servo_err_deg;
+    if (x.type == FaultType::kFtBias && f.started && has_virtual) {
+      j.phantom_dv_m_s = (phantom_v_W - f.phantom_v0_W).norm();
+    }
+    j.recovered_s = f.recovered_s;
+    j.outcome = Followed(f, ended);
     list.push_back(j);
   }
   return list;

@@ -21,6 +21,44 @@
 
 namespace zerog {
 
+// One entry of faults[] in summary.json: the fault as the scene gave it (thrust_fraction, mode,
+// force_N and torque_Nm only where they apply), whether it took effect, the vehicle's errors
+// after it and its recovery (null where they were not assessed), and what followed in a word.
+struct FaultSummary {
+  FaultType type{FaultType::kRotorLoss};
+  std::string target;
+  double t_s{0.0};
+  std::optional<double> duration_s;
+  std::optional<double> thrust_fraction;  // left out when empty, as are the three below
+  std::optional<StallMode> mode;
+  std::optional<std::array<double, 3>> force_N, torque_Nm;
+  bool took_effect{false};
+  std::optional<double> peak_pos_err_m, final_pos_err_m, peak_servo_err_deg, phantom_dv_m_s;
+  std::optional<bool> recovered;
+  std::optional<double> recovered_s;
+  std::string outcome;  // "recovered", "not recovered", "diverged", …
+};
+
+template <class A>
+void Visit(A& a, FaultSummary& s) {
+  a.Enum("type", s.type, kFaultTypeNames);
+  a.Field("target", s.target);
+  a.Field("t_s", s.t_s);
+  a.Field("duration_s", s.duration_s);
+  if (s.thrust_fraction) a.Field("thrust_fraction", *s.thrust_fraction);
+  if (s.mode) a.Enum("mode", *s.mode, kStallModeNames);
+  if (s.force_N) a.Field("force_N", *s.force_N);
+  if (s.torque_Nm) a.Field("torque_Nm", *s.torque_Nm);
+  a.Field("took_effect", s.took_effect);
+  a.Field("peak_pos_err_m", s.peak_pos_err_m);
+  a.Field("final_pos_err_m", s.final_pos_err_m);
+  a.Field("peak_servo_err_deg", s.peak_servo_err_deg);
+  a.Field("phantom_dv_m_s", s.phantom_dv_m_s);
+  a.Field("recovered", s.recovered);
+  a.Field("recovered_s", s.recovered_s);
+  a.Field("outcome", s.outcome);
+}
+
 class FaultInjector {
  public:
   FaultInjector(const std::vector<FaultSpec>& faults, const FaultRecoverySpec& recovery,
@@ -52,7 +90,7 @@ class FaultInjector {
   // has_virtual: the virtual body exists (an F/T bias is judged by its phantom velocity).
   std::optional<std::string> Unrecovered(bool has_virtual, const Vec3& phantom_v_W) const;
   // faults[] of the summary; `ended`: how the trial ended.
-  Json Summary(Outcome ended, bool has_virtual, const Vec3& phantom_v_W) const;
+  std::vector<FaultSummary> Summary(Outcome ended, bool has_virtual, const Vec3& phantom_v_W) const;
 
  private:
   struct FaultRun {
@@ -65,6 +103,7 @@ class FaultInjector {
     bool assessed{false};  // a position reference was in force after the fault ended
     Vec3 phantom_v0_W{Vec3::Zero()};
   };
+  static std::string Followed(const FaultRun& f, Outcome ended);
 
   FaultRecoverySpec recovery_;
   double dt_s_;

@@ -87,12 +87,4 @@ std::vector<FeasibilityNote> CheckFeasibility(const SceneSpec& scene) {
   return out;
 }
 
-Json FeasibilityJson(const std::vector<FeasibilityNote>& notes) {
-  Json a = Json::array();
-  for (const FeasibilityNote& n : notes) {
-    a.push_back({{"what", n.what}, {"warning", n.warning}, {"text", n.text}});
-  }
-  return a;
-}
-
 }  // namespace zerog

@@ -20,6 +20,14 @@ struct FeasibilityNote {
   std::string text;     // the sentence, with the numbers
 };
 
+// feasibility[] of an emulated trial's summary.json.
+template <class A>
+void Visit(A& a, FeasibilityNote& n) {
+  a.Field("what", n.what);
+  a.Field("warning", n.warning);
+  a.Field("text", n.text);
+}
+
 // Target mass over vehicle mass the emulation is validated for: measured with probe_impact
 // (0.1 m/s strike, 1e3 N/m) and capture_static in --mode both at 0.2, 0.45, 0.9, 1.8, 3.6, 10
 // and 100 kg (docs/verdicts.md): from 0.9 to 1.8 kg the rotors stay out of sustained
@@ -28,6 +36,5 @@ constexpr double kValidatedMassRatioLow = 1.0;
 constexpr double kValidatedMassRatioHigh = 2.0;
 
 std::vector<FeasibilityNote> CheckFeasibility(const SceneSpec& scene);
-Json FeasibilityJson(const std::vector<FeasibilityNote>& notes);
 
 }  // namespace zerog

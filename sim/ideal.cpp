@@ -157,17 +157,16 @@ void IdealTrial::Log() {
 Json IdealTrial::Run() {
   while (Step()) {
   }
-  Json j = SummaryHead();
-  j["release_s"] = release_s_;
+  IdealSummary& s = summary_;
+  s.head = Head();
+  s.release_s = release_s_;
   // How well the reference's integrator keeps the invariants of torque-free motion, counted
   // from the release until the first contact.
-  j["ideal"] = {{"angular_momentum_drift_rel", max_h_drift_},
-                {"kinetic_energy_drift_rel", max_t_drift_}};
-  j["contact"] = contacts_.Summary();
-  if (actors().any()) j["contact"]["energy_real_J"] = energy_J_;
-  j["capture"] = actors().CaptureSummary();
-  Finish(j);
-  return j;
+  s.ideal = {max_h_drift_, max_t_drift_};
+  s.contact = contacts_.Summary();
+  if (actors().any()) s.contact.energy_real_J = energy_J_;
+  s.capture = actors().Capture();
+  return Finish(s);
 }
 
 PoseComparison CompareCageLogs(const std::vector<CageSample>& a, const std::vector<CageSample>& b,

@@ -36,6 +36,8 @@ class IdealTrial : public TrialBase {
 
   bool Step() override;
   Json Run() override;
+  // summary.json as Run wrote it.
+  const IdealSummary& summary() const { return summary_; }
 
   double release_s() const { return release_s_; }
   FreeBodyState state() const;
@@ -54,6 +56,7 @@ class IdealTrial : public TrialBase {
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};
+  IdealSummary summary_;
 };
 
 // Cage pose error between two logs sampled at the same instants, over [from_s, to_s).

@@ -441,70 +441,57 @@ Json Trial::Run() {
   // Close what is still open at the end.
   metrics_.Close(time_s(), drone_->State(), refs_);
   FinalStatus();
-  const Json summary = Summary();
-  Finish(summary);
-  return summary;
+  summary_ = Summary();
+  return Finish(summary_);
 }
 
-Json Trial::Summary() const {
-  Json j = SummaryHead();
-  j["success"] = Success(status_, actors());
-  j["feasibility"] = FeasibilityJson(CheckFeasibility(scene_));
-  j["tracking"] = metrics_.TrackingSummary();
-  j["thrust"] = metrics_.ThrustSummary();
-  auto opt = [](const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); };
-  j["cage"] = {{"pos_err_rms_m", opt(emulator_.cage_pos_err_rms_m())},
-               {"att_err_rms_deg", opt(emulator_.cage_att_err_rms_deg())}};
-  const bool released = emulator_.released();
+ContactSummary Trial::ContactFigures() const {
+  ContactSummary c = contacts_.Summary();
+  if (!actors().any()) return c;
   const ZeroGEmulator& em = emulator_;
-  j["contact"] = contacts_.Summary();
-  if (actors().any()) {
-    j["contact"]["energy_real_J"] = em.energy_real_J();
-    j["contact"]["energy_virtual_J"] = released ? Json(em.energy_virtual_J()) : Json(nullptr);
-    j["contact"]["energy_injected_J"] =
-        released ? Json(em.energy_virtual_J() - em.energy_real_J() - em.dissipated_J())
-                 : Json(nullptr);
+  c.energy_real_J = em.energy_real_J();
+  c.emulated_energy = true;
+  if (em.released()) {
+    c.energy_virtual_J = em.energy_virtual_J();
+    c.energy_injected_J = em.energy_virtual_J() - em.energy_real_J() - em.dissipated_J();
   }
-  j["passivity"] = released && actors().any()
-                       ? Json{{"control", scene_.emulation.passivity_control},
-                              {"created_J", em.created_J()},
-                              {"dissipated_J", em.dissipated_J()},
-                              {"observer_J", em.observer_J()}}
-                       : Json(nullptr);
-  j["capture"] = actors().CaptureSummary();
-  j["saturation"] = metrics_.SaturationSummary();
-  if (released) {
-    Json v = Json::array();
-    for (const auto& x : em.violations()) {
-      v.push_back({{"what", x.what},
-                   {"first_s", x.first_s},
-                   {"duration_s", x.duration_s},
-                   {"worst", x.worst},
-                   {"limit", x.limit},
-                   {"unit", x.unit}});
-    }
-    j["envelope"] = {{"ok", em.violations().empty()}, {"violations", v}};
-  } else {
-    j["envelope"] = {{"ok", nullptr}, {"violations", nullptr}};
-  }
-  if (released) {
-    j["fidelity"] = verdict_.ToJson();
-    j["fidelity"].update(fidelity_.Figures());
-  } else {
-    j["fidelity"] = nullptr;  // nothing was emulated
-  }
-  j["faults"] = faults_.Summary(status_.outcome, released, em.phantom_v_W());
-  const FaultRecoverySpec& rc = scene_.fault_recovery;
-  j["fault_recovery"] = {{"pos_err_m", rc.pos_err_m},
-                         {"servo_err_deg", rc.servo_err_deg},
-                         {"hold_s", rc.hold_s},
-                         {"phantom_dv_m_s", rc.phantom_dv_m_s}};
+  return c;
+}
+
+EnvelopeSummary Trial::Envelope() const {
+  if (!emulator_.released()) return {};
+  return {emulator_.violations().empty(), emulator_.violations()};
+}
+
+std::optional<PassivitySummary> Trial::Passivity() const {
+  if (!emulator_.released() || !actors().any()) return std::nullopt;
+  const ZeroGEmulator& em = emulator_;
+  return PassivitySummary{scene_.emulation.passivity_control, em.created_J(), em.dissipated_J(),
+                          em.observer_J()};
+}
+
+TrialSummary Trial::Summary() const {
+  TrialSummary s;
+  s.head = Head();
+  s.success = Success(status_, actors());
+  s.feasibility = CheckFeasibility(scene_);
+  s.tracking = metrics_.Tracking();
+  s.thrust = metrics_.Thrust();
+  s.cage = {emulator_.cage_pos_err_rms_m(), emulator_.cage_att_err_rms_deg()};
+  s.contact = ContactFigures();
+  s.passivity = Passivity();
+  s.capture = actors().Capture();
+  s.saturation = metrics_.Saturation();
+  s.envelope = Envelope();
+  if (emulator_.released()) s.fidelity = TrialFidelity{verdict_, fidelity_.Figures()};
+  s.faults = faults_.Summary(status_.outcome, emulator_.released(), emulator_.phantom_v_W());
+  s.fault_recovery = scene_.fault_recovery;
   // How close the runaway-energy check came to firing: the largest excess of the vehicle's
   // mechanical energy over its initial value plus the work put in (≤ 0 but for round-off when
   // the accounting is right; the check fires at 1 J + 5 % of the input), and that input.
-  j["guard"] = {{"energy_excess_max_J", step_ > 0 ? Json(energy_excess_max_J_) : Json(nullptr)},
-                {"energy_input_J", energy_in_J_}};
-  return j;
+  if (step_ > 0) s.guard.energy_excess_max_J = energy_excess_max_J_;
+  s.guard.energy_input_J = energy_in_J_;
+  return s;
 }
 
 }  // namespace zerog

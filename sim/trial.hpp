@@ -50,7 +50,9 @@ class Trial : public TrialBase {
 
   bool Step() override;
   Json Run() override;
-  Json Summary() const;
+  // summary.json as it stands now (Run writes it at the end), and as Run wrote it.
+  TrialSummary Summary() const;
+  const TrialSummary& summary() const { return summary_; }
 
   bool crashed() const { return status_.outcome == Outcome::kCrashed; }
   DroneState state() const { return drone_->State(); }
@@ -88,6 +90,10 @@ class Trial : public TrialBase {
   // violation, else ok.
   void FinalStatus();
   void EnvelopeEvents();
+  // Parts of the summary: contact.* with the emulator's energy, envelope.*, passivity.*.
+  ContactSummary ContactFigures() const;
+  EnvelopeSummary Envelope() const;
+  std::optional<PassivitySummary> Passivity() const;
 
   std::unique_ptr<World> world_;
   std::unique_ptr<DroneBody> drone_;
@@ -102,6 +108,7 @@ class Trial : public TrialBase {
   std::unique_ptr<ScriptRunner> script_;
   FidelityMonitor fidelity_;
   FidelityVerdict verdict_;  // decided at the end of Run
+  TrialSummary summary_;     // written at the end of Run
 
   EventSink sink_;  // the parts' events, to events.jsonl
   References refs_;

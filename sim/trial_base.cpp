@@ -1,6 +1,7 @@
 #include "sim/trial_base.hpp"
 
 #include <cmath>
+#include <variant>
 
 #include "sim/ideal.hpp"
 #include "sim/trial.hpp"
@@ -73,9 +74,9 @@ void TrialBase::Diverged() {
 }
 
 void TrialBase::AccountContacts() {
-  std::vector<Json> events;
+  std::vector<ContactRecord> events;
   contacts_.Account(time_s(), dt_s_, events);
-  for (auto& e : events) Event(std::move(e));
+  for (const ContactRecord& e : events) std::visit([this](const auto& x) { Record(x); }, e);
   const std::string& why = actors().abort_reason();
   if (why.empty() || !status_.ok()) return;
   // An abort once the target is held is not a failed approach: say so.
@@ -88,20 +89,20 @@ void TrialBase::LogCage(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, cons
   cage_log_.push_back({time_s(), p_W, q_WC, v_W, w_W});
 }
 
-Json TrialBase::SummaryHead() const {
-  Json j;
-  j["status"] = status();
-  j["mode"] = RunModeName(mode_);
-  j["scene"] = scene_.name;
-  j["seed"] = scene_.seed;
-  j["sim_time_s"] = time_s();
-  j["wall_time_s"] =
+SummaryHead TrialBase::Head() const {
+  SummaryHead h;
+  h.status = status();
+  h.mode = mode_;
+  h.scene = scene_.name;
+  h.seed = scene_.seed;
+  h.sim_time_s = time_s();
+  h.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-  j["steps"] = step_;
-  return j;
+  h.steps = step_;
+  return h;
 }
 
-void TrialBase::Finish(const Json& summary) {
+void TrialBase::WriteEnd(const Json& summary) {
   if (!writer_) return;
   Event({{"t_s", time_s()}, {"type", "end"}, {"status", status()}});
   writer_->WriteSummary(summary);

@@ -19,15 +19,10 @@
 #include "sim/recorder.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene/scene.hpp"
+#include "sim/summary_archive.hpp"
+#include "sim/trial_summary.hpp"
 
 namespace zerog {
-
-// Which body stands for the target: the drone emulating it, the ideal free body, or both side by
-// side (sim/run.hpp).
-enum class RunMode { kEmulated, kIdeal, kBoth };
-inline const EnumNames<RunMode> kRunModeNames = {
-    {"emulated", RunMode::kEmulated}, {"ideal", RunMode::kIdeal}, {"both", RunMode::kBoth}};
-const char* RunModeName(RunMode mode);
 
 // The cage's state at one log tick (world frame), for comparisons between trials.
 struct CageSample {
@@ -46,7 +41,8 @@ class TrialBase {
 
   // Advances one tick. Returns false once the trial has ended (duration reached, or stopped).
   virtual bool Step() = 0;
-  // Steps to the end and writes summary.json. Returns the summary.
+  // Steps to the end and writes summary.json. Returns the summary as written (the typed one:
+  // Trial::summary(), IdealTrial::summary()).
   virtual Json Run() = 0;
 
   RunMode mode() const { return mode_; }
@@ -67,6 +63,11 @@ class TrialBase {
             const std::optional<std::filesystem::path>& out_dir);
 
   void Event(Json e);
+  // A typed event, visited into JSON here (sim/summary_archive.hpp).
+  template <class E>
+  void Record(const E& e) {
+    if (writer_) writer_->WriteEvent(JsonWriter::Write(e));
+  }
   // Ends the trial with an outcome (the first that ends it stands).
   void End(Outcome outcome, std::string reason);
   bool ended() const { return !status_.ok() && status_.outcome != Outcome::kEnvelope; }
@@ -77,9 +78,14 @@ class TrialBase {
   // A cage sample for the log (the quaternion's sign kept continuous).
   void LogCage(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, const Vec3& w_W);
   // summary.json's first fields: status, mode, scene, seed, sim_time_s, wall_time_s, steps.
-  Json SummaryHead() const;
-  // The end event and summary.json.
-  void Finish(const Json& summary);
+  SummaryHead Head() const;
+  // The end event and summary.json; returns the summary as written.
+  template <class S>
+  Json Finish(const S& summary) {
+    Json j = JsonWriter::Write(summary);
+    WriteEnd(j);
+    return j;
+  }
 
   SceneSpec scene_;
   RunMode mode_;
@@ -94,6 +100,9 @@ class TrialBase {
   TrialStatus status_;
   std::vector<CageSample> cage_log_;
   std::chrono::steady_clock::time_point wall_start_;
+
+ private:
+  void WriteEnd(const Json& summary);
 };
 
 // Whether a trial succeeded as an experiment: it ran to its end with status ok (faithful,

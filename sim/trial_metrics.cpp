@@ -8,9 +8,7 @@ namespace zerog {
 
 namespace {
 
-Json OrNull(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
-
-Json MeanOrNull(const std::vector<std::optional<double>>& v) {
+std::optional<double> MeanOrNull(const std::vector<std::optional<double>>& v) {
   double sum = 0.0;
   int n = 0;
   for (const auto& x : v) {
@@ -20,14 +18,8 @@ Json MeanOrNull(const std::vector<std::optional<double>>& v) {
     }
   }
   // A step that never settled makes the mean meaningless: null, and the list shows which.
-  if (n == 0 || n != static_cast<int>(v.size())) return nullptr;
+  if (n == 0 || n != static_cast<int>(v.size())) return std::nullopt;
   return sum / n;
-}
-
-Json List(const std::vector<std::optional<double>>& v) {
-  Json a = Json::array();
-  for (const auto& x : v) a.push_back(OrNull(x));
-  return a;
 }
 
 }  // namespace
@@ -180,52 +172,49 @@ void TrialMetrics::Close(double t_s, const DroneState& s, const References& refs
   CloseOpenLoopSegment();
 }
 
-Json TrialMetrics::TrackingSummary() const {
-  Json tr;
-  auto mean_deg = [&](int i) -> Json {
-    return att_samples_ ? Json(RadToDeg(att_err_sum_rad_[i] / static_cast<double>(att_samples_)))
-                        : Json(nullptr);
+TrackingSummary TrialMetrics::Tracking() const {
+  TrackingSummary tr;
+  auto mean_deg = [](const double* sum_rad, std::int64_t n, int i) -> std::optional<double> {
+    if (n == 0) return std::nullopt;
+    return RadToDeg(sum_rad[i] / static_cast<double>(n));
   };
-  tr["roll_err_mean_deg"] = mean_deg(0);
-  tr["pitch_err_mean_deg"] = mean_deg(1);
-  tr["yaw_err_mean_deg"] = mean_deg(2);
-  auto move_deg = [&](int i) -> Json {
-    return move_samples_ ? Json(RadToDeg(move_err_sum_rad_[i] / static_cast<double>(move_samples_)))
-                         : Json(nullptr);
-  };
-  tr["cage_move_roll_err_mean_deg"] = move_deg(0);
-  tr["cage_move_pitch_err_mean_deg"] = move_deg(1);
-  tr["cage_move_yaw_err_mean_deg"] = move_deg(2);
-  tr["roll_settle_s"] = MeanOrNull(roll_settle_);
-  tr["pitch_settle_s"] = MeanOrNull(pitch_settle_);
-  tr["roll_settle_each_s"] = List(roll_settle_);
-  tr["pitch_settle_each_s"] = List(pitch_settle_);
-  tr["pos_err_rms_m"] = pos_samples_
-                            ? Json(std::sqrt(pos_err_sq_sum_ / static_cast<double>(pos_samples_)))
-                            : Json(nullptr);
-  tr["pos_settle_s"] = MeanOrNull(pos_settle_);
-  tr["pos_settle_each_s"] = List(pos_settle_);
-  tr["pos_steady_err_m"] =
-      pos_steady_err_.empty()
-          ? Json(nullptr)
-          : Json(*std::max_element(pos_steady_err_.begin(), pos_steady_err_.end()));
+  tr.roll_err_mean_deg = mean_deg(att_err_sum_rad_, att_samples_, 0);
+  tr.pitch_err_mean_deg = mean_deg(att_err_sum_rad_, att_samples_, 1);
+  tr.yaw_err_mean_deg = mean_deg(att_err_sum_rad_, att_samples_, 2);
+  tr.cage_move_roll_err_mean_deg = mean_deg(move_err_sum_rad_, move_samples_, 0);
+  tr.cage_move_pitch_err_mean_deg = mean_deg(move_err_sum_rad_, move_samples_, 1);
+  tr.cage_move_yaw_err_mean_deg = mean_deg(move_err_sum_rad_, move_samples_, 2);
+  tr.roll_settle_s = MeanOrNull(roll_settle_);
+  tr.pitch_settle_s = MeanOrNull(pitch_settle_);
+  tr.roll_settle_each_s = roll_settle_;
+  tr.pitch_settle_each_s = pitch_settle_;
+  if (pos_samples_)
+    tr.pos_err_rms_m = std::sqrt(pos_err_sq_sum_ / static_cast<double>(pos_samples_));
+  tr.pos_settle_s = MeanOrNull(pos_settle_);
+  tr.pos_settle_each_s = pos_settle_;
+  if (!pos_steady_err_.empty()) {
+    tr.pos_steady_err_m = *std::max_element(pos_steady_err_.begin(), pos_steady_err_.end());
+  }
   return tr;
 }
 
-Json TrialMetrics::ThrustSummary() const {
-  Json th;
-  th["throttle"] = steady_throttle_.empty() ? Json(nullptr) : Json(steady_throttle_);
-  th["steady_N"] = steady_thrust_.empty() ? Json(nullptr) : Json(steady_thrust_);
-  Json rise = Json::array();
-  for (double r : rise_63_) rise.push_back(std::isnan(r) ? Json(nullptr) : Json(r));
-  th["rise_63_s"] = rise_63_.empty() ? Json(nullptr) : rise;
+ThrustSummary TrialMetrics::Thrust() const {
+  ThrustSummary th;
+  if (!steady_throttle_.empty()) th.throttle = steady_throttle_;
+  if (!steady_thrust_.empty()) th.steady_N = steady_thrust_;
+  if (!rise_63_.empty()) {
+    th.rise_63_s.emplace();
+    for (double r : rise_63_) {
+      th.rise_63_s->push_back(std::isnan(r) ? std::nullopt : std::optional<double>(r));
+    }
+  }
   return th;
 }
 
-Json TrialMetrics::SaturationSummary() const {
-  return {{"motor_s", static_cast<double>(motor_sat_steps_) * dt_s_},
-          {"motor_airborne_s", static_cast<double>(motor_sat_airborne_steps_) * dt_s_},
-          {"servo_s", static_cast<double>(servo_sat_steps_) * dt_s_}};
+SaturationSummary TrialMetrics::Saturation() const {
+  return {static_cast<double>(motor_sat_steps_) * dt_s_,
+          static_cast<double>(motor_sat_airborne_steps_) * dt_s_,
+          static_cast<double>(servo_sat_steps_) * dt_s_};
 }
 
 }  // namespace zerog

@@ -16,6 +16,65 @@
 
 namespace zerog {
 
+// tracking.* of summary.json: attitude errors (mean, over the trial and during cage moves),
+// the settling time of every setpoint step (null: never settled; the mean null if one did
+// not), the RMS and steady-state position errors. Null where the trial had no such samples.
+struct TrackingSummary {
+  std::optional<double> roll_err_mean_deg, pitch_err_mean_deg, yaw_err_mean_deg;
+  std::optional<double> cage_move_roll_err_mean_deg, cage_move_pitch_err_mean_deg,
+      cage_move_yaw_err_mean_deg;
+  std::optional<double> roll_settle_s, pitch_settle_s;
+  std::vector<std::optional<double>> roll_settle_each_s, pitch_settle_each_s;
+  std::optional<double> pos_err_rms_m, pos_settle_s;
+  std::vector<std::optional<double>> pos_settle_each_s;
+  std::optional<double> pos_steady_err_m;
+};
+
+template <class A>
+void Visit(A& a, TrackingSummary& s) {
+  a.Field("roll_err_mean_deg", s.roll_err_mean_deg);
+  a.Field("pitch_err_mean_deg", s.pitch_err_mean_deg);
+  a.Field("yaw_err_mean_deg", s.yaw_err_mean_deg);
+  a.Field("cage_move_roll_err_mean_deg", s.cage_move_roll_err_mean_deg);
+  a.Field("cage_move_pitch_err_mean_deg", s.cage_move_pitch_err_mean_deg);
+  a.Field("cage_move_yaw_err_mean_deg", s.cage_move_yaw_err_mean_deg);
+  a.Field("roll_settle_s", s.roll_settle_s);
+  a.Field("pitch_settle_s", s.pitch_settle_s);
+  a.Field("roll_settle_each_s", s.roll_settle_each_s);
+  a.Field("pitch_settle_each_s", s.pitch_settle_each_s);
+  a.Field("pos_err_rms_m", s.pos_err_rms_m);
+  a.Field("pos_settle_s", s.pos_settle_s);
+  a.Field("pos_settle_each_s", s.pos_settle_each_s);
+  a.Field("pos_steady_err_m", s.pos_steady_err_m);
+}
+
+// thrust.* of summary.json: each open-loop segment's throttle, steady thrust and 63 % rise time
+// (null for a segment too short to rise); null lists without segments.
+struct ThrustSummary {
+  std::optional<std::vector<double>> throttle, steady_N;
+  std::optional<std::vector<std::optional<double>>> rise_63_s;
+};
+
+template <class A>
+void Visit(A& a, ThrustSummary& s) {
+  a.Field("throttle", s.throttle);
+  a.Field("steady_N", s.steady_N);
+  a.Field("rise_63_s", s.rise_63_s);
+}
+
+// saturation.* of summary.json: time with the motors saturated (in all, and airborne) and with
+// a servo saturated.
+struct SaturationSummary {
+  double motor_s{0.0}, motor_airborne_s{0.0}, servo_s{0.0};
+};
+
+template <class A>
+void Visit(A& a, SaturationSummary& s) {
+  a.Field("motor_s", s.motor_s);
+  a.Field("motor_airborne_s", s.motor_airborne_s);
+  a.Field("servo_s", s.servo_s);
+}
+
 class TrialMetrics {
  public:
   TrialMetrics(const MetricsSpec& spec, double cage_radius_m, double dt_s)
@@ -39,9 +98,9 @@ class TrialMetrics {
   // Closes what is still open at the end (refs: the references in force).
   void Close(double t_s, const DroneState& s, const References& refs);
 
-  Json TrackingSummary() const;
-  Json ThrustSummary() const;
-  Json SaturationSummary() const;
+  TrackingSummary Tracking() const;
+  ThrustSummary Thrust() const;
+  SaturationSummary Saturation() const;
 
  private:
   struct StepTracker {  // settling of one setpoint step

@@ -4,25 +4,15 @@
 #include <sstream>
 
 #include "core/rotation.hpp"
+#include "sim/summary_archive.hpp"
 
 namespace zerog {
-
-Json FidelityReason::ToJson() const {
-  return {{"what", what}, {"value", value}, {"limit", limit},
-          {"unit", unit}, {"t_s", t_s},     {"reason", text}};
-}
 
 std::string FidelityVerdict::Summary() const {
   if (reasons.empty()) return std::string();
   std::string s = reasons.front().text;
   if (reasons.size() > 1) s += " (and " + std::to_string(reasons.size() - 1) + " more)";
   return s;
-}
-
-Json FidelityVerdict::ToJson() const {
-  Json r = Json::array();
-  for (const FidelityReason& x : reasons) r.push_back(x.ToJson());
-  return {{"faithful", faithful}, {"reasons", r}};
 }
 
 std::optional<double> FidelityMonitor::Window::pos_rms() const {
@@ -38,12 +28,7 @@ void FidelityMonitor::Check(double t_s, bool now, std::optional<double>& first, 
                             double value, double limit, const char* unit, const EventSink& event) {
   if (!now || first) return;
   first = t_s;
-  event({{"t_s", t_s},
-         {"type", "fidelity"},
-         {"what", what},
-         {"value", value},
-         {"limit", limit},
-         {"unit", unit}});
+  event(JsonWriter::Write(FidelityEvent{t_s, what, value, limit, unit, std::string()}));
 }
 
 void FidelityMonitor::TrackWindow(Window& w, const char* name, double t_s, double dt_s,
@@ -121,14 +106,9 @@ FidelityVerdict FidelityMonitor::Verdict(const std::vector<FidelityReason>& extr
   return v;
 }
 
-Json FidelityMonitor::Figures() const {
-  auto opt = [](const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); };
-  return {{"energy_injected_J", energy_injected_J_},
-          {"pre_contact_tracking_pos_err_rms_m", opt(pre_.pos_rms())},
-          {"pre_contact_tracking_att_err_rms_deg", opt(pre_.att_rms_deg())},
-          {"contact_tracking_pos_err_rms_m", opt(contact_.pos_rms())},
-          {"contact_tracking_att_err_rms_deg", opt(contact_.att_rms_deg())},
-          {"saturation_s", saturation_s_}};
+FidelityFigures FidelityMonitor::Figures() const {
+  return {energy_injected_J_, pre_.pos_rms(),         pre_.att_rms_deg(),
+          contact_.pos_rms(), contact_.att_rms_deg(), saturation_s_};
 }
 
 }  // namespace zerog

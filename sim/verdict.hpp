@@ -68,16 +68,82 @@ struct FidelityReason {
   std::string unit;
   double t_s{0.0};   // when it was first exceeded (or the end of its window)
   std::string text;  // "the emulator injected 19.3 mJ (limit 2 mJ)"
-  Json ToJson() const;
 };
+
+template <class A>
+void Visit(A& a, FidelityReason& r) {
+  a.Field("what", r.what);
+  a.Field("value", r.value);
+  a.Field("limit", r.limit);
+  a.Field("unit", r.unit);
+  a.Field("t_s", r.t_s);
+  a.Field("reason", r.text);
+}
+
+// A tolerance first exceeded (type "fidelity" in events.jsonl): while the trial runs, the
+// monitor's; at the end of --mode both, the comparison's, with its sentence.
+struct FidelityEvent {
+  double t_s{0.0};
+  std::string what;
+  double value{0.0}, limit{0.0};
+  std::string unit;
+  std::string reason;  // left out when empty
+};
+
+template <class A>
+void Visit(A& a, FidelityEvent& e) {
+  std::string type = "fidelity";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("what", e.what);
+  a.Field("value", e.value);
+  a.Field("limit", e.limit);
+  a.Field("unit", e.unit);
+  if (!e.reason.empty()) a.Field("reason", e.reason);
+}
 
 struct FidelityVerdict {
   bool faithful{true};
   std::vector<FidelityReason> reasons;
   // "unfaithful" status reason: the first reason, and how many more.
   std::string Summary() const;
-  Json ToJson() const;  // {"faithful": …, "reasons": [...]}
 };
+
+template <class A>
+void Visit(A& a, FidelityVerdict& v) {
+  a.Field("faithful", v.faithful);
+  a.List("reasons", v.reasons);
+}
+
+// The emulated trial's own fidelity figures (null: a window without samples).
+struct FidelityFigures {
+  double energy_injected_J{0.0};
+  std::optional<double> pre_contact_tracking_pos_err_rms_m, pre_contact_tracking_att_err_rms_deg;
+  std::optional<double> contact_tracking_pos_err_rms_m, contact_tracking_att_err_rms_deg;
+  double saturation_s{0.0};
+};
+
+template <class A>
+void Visit(A& a, FidelityFigures& f) {
+  a.Field("energy_injected_J", f.energy_injected_J);
+  a.Field("pre_contact_tracking_pos_err_rms_m", f.pre_contact_tracking_pos_err_rms_m);
+  a.Field("pre_contact_tracking_att_err_rms_deg", f.pre_contact_tracking_att_err_rms_deg);
+  a.Field("contact_tracking_pos_err_rms_m", f.contact_tracking_pos_err_rms_m);
+  a.Field("contact_tracking_att_err_rms_deg", f.contact_tracking_att_err_rms_deg);
+  a.Field("saturation_s", f.saturation_s);
+}
+
+// fidelity.* of an emulated trial's summary.json: the verdict, then the figures.
+struct TrialFidelity {
+  FidelityVerdict verdict;
+  FidelityFigures figures;
+};
+
+template <class A>
+void Visit(A& a, TrialFidelity& f) {
+  Visit(a, f.verdict);
+  Visit(a, f.figures);
+}
 
 // Follows an emulated trial step by step and decides its verdict at the end.
 class FidelityMonitor {
@@ -93,7 +159,7 @@ class FidelityMonitor {
   // The verdict at the end: the emulator's own figures, and `extra` reasons (the envelope).
   FidelityVerdict Verdict(const std::vector<FidelityReason>& extra) const;
   // Figures for summary.json (fidelity.*, emulated trial).
-  Json Figures() const;
+  FidelityFigures Figures() const;
 
  private:
   struct Window {

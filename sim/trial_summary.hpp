@@ -1,0 +1,277 @@
+// summary.json as typed records (docs/outputs.md lists every key): the emulated trial's
+// (TrialSummary), the ideal reference's (IdealSummary) and that of `--mode both` (BothSummary),
+// each made of the parts' own records (tracking, contact, capture, faults, the verdict, …).
+// The run's writer turns them into JSON through their Visit (sim/summary_archive.hpp); the
+// comparison of --mode both reads their fields.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/settings.hpp"
+#include "robot/zero_g_emulator.hpp"
+#include "sim/actors.hpp"
+#include "sim/cage_contacts.hpp"
+#include "sim/fault_injector.hpp"
+#include "sim/faults.hpp"
+#include "sim/feasibility.hpp"
+#include "sim/trial_metrics.hpp"
+#include "sim/verdict.hpp"
+
+namespace zerog {
+
+// Which body stands for the target: the drone emulating it, the ideal free body, or both side by
+// side (sim/run.hpp).
+enum class RunMode { kEmulated, kIdeal, kBoth };
+inline const EnumNames<RunMode> kRunModeNames = {
+    {"emulated", RunMode::kEmulated}, {"ideal", RunMode::kIdeal}, {"both", RunMode::kBoth}};
+const char* RunModeName(RunMode mode);
+
+// summary.json's first fields, in every mode.
+struct SummaryHead {
+  std::string status;  // TrialStatus::Text()
+  RunMode mode{RunMode::kEmulated};
+  std::string scene;
+  std::uint64_t seed{0};
+  double sim_time_s{0.0}, wall_time_s{0.0};
+  std::int64_t steps{0};
+};
+
+template <class A>
+void Visit(A& a, SummaryHead& s) {
+  a.Field("status", s.status);
+  a.Enum("mode", s.mode, kRunModeNames);
+  a.Field("scene", s.scene);
+  a.Field("seed", s.seed);
+  a.Field("sim_time_s", s.sim_time_s);
+  a.Field("wall_time_s", s.wall_time_s);
+  a.Field("steps", s.steps);
+}
+
+// cage.*: the cage against the virtual body it emulates, RMS over the trial (null before the
+// release).
+struct CageTracking {
+  std::optional<double> pos_err_rms_m, att_err_rms_deg;
+};
+
+template <class A>
+void Visit(A& a, CageTracking& s) {
+  a.Field("pos_err_rms_m", s.pos_err_rms_m);
+  a.Field("att_err_rms_deg", s.att_err_rms_deg);
+}
+
+// passivity.*: the passivity observer's books (written only after a release, with a contact).
+struct PassivitySummary {
+  bool control{false};
+  double created_J{0.0}, dissipated_J{0.0}, observer_J{0.0};
+};
+
+template <class A>
+void Visit(A& a, PassivitySummary& s) {
+  a.Field("control", s.control);
+  a.Field("created_J", s.created_J);
+  a.Field("dissipated_J", s.dissipated_J);
+  a.Field("observer_J", s.observer_J);
+}
+
+// envelope.violations[].
+template <class A>
+void Visit(A& a, EnvelopeViolation& v) {
+  a.Field("what", v.what);
+  a.Field("first_s", v.first_s);
+  a.Field("duration_s", v.duration_s);
+  a.Field("worst", v.worst);
+  a.Field("limit", v.limit);
+  a.Field("unit", v.unit);
+}
+
+// envelope.*: null before the release (nothing was emulated).
+struct EnvelopeSummary {
+  std::optional<bool> ok;
+  std::optional<std::vector<EnvelopeViolation>> violations;
+};
+
+template <class A>
+void Visit(A& a, EnvelopeSummary& s) {
+  a.Field("ok", s.ok);
+  a.List("violations", s.violations);
+}
+
+// guard.*: how close the runaway-energy check came to firing (sim/trial.cpp).
+struct GuardSummary {
+  std::optional<double> energy_excess_max_J;  // null before the first step
+  double energy_input_J{0.0};
+};
+
+template <class A>
+void Visit(A& a, GuardSummary& s) {
+  a.Field("energy_excess_max_J", s.energy_excess_max_J);
+  a.Field("energy_input_J", s.energy_input_J);
+}
+
+// The emulated trial's summary.json.
+struct TrialSummary {
+  SummaryHead head;
+  bool success{false};
+  std::vector<FeasibilityNote> feasibility;
+  TrackingSummary tracking;
+  ThrustSummary thrust;
+  CageTracking cage;
+  ContactSummary contact;
+  std::optional<PassivitySummary> passivity;
+  CaptureSummary capture;
+  SaturationSummary saturation;
+  EnvelopeSummary envelope;
+  std::optional<TrialFidelity> fidelity;  // null when nothing was emulated
+  std::vector<FaultSummary> faults;
+  FaultRecoverySpec fault_recovery;
+  GuardSummary guard;
+};
+
+template <class A>
+void Visit(A& a, TrialSummary& s) {
+  Visit(a, s.head);
+  a.Field("success", s.success);
+  a.List("feasibility", s.feasibility);
+  a.Section("tracking", s.tracking);
+  a.Section("thrust", s.thrust);
+  a.Section("cage", s.cage);
+  a.Section("contact", s.contact);
+  a.Section("passivity", s.passivity);
+  a.Section("capture", s.capture);
+  a.Section("saturation", s.saturation);
+  a.Section("envelope", s.envelope);
+  a.Section("fidelity", s.fidelity);
+  a.List("faults", s.faults);
+  a.Section("fault_recovery", s.fault_recovery);
+  a.Section("guard", s.guard);
+}
+
+// ideal.*: how well the reference's integrator keeps the invariants of torque-free motion.
+struct IdealDrift {
+  double angular_momentum_drift_rel{0.0}, kinetic_energy_drift_rel{0.0};
+};
+
+template <class A>
+void Visit(A& a, IdealDrift& s) {
+  a.Field("angular_momentum_drift_rel", s.angular_momentum_drift_rel);
+  a.Field("kinetic_energy_drift_rel", s.kinetic_energy_drift_rel);
+}
+
+// The ideal reference's summary.json.
+struct IdealSummary {
+  SummaryHead head;
+  double release_s{0.0};
+  IdealDrift ideal;
+  ContactSummary contact;
+  CaptureSummary capture;
+};
+
+template <class A>
+void Visit(A& a, IdealSummary& s) {
+  Visit(a, s.head);
+  a.Field("release_s", s.release_s);
+  a.Section("ideal", s.ideal);
+  a.Section("contact", s.contact);
+  a.Section("capture", s.capture);
+}
+
+// fidelity.* of --mode both: the emulated run against the ideal one (sim/run.cpp; null where a
+// figure has no data), the capture's figures with an arm, and the verdict of both.
+struct ComparisonFidelity {
+  std::array<double, 2> window_s{0.0, 0.0};  // before contact: from the release to the first
+  int samples{0};
+  std::optional<double> pre_contact_pos_err_rms_m, pre_contact_att_err_rms_deg;
+  std::optional<double> pre_contact_pos_err_max_m, pre_contact_att_err_max_deg;
+  std::optional<double> delta_v_emulated_m_s, delta_v_ideal_m_s, delta_v_err_rel;
+  std::optional<double> delta_w_emulated_deg_s, delta_w_ideal_deg_s, delta_w_err_rel;
+  std::optional<double> impulse_emulated_Ns, impulse_ideal_Ns, impulse_err_rel, impulse_err_Ns;
+  std::optional<double> restitution_emulated, restitution_ideal, restitution_err;
+  std::optional<double> post_contact_pos_err_rms_m, post_contact_att_err_rms_deg;
+  std::optional<double> post_contact_pos_err_max_m, post_contact_att_err_max_deg;
+  std::optional<double> peak_force_err_rel;
+  std::optional<double> energy_injected_J;
+  int contacts_emulated{0}, contacts_ideal{0};
+  bool arm{false};  // the capture's figures below are written
+  std::optional<bool> captured_emulated, captured_ideal;
+  std::optional<double> capture_time_diff_s;
+  std::optional<double> trajectory_pos_err_rms_m, trajectory_att_err_rms_deg;
+  std::optional<double> trajectory_pos_err_max_m, trajectory_att_err_max_deg;
+  std::optional<double> peak_force_emulated_N, peak_force_ideal_N;
+  std::optional<bool> outcomes_agree;
+  std::optional<bool> faithful;  // null when nothing was emulated
+  std::vector<FidelityReason> reasons;
+};
+
+template <class A>
+void VisitCapture(A& a, ComparisonFidelity& f) {
+  a.Field("captured_emulated", f.captured_emulated);
+  a.Field("captured_ideal", f.captured_ideal);
+  a.Field("capture_time_diff_s", f.capture_time_diff_s);
+  a.Field("trajectory_pos_err_rms_m", f.trajectory_pos_err_rms_m);
+  a.Field("trajectory_att_err_rms_deg", f.trajectory_att_err_rms_deg);
+  a.Field("trajectory_pos_err_max_m", f.trajectory_pos_err_max_m);
+  a.Field("trajectory_att_err_max_deg", f.trajectory_att_err_max_deg);
+  a.Field("peak_force_emulated_N", f.peak_force_emulated_N);
+  a.Field("peak_force_ideal_N", f.peak_force_ideal_N);
+}
+
+template <class A>
+void Visit(A& a, ComparisonFidelity& f) {
+  a.Field("window_s", f.window_s);
+  a.Field("samples", f.samples);
+  a.Field("pre_contact_pos_err_rms_m", f.pre_contact_pos_err_rms_m);
+  a.Field("pre_contact_att_err_rms_deg", f.pre_contact_att_err_rms_deg);
+  a.Field("pre_contact_pos_err_max_m", f.pre_contact_pos_err_max_m);
+  a.Field("pre_contact_att_err_max_deg", f.pre_contact_att_err_max_deg);
+  a.Field("delta_v_emulated_m_s", f.delta_v_emulated_m_s);
+  a.Field("delta_v_ideal_m_s", f.delta_v_ideal_m_s);
+  a.Field("delta_v_err_rel", f.delta_v_err_rel);
+  a.Field("delta_w_emulated_deg_s", f.delta_w_emulated_deg_s);
+  a.Field("delta_w_ideal_deg_s", f.delta_w_ideal_deg_s);
+  a.Field("delta_w_err_rel", f.delta_w_err_rel);
+  a.Field("impulse_emulated_Ns", f.impulse_emulated_Ns);
+  a.Field("impulse_ideal_Ns", f.impulse_ideal_Ns);
+  a.Field("impulse_err_rel", f.impulse_err_rel);
+  a.Field("impulse_err_Ns", f.impulse_err_Ns);
+  a.Field("restitution_emulated", f.restitution_emulated);
+  a.Field("restitution_ideal", f.restitution_ideal);
+  a.Field("restitution_err", f.restitution_err);
+  a.Field("post_contact_pos_err_rms_m", f.post_contact_pos_err_rms_m);
+  a.Field("post_contact_att_err_rms_deg", f.post_contact_att_err_rms_deg);
+  a.Field("post_contact_pos_err_max_m", f.post_contact_pos_err_max_m);
+  a.Field("post_contact_att_err_max_deg", f.post_contact_att_err_max_deg);
+  a.Field("peak_force_err_rel", f.peak_force_err_rel);
+  a.Field("energy_injected_J", f.energy_injected_J);
+  a.Field("contacts_emulated", f.contacts_emulated);
+  a.Field("contacts_ideal", f.contacts_ideal);
+  if (f.arm) VisitCapture(a, f);
+  a.Field("outcomes_agree", f.outcomes_agree);
+  a.Field("faithful", f.faithful);
+  a.List("reasons", f.reasons);
+}
+
+// --mode both's summary.json: the run's head and verdict, and both runs' own summaries.
+struct BothSummary {
+  SummaryHead head;
+  bool success{false};
+  ComparisonFidelity fidelity;
+  std::vector<FaultSummary> faults;  // faults act on the emulated trial only
+  TrialSummary emulated;
+  IdealSummary ideal;
+};
+
+template <class A>
+void Visit(A& a, BothSummary& s) {
+  Visit(a, s.head);
+  a.Field("success", s.success);
+  a.Section("fidelity", s.fidelity);
+  a.List("faults", s.faults);
+  a.Section("emulated", s.emulated);
+  a.Section("ideal", s.ideal);
+}
+
+}  // namespace zerog
