@@ -39,8 +39,7 @@ std::map<std::int64_t, std::string> ReadResults(const fs::path& path, bool repai
     if (nl == std::string::npos) break;  // no newline: torn
     const std::string line = text.substr(pos, nl - pos);
     try {
-      const Json j = Json::parse(line);
-      done[j.at("trial").get<std::int64_t>()] = line;
+      done[ParseResultLine(line).trial] = line;
       good_end = nl + 1;
     } catch (const std::exception&) {
       break;
@@ -236,9 +235,9 @@ BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions
       const std::size_t i = next.fetch_add(1);
       if (i >= pending.size()) return;
       try {
-        const std::string line = ResultLine(sweep, *pending[i]);
-        if (Json::parse(line)["status"] != "ok") ++failed;
-        file.Append(line);
+        const ResultRow row = RunTrialRow(sweep, *pending[i]);
+        if (!row.outcome().ok()) ++failed;
+        file.Append(ResultLine(row));
       } catch (const std::exception& e) {  // the results file itself failed: stop
         std::lock_guard<std::mutex> lock(error_mu);
         error = e.what();
@@ -323,7 +322,7 @@ BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOpti
     MPI_Recv(line.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
     if (st.MPI_TAG == kResult) {
-      if (Json::parse(line)["status"] != "ok") ++failed;
+      if (!ParseResultLine(line).outcome().ok()) ++failed;
       file.Append(line);
       progress.Tick(++finished);
     }

@@ -8,14 +8,43 @@
 // batch ends byte-identical to an uninterrupted one), DIR/results.csv, DIR/summary.json.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "sim/outcome.hpp"
+#include "sim/run_writer.hpp"
 #include "sim/scene/sweep.hpp"
 
 namespace zerog {
+
+// A trial's line of results.jsonl as a typed record: its index, seed and axis values, its
+// status, and its summary's figures flattened to dotted keys ("emulated.capture.time_s"; the
+// figures are whatever the mode's summary holds, so they stay a JSON object).
+struct ResultRow {
+  std::int64_t trial{0};
+  std::uint64_t seed{0};
+  Json params;
+  std::string status;  // TrialStatus::Text()
+  Json figures;
+  // In the process that ran the trial, its outcome as the run returned it (not written).
+  std::optional<TrialStatus> ran;
+
+  TrialStatus outcome() const { return ran ? *ran : TrialStatus::FromText(status); }
+  // The fidelity verdict (figure fidelity.faithful), where the emulation ran.
+  std::optional<bool> faithful() const;
+};
+
+template <class A>
+void Visit(A& a, ResultRow& r) {
+  a.Field("trial", r.trial);
+  a.Field("seed", r.seed);
+  a.Field("params", r.params);
+  a.Field("status", r.status);
+  a.Field("figures", r.figures);
+}
 
 struct BatchOptions {
   int jobs{1};
@@ -48,7 +77,13 @@ void StartMpi(int* argc, char*** argv);
 void StopMpi();
 int MpiRank();  // 0 without MPI
 
-// One results.jsonl line of a trial, without the trailing newline. Deterministic: no wall time.
+// Runs one trial of the sweep: its result. Deterministic: no wall time.
+ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& trial);
+// A row as its results.jsonl line, without the trailing newline, and back (throws on a line
+// that is not a complete row).
+std::string ResultLine(const ResultRow& row);
+ResultRow ParseResultLine(const std::string& line);
+// One results.jsonl line of a trial: ResultLine(RunTrialRow(sweep, trial)).
 std::string ResultLine(const Sweep& sweep, const SweepTrial& trial);
 
 // Rewrites results.jsonl sorted and writes results.csv and summary.json from it.

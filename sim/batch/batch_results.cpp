@@ -11,6 +11,7 @@
 #include "sim/batch/batch.hpp"
 #include "sim/batch/batch_files.hpp"
 #include "sim/outcome.hpp"
+#include "sim/summary_archive.hpp"
 
 namespace zerog {
 
@@ -30,11 +31,6 @@ void Flatten(const Json& j, const std::string& prefix, Json& out) {
       out[key] = v;
     }
   }
-}
-
-// The outcome's name of a result line's status (lines may come from an earlier, resumed run).
-std::string StatusClass(const std::string& status) {
-  return OutcomeName(TrialStatus::FromText(status).outcome);
 }
 
 // Percentile by linear interpolation between order statistics.
@@ -86,7 +82,7 @@ bool CaptureFlag(const std::string& key) {
          key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-Json Group(const std::vector<const Json*>& rows) {
+Json Group(const std::vector<const ResultRow*>& rows) {
   Json g;
   g["count"] = rows.size();
   std::map<std::string, int> status;
@@ -94,11 +90,10 @@ Json Group(const std::vector<const Json*>& rows) {
   std::map<std::string, std::pair<int, int>> captured;  // key → (true, non-null)
   std::vector<std::string> order;
   int faithful = 0, unfaithful = 0;  // trials with a fidelity verdict (the emulation ran)
-  for (const Json* r : rows) {
-    ++status[StatusClass((*r)["status"].get<std::string>())];
-    const Json& verdict = (*r)["figures"].value("fidelity.faithful", Json(nullptr));
-    if (verdict.is_boolean()) ++(verdict.get<bool>() ? faithful : unfaithful);
-    for (const auto& [k, v] : (*r)["figures"].items()) {
+  for (const ResultRow* r : rows) {
+    ++status[OutcomeName(r->outcome().outcome)];
+    if (const std::optional<bool> verdict = r->faithful()) ++(*verdict ? faithful : unfaithful);
+    for (const auto& [k, v] : r->figures.items()) {
       if (CaptureFlag(k) && v.is_boolean()) {
         auto& c = captured[k];
         c.first += v.get<bool>() ? 1 : 0;
@@ -124,33 +119,50 @@ Json Group(const std::vector<const Json*>& rows) {
 
 }  // namespace
 
-std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
-  Json j;
-  j["trial"] = t.index;
-  j["seed"] = t.seed;
-  j["params"] = t.ParamsJson();
-  Json figures = Json::object();
+std::optional<bool> ResultRow::faithful() const {
+  const auto it = figures.find("fidelity.faithful");
+  if (it == figures.end() || !it->is_boolean()) return std::nullopt;
+  return it->get<bool>();
+}
+
+ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
+  ResultRow row;
+  row.trial = t.index;
+  row.seed = t.seed;
+  row.params = t.ParamsJson();
+  row.figures = Json::object();
   try {
     const RunResult r = RunScene(sweep.SceneOf(t), sweep.mode, std::nullopt);
-    j["status"] = r.status;
-    Flatten(r.summary, "", figures);
-    figures.erase("status");
-    figures.erase("seed");  // the trial's own, already on the line
+    row.ran = r.outcome;
+    row.status = r.status;
+    Flatten(r.summary, "", row.figures);
+    row.figures.erase("status");
+    row.figures.erase("seed");  // the trial's own, already on the line
   } catch (const std::exception& e) {
-    j["status"] = TrialStatus{Outcome::kFailed, e.what()}.Text();
+    row.ran = TrialStatus{Outcome::kFailed, e.what()};
+    row.status = row.ran->Text();
   }
-  j["figures"] = figures;
-  return j.dump();
+  return row;
+}
+
+std::string ResultLine(const ResultRow& row) { return JsonWriter::Write(row).dump(); }
+
+ResultRow ParseResultLine(const std::string& line) {
+  return JsonReader::Read<ResultRow>(Json::parse(line));
+}
+
+std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
+  return ResultLine(RunTrialRow(sweep, t));
 }
 
 void FinalizeBatch(const fs::path& dir) {
   const Json info = ReadJson(dir / "batch.json");
   const auto done = ReadResults(dir / "results.jsonl", false);
   std::string sorted;
-  std::vector<Json> rows;
+  std::vector<ResultRow> rows;
   for (const auto& [k, line] : done) {
     sorted += line + "\n";
-    rows.push_back(Json::parse(line));
+    rows.push_back(ParseResultLine(line));
   }
   WriteText(dir / "results.jsonl", sorted);
 
@@ -158,8 +170,8 @@ void FinalizeBatch(const fs::path& dir) {
   std::vector<std::string> axes = info["axes"].get<std::vector<std::string>>();
   std::vector<std::string> cols;
   std::set<std::string> seen;
-  for (const Json& r : rows) {
-    for (const auto& [k, v] : r["figures"].items()) {
+  for (const ResultRow& r : rows) {
+    for (const auto& [k, v] : r.figures.items()) {
       if ((v.is_number() || v.is_boolean() || v.is_null()) && !seen.count(k)) {
         seen.insert(k);
         cols.push_back(k);
@@ -188,28 +200,28 @@ void FinalizeBatch(const fs::path& dir) {
     }
     return q + "\"";
   };
-  for (const Json& r : rows) {
+  for (const ResultRow& r : rows) {
     // Appended piece by piece (GCC 12 misreads `"," + temporary` as an overlapping copy).
-    csv += r["trial"].dump();
+    csv += std::to_string(r.trial);
     csv += ',';
-    csv += r["seed"].dump();
+    csv += std::to_string(r.seed);
     for (const auto& a : axes) {
       csv += ',';
-      if (r["params"].contains(a)) csv += cell(r["params"][a]);
+      if (r.params.contains(a)) csv += cell(r.params[a]);
     }
     csv += ',';
-    csv += cell(r["status"]);
+    csv += cell(Json(r.status));
     for (const auto& c : cols) {
       csv += ',';
-      if (r["figures"].contains(c)) csv += cell(r["figures"][c]);
+      if (r.figures.contains(c)) csv += cell(r.figures[c]);
     }
     csv += '\n';
   }
   WriteText(dir / "results.csv", csv);
 
   // Summary: the whole batch, then grouped by each value of each axis.
-  std::vector<const Json*> all;
-  for (const Json& r : rows) all.push_back(&r);
+  std::vector<const ResultRow*> all;
+  for (const ResultRow& r : rows) all.push_back(&r);
   Json s = Group(all);
   Json summary;
   summary["sweep"] = info["sweep"];
@@ -223,10 +235,10 @@ void FinalizeBatch(const fs::path& dir) {
   summary["figures"] = s["figures"];
   Json by_axis = Json::object();
   for (const auto& a : axes) {
-    std::map<std::string, std::vector<const Json*>> groups;
+    std::map<std::string, std::vector<const ResultRow*>> groups;
     std::vector<std::string> order;
-    for (const Json& r : rows) {
-      const std::string v = r["params"].contains(a) ? r["params"][a].dump() : "null";
+    for (const ResultRow& r : rows) {
+      const std::string v = r.params.contains(a) ? r.params[a].dump() : "null";
       if (!groups.count(v)) order.push_back(v);
       groups[v].push_back(&r);
     }
