@@ -1,18 +1,98 @@
 // Where the parts of a trial send their events (one JSON object each, written in order to
-// events.jsonl; docs/outputs.md lists every type).
+// events.jsonl; docs/outputs.md lists every type): typed records, each with a Visit that
+// names its fields, visited into JSON at the sink (sim/summary_archive.hpp).
 #pragma once
 
+#include <concepts>
 #include <functional>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "core/settings.hpp"
 #include "sim/run_writer.hpp"
+#include "sim/summary_archive.hpp"
 
 namespace zerog {
 
-using EventSink = std::function<void(Json)>;
+class EventSink {
+ public:
+  EventSink() = default;
+  // `write` receives each event as JSON, in order. Implicit, so that a lambda is a sink.
+  template <class F>
+  requires(!std::same_as<std::decay_t<F>, EventSink> && std::is_invocable_v<F&, Json>)
+      EventSink(F write)
+      : write_(std::move(write)) {}
+
+  template <class E>
+  void operator()(const E& event) const {
+    if (write_) write_(JsonWriter::Write(event));
+  }
+
+ private:
+  std::function<void(Json)> write_;
+};
+
+// The trial ends early: the divergence guard found a body's quantity past what physics allows.
+struct DivergedEvent {
+  double t_s{0.0};
+  std::string body, quantity, reason;
+};
+
+template <class A>
+void Visit(A& a, DivergedEvent& e) {
+  std::string type = "diverged";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("body", e.body);
+  a.Field("quantity", e.quantity);
+  a.Field("reason", e.reason);
+}
+
+// The vehicle hit the floor after it had flown.
+struct CrashedEvent {
+  double t_s{0.0};
+  double descent_m_s{0.0}, tilt_deg{0.0};
+  std::string reason;
+};
+
+template <class A>
+void Visit(A& a, CrashedEvent& e) {
+  std::string type = "crashed";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("descent_m_s", e.descent_m_s);
+  a.Field("tilt_deg", e.tilt_deg);
+  a.Field("reason", e.reason);
+}
+
+// The ideal reference releases its free body.
+struct ReleaseEvent {
+  double t_s{0.0};
+};
+
+template <class A>
+void Visit(A& a, ReleaseEvent& e) {
+  std::string type = "release";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+}
+
+// The last event of every run: its status.
+struct EndEvent {
+  double t_s{0.0};
+  std::string status;
+};
+
+template <class A>
+void Visit(A& a, EndEvent& e) {
+  std::string type = "end";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("status", e.status);
+}
 
 // A contact episode of the cage with the probe or the arm begins or ends (CageContacts).
 enum class ContactEventType { kStart, kEnd };

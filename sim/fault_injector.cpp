@@ -24,22 +24,21 @@ void FaultInjector::Apply(double t, const DroneState& s, const Vec3& phantom_v_W
     if (!f.started && *f.spec.t_s <= t + 0.5 * dt_s_) {
       f.started = f.active = changed = true;
       f.phantom_v0_W = phantom_v_W;
-      Json e = {
-          {"t_s", t}, {"type", "fault"}, {"fault", f.spec.TypeName()}, {"target", f.spec.Target()}};
-      if (f.spec.duration_s) e["duration_s"] = *f.spec.duration_s;
-      if (f.spec.thrust_fraction) e["thrust_fraction"] = *f.spec.thrust_fraction;
+      FaultEvent e = EventOf(t, FaultEventType::kStart, f.spec);
+      e.duration_s = f.spec.duration_s;
+      e.thrust_fraction = f.spec.thrust_fraction;
       if (f.spec.type == FaultType::kServoStall) {
         const int j = *f.spec.servo - 1;
         const bool limp = f.spec.mode == StallMode::kLimp;
-        e["mode"] = limp ? "limp" : "hold";
+        e.mode = limp ? StallMode::kLimp : StallMode::kHold;
         if (!limp) {
           servo_hold_rad_[static_cast<std::size_t>(j)] = j == 0 ? s.alpha_rad : s.beta_rad;
-          e["hold_deg"] = RadToDeg(*servo_hold_rad_[static_cast<std::size_t>(j)]);
+          e.hold_deg = RadToDeg(*servo_hold_rad_[static_cast<std::size_t>(j)]);
         }
       }
-      if (f.spec.force_N) e["force_N"] = *f.spec.force_N;
-      if (f.spec.torque_Nm) e["torque_Nm"] = *f.spec.torque_Nm;
-      event(std::move(e));
+      e.force_N = f.spec.force_N;
+      e.torque_Nm = f.spec.torque_Nm;
+      event(e);
     }
     if (f.active && f.end_s <= t + 0.5 * dt_s_) {
       f.active = false;
@@ -53,10 +52,7 @@ void FaultInjector::Apply(double t, const DroneState& s, const Vec3& phantom_v_W
         }
         if (!held) servo_hold_rad_[static_cast<std::size_t>(*f.spec.servo - 1)].reset();
       }
-      event({{"t_s", t},
-             {"type", "fault_end"},
-             {"fault", f.spec.TypeName()},
-             {"target", f.spec.Target()}});
+      event(EventOf(t, FaultEventType::kEnd, f.spec));
     }
   }
   if (!changed) return;
@@ -134,11 +130,9 @@ void FaultInjector::Track(double t, const DroneState& s, const References& refs,
     if (!f.within_since_s) f.within_since_s = t;
     if (t - *f.within_since_s >= rc.hold_s - 0.5 * dt_s_) {
       f.recovered_s = *f.within_since_s;
-      event({{"t_s", t},
-             {"type", "fault_recovered"},
-             {"fault", f.spec.TypeName()},
-             {"target", f.spec.Target()},
-             {"within_s", *f.recovered_s}});
+      FaultEvent e = EventOf(t, FaultEventType::kRecovered, f.spec);
+      e.within_s = f.recovered_s;
+      event(e);
     }
   }
 }

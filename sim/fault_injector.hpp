@@ -59,6 +59,43 @@ void Visit(A& a, FaultSummary& s) {
   a.Field("outcome", s.outcome);
 }
 
+// fault, fault_end and fault_recovered events. A fault's start gives the fault as it acts
+// (duration_s, thrust_fraction, mode, the angle a stalled servo holds, force_N, torque_Nm:
+// each only where it applies); its recovery, since when the vehicle was within bounds.
+enum class FaultEventType { kStart, kEnd, kRecovered };
+inline const EnumNames<FaultEventType> kFaultEventTypeNames = {
+    {"fault", FaultEventType::kStart},
+    {"fault_end", FaultEventType::kEnd},
+    {"fault_recovered", FaultEventType::kRecovered}};
+
+struct FaultEvent {
+  double t_s{0.0};
+  FaultEventType type{FaultEventType::kStart};
+  FaultType fault{FaultType::kRotorLoss};
+  std::string target;
+  // Left out when empty.
+  std::optional<double> duration_s, thrust_fraction;
+  std::optional<StallMode> mode;
+  std::optional<double> hold_deg;
+  std::optional<std::array<double, 3>> force_N, torque_Nm;
+  std::optional<double> within_s;
+};
+
+template <class A>
+void Visit(A& a, FaultEvent& e) {
+  a.Field("t_s", e.t_s);
+  a.Enum("type", e.type, kFaultEventTypeNames);
+  a.Enum("fault", e.fault, kFaultTypeNames);
+  a.Field("target", e.target);
+  if (e.duration_s) a.Field("duration_s", *e.duration_s);
+  if (e.thrust_fraction) a.Field("thrust_fraction", *e.thrust_fraction);
+  if (e.mode) a.Enum("mode", *e.mode, kStallModeNames);
+  if (e.hold_deg) a.Field("hold_deg", *e.hold_deg);
+  if (e.force_N) a.Field("force_N", *e.force_N);
+  if (e.torque_Nm) a.Field("torque_Nm", *e.torque_Nm);
+  if (e.within_s) a.Field("within_s", *e.within_s);
+}
+
 class FaultInjector {
  public:
   FaultInjector(const std::vector<FaultSpec>& faults, const FaultRecoverySpec& recovery,
@@ -104,6 +141,14 @@ class FaultInjector {
     Vec3 phantom_v0_W{Vec3::Zero()};
   };
   static std::string Followed(const FaultRun& f, Outcome ended);
+  static FaultEvent EventOf(double t_s, FaultEventType type, const FaultSpec& f) {
+    FaultEvent e;
+    e.t_s = t_s;
+    e.type = type;
+    e.fault = *f.type;
+    e.target = f.Target();
+    return e;
+  }
 
   FaultRecoverySpec recovery_;
   double dt_s_;

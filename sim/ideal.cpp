@@ -57,7 +57,7 @@ bool IdealTrial::Step() {
     released_ = true;
     H0_W_ = AngularMomentum_W();
     T0_J_ = KineticEnergy_J();
-    Event({{"t_s", time_s()}, {"type", "release"}});
+    Record(ReleaseEvent{time_s()});
   }
   {
     // The arm runs on the same clock as in the emulated trial; before the release the body

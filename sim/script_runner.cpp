@@ -112,15 +112,12 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
                          TrialMetrics& metrics, ZeroGEmulator& emulator, const EventSink& event) {
   if (AlignDue(t)) {
     if (Align(t, *release_s_, refs)) {
-      event({{"t_s", t},
-             {"type", "align"},
-             {"attitude_deg", target_.attitude_deg},
-             {"release_s", *release_s_}});
+      event(AlignEvent{t, target_.attitude_deg, *release_s_});
     }
   }
   while (next_ < script_.size() && script_[next_].t_s <= t + 0.5 * dt_s_) {
     const ScriptEntry& e = script_[next_++];
-    Json ev = {{"t_s", t}, {"type", "script"}, {"label", e.label}};
+    ScriptEvent ev{t, e.label, false, std::nullopt};
 
     if (e.mode && *e.mode != refs.mode) {
       metrics.OnModeChange(t, refs.mode, s);
@@ -128,12 +125,10 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
       if (*e.mode == FlightMode::kEmulate) {
         yaw_move_.reset();  // the allocator takes the yaw from here
         emulator.Release(t, target_, refs);
-        ev["release"] = true;
+        ev.release = true;
       }
       refs.mode = *e.mode;
-      for (const auto& [name, m] : kFlightModeNames) {
-        if (m == refs.mode) ev["mode"] = name;
-      }
+      ev.mode = refs.mode;
     }
     if (e.position_m) {
       const Vec3 p((*e.position_m)[0], (*e.position_m)[1], (*e.position_m)[2]);
@@ -167,7 +162,7 @@ void ScriptRunner::Apply(double t, const DroneState& s, double omega1_rad_s, Ref
         servo_moves_[j] = {servo_moves_[j].At(t), DegToRad(**servo_cmd[j]), t, e.servo_move_s};
       }
     }
-    event(std::move(ev));
+    event(ev);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "robot/allocator.hpp"
@@ -22,6 +23,41 @@ namespace zerog {
 // Minimum-jerk blend 10 s³ − 15 s⁴ + 6 s⁵ on s ∈ [0, 1]: zero velocity and acceleration at
 // both ends.
 double MinJerk(double s);
+
+// align event: the vehicle turns the fixture's attitude to the target's before the release.
+struct AlignEvent {
+  double t_s{0.0};
+  std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};
+  double release_s{0.0};
+};
+
+template <class A>
+void Visit(A& a, AlignEvent& e) {
+  std::string type = "align";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("attitude_deg", e.attitude_deg);
+  a.Field("release_s", e.release_s);
+}
+
+// script event: an entry of the scene's script applies (release and mode where it changes the
+// flight mode; release only when that releases the virtual body).
+struct ScriptEvent {
+  double t_s{0.0};
+  std::string label;
+  bool release{false};
+  std::optional<FlightMode> mode;
+};
+
+template <class A>
+void Visit(A& a, ScriptEvent& e) {
+  std::string type = "script";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("label", e.label);
+  if (e.release) a.Field("release", e.release);
+  if (e.mode) a.Enum("mode", *e.mode, kFlightModeNames);
+}
 
 struct ServoMove {
   double from_rad{0.0}, to_rad{0.0}, t0_s{0.0}, duration_s{0.0};

@@ -46,7 +46,7 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       metrics_(scene.metrics, scene.drone.airframe.cage_radius_m, scene.physics.dt_s),
       faults_(scene.faults, scene.fault_recovery, scene.physics.dt_s),
       fidelity_(scene.fidelity) {
-  sink_ = [this](Json e) { Event(std::move(e)); };
+  sink_ = Sink();
   // Motors armed at idle (δ = 0 gives Ω_m, eq. 10).
   omega_.fill(rotors_.omega_idle_rad_s());
   const DroneState s0 = drone_->State();
@@ -186,18 +186,7 @@ void Trial::AfterStep(const DroneState& s1) {
 }
 
 void Trial::EnvelopeEvents() {
-  for (const EnvelopeChange& c : emulator_.TakeEnvelopeChanges()) {
-    if (c.start) {
-      Event({{"t_s", c.t_s},
-             {"type", "envelope_start"},
-             {"what", c.what},
-             {"value", c.value},
-             {"limit", c.limit},
-             {"unit", c.unit}});
-    } else {
-      Event({{"t_s", c.t_s}, {"type", "envelope_end"}, {"what", c.what}});
-    }
-  }
+  for (const EnvelopeChange& c : emulator_.TakeEnvelopeChanges()) Record(c);
 }
 
 double Trial::MechanicalEnergy_J(const DroneState& s) const {
@@ -293,11 +282,7 @@ void Trial::CheckCrash(const DroneState& s, const Vec3& v_before_W) {
   End(Outcome::kCrashed, "the cage hit the floor at t = " + G::Num(time_s()) + " s (step " +
                              std::to_string(step_) + "), descending at " + G::Num(descent) +
                              " m/s, tilted " + G::Num(tilt_deg) + " deg" + faults_.AfterLatest());
-  Event({{"t_s", time_s()},
-         {"type", "crashed"},
-         {"descent_m_s", descent},
-         {"tilt_deg", tilt_deg},
-         {"reason", status()}});
+  Record(CrashedEvent{time_s(), descent, tilt_deg, status()});
 }
 
 void Trial::Log(const DroneState& s) {

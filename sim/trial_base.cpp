@@ -55,10 +55,6 @@ TrialBase::TrialBase(const SceneSpec& scene, RunMode mode,
 
 TrialBase::~TrialBase() = default;
 
-void TrialBase::Event(Json e) {
-  if (writer_) writer_->WriteEvent(e);
-}
-
 void TrialBase::End(Outcome outcome, std::string reason) {
   if (Precedence(outcome) <= Precedence(status_.outcome)) return;
   status_ = {outcome, std::move(reason)};
@@ -66,11 +62,7 @@ void TrialBase::End(Outcome outcome, std::string reason) {
 
 void TrialBase::Diverged() {
   End(Outcome::kDiverged, guard_.reason());
-  Json e = {{"t_s", time_s()}, {"type", "diverged"}};
-  e["body"] = guard_.body();
-  e["quantity"] = guard_.quantity();
-  e["reason"] = status();
-  Event(std::move(e));
+  Record(DivergedEvent{time_s(), guard_.body(), guard_.quantity(), status()});
 }
 
 void TrialBase::AccountContacts() {
@@ -104,7 +96,7 @@ SummaryHead TrialBase::Head() const {
 
 void TrialBase::WriteEnd(const Json& summary) {
   if (!writer_) return;
-  Event({{"t_s", time_s()}, {"type", "end"}, {"status", status()}});
+  Record(EndEvent{time_s(), status()});
   writer_->WriteSummary(summary);
 }
 

@@ -62,11 +62,16 @@ class TrialBase {
   TrialBase(const SceneSpec& scene, RunMode mode,
             const std::optional<std::filesystem::path>& out_dir);
 
-  void Event(Json e);
-  // A typed event, visited into JSON here (sim/summary_archive.hpp).
+  // An event (sim/events.hpp), visited into JSON here.
   template <class E>
   void Record(const E& e) {
     if (writer_) writer_->WriteEvent(JsonWriter::Write(e));
+  }
+  // Where the parts send their events: to events.jsonl.
+  EventSink Sink() {
+    return [this](Json e) {
+      if (writer_) writer_->WriteEvent(e);
+    };
   }
   // Ends the trial with an outcome (the first that ends it stands).
   void End(Outcome outcome, std::string reason);

@@ -98,7 +98,7 @@ void TrialMetrics::OnThrottle(double t_s, const std::array<double, 4>& th, doubl
 
 void TrialMetrics::Flag(double t_s, bool now, bool& was, const char* what, const EventSink& event) {
   if (now != was) {
-    event({{"t_s", t_s}, {"type", now ? "saturation_start" : "saturation_end"}, {"what", what}});
+    event(SaturationEvent{t_s, now, what});
     was = now;
   }
 }

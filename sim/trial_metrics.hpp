@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "robot/controller.hpp"
@@ -73,6 +74,21 @@ void Visit(A& a, SaturationSummary& s) {
   a.Field("motor_s", s.motor_s);
   a.Field("motor_airborne_s", s.motor_airborne_s);
   a.Field("servo_s", s.servo_s);
+}
+
+// saturation_start and saturation_end events: the motors or a servo saturate, or no longer do.
+struct SaturationEvent {
+  double t_s{0.0};
+  bool start{false};
+  std::string what;  // "motor", "servo1" or "servo2"
+};
+
+template <class A>
+void Visit(A& a, SaturationEvent& e) {
+  std::string type = e.start ? "saturation_start" : "saturation_end";
+  a.Field("t_s", e.t_s);
+  a.Field("type", type);
+  a.Field("what", e.what);
 }
 
 class TrialMetrics {

@@ -88,6 +88,19 @@ void Visit(A& a, EnvelopeViolation& v) {
   a.Field("unit", v.unit);
 }
 
+// envelope_start and envelope_end events: a limit of the vehicle the references asked past.
+template <class A>
+void Visit(A& a, EnvelopeChange& c) {
+  std::string type = c.start ? "envelope_start" : "envelope_end";
+  a.Field("t_s", c.t_s);
+  a.Field("type", type);
+  a.Field("what", c.what);
+  if (!c.start) return;
+  a.Field("value", c.value);
+  a.Field("limit", c.limit);
+  a.Field("unit", c.unit);
+}
+
 // envelope.*: null before the release (nothing was emulated).
 struct EnvelopeSummary {
   std::optional<bool> ok;

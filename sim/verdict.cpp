@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "core/rotation.hpp"
-#include "sim/summary_archive.hpp"
 
 namespace zerog {
 
@@ -28,7 +27,7 @@ void FidelityMonitor::Check(double t_s, bool now, std::optional<double>& first, 
                             double value, double limit, const char* unit, const EventSink& event) {
   if (!now || first) return;
   first = t_s;
-  event(JsonWriter::Write(FidelityEvent{t_s, what, value, limit, unit, std::string()}));
+  event(FidelityEvent{t_s, what, value, limit, unit, std::string()});
 }
 
 void FidelityMonitor::TrackWindow(Window& w, const char* name, double t_s, double dt_s,
