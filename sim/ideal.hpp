@@ -38,6 +38,7 @@ class IdealTrial : public TrialBase {
   Json Run() override;
   // summary.json as Run wrote it.
   const IdealSummary& summary() const { return summary_; }
+  RunSummary record() const override { return summary_; }
 
   double release_s() const { return release_s_; }
   FreeBodyState state() const;

@@ -229,6 +229,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   if (mode != RunMode::kBoth) {
     const std::unique_ptr<TrialBase> trial = MakeTrial(scene, mode, out_dir);
     r.summary = trial->Run();
+    r.record = trial->record();
     r.diverged = trial->diverged();
     r.outcome = trial->outcome();
     r.status = r.outcome.Text();
@@ -278,6 +279,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   j.emulated = trial.summary();
   j.ideal = ideal.summary();
   r.summary = JsonWriter::Write(j);
+  r.record = j;
   if (out_dir) {
     RunWriter::WriteJson(*out_dir / "summary.json", r.summary);
     // The comparison's events: each tolerance it found exceeded.

@@ -16,7 +16,8 @@
 namespace zerog {
 
 struct RunResult {
-  Json summary;
+  Json summary;       // as summary.json holds it
+  RunSummary record;  // the same, typed
   bool diverged{false};
   TrialStatus outcome;  // how the run ended (in mode both: the emulated trial, or the ideal
                         // one's divergence)

@@ -4,7 +4,8 @@
 // scene. Json keeps keys in insertion order, so a Visit names its fields in the order of the
 // file. An empty std::optional is written as null; a key a record leaves out in some cases
 // (documented in docs/outputs.md) is one its Visit does not name then. JsonReader reads a record
-// back (results.jsonl on --resume and at the end of a batch).
+// back (results.jsonl on --resume and at the end of a batch); FlatWriter flattens one to the
+// dotted figures of a result line.
 #pragma once
 
 #include <array>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/settings.hpp"
@@ -63,7 +65,7 @@ class JsonWriter {
   }
   void Require(bool, const std::string&, const std::string&) {}
 
- private:
+  // A field's value, and a list of records, as they are written.
   static Json Value(double v) { return v; }
   static Json Value(bool v) { return v; }
   static Json Value(int v) { return v; }
@@ -87,6 +89,12 @@ class JsonWriter {
   static Json Value(const std::optional<T>& v) {
     return v ? Value(*v) : Json(nullptr);
   }
+  template <class S>
+  static Json Items(const std::vector<S>& v) {
+    Json a = Json::array();
+    for (const S& item : v) a.push_back(Write(item));
+    return a;
+  }
   template <class E>
   static const char* Name(const E& v, const EnumNames<E>& names) {
     for (const auto& [name, e] : names) {
@@ -94,14 +102,70 @@ class JsonWriter {
     }
     return "?";
   }
+
+ private:
+  Json& out_;
+};
+
+// A record flattened to dotted keys ("contact.peak_force_N"), as a batch's result line holds a
+// summary: a section opens a prefix (a null one is one null value); a field or a list is one
+// value, as JsonWriter writes it. `skip`: a key left out wherever it is (the wall-clock times,
+// which differ run to run).
+class FlatWriter {
+ public:
+  FlatWriter(Json& out, std::string prefix, const char* skip)
+      : out_(out), prefix_(std::move(prefix)), skip_(skip) {}
+
+  // Adds the figures of `s` to `out`.
   template <class S>
-  static Json Items(const std::vector<S>& v) {
-    Json a = Json::array();
-    for (const S& item : v) a.push_back(Write(item));
-    return a;
+  static void Write(const S& s, const char* skip, Json& out) {
+    FlatWriter w(out, std::string(), skip);
+    Visit(w, const_cast<S&>(s));  // as in JsonWriter::Write: the writer only reads
+  }
+
+  template <class T>
+  void Field(const char* key, const T& v, Check = {}) {
+    if (!Skip(key)) out_[Path(key)] = JsonWriter::Value(v);
+  }
+  template <class E>
+  void Enum(const char* key, const E& v, const EnumNames<E>& names) {
+    if (!Skip(key)) out_[Path(key)] = JsonWriter::Name(v, names);
+  }
+  template <class E>
+  void Enum(const char* key, const std::optional<E>& v, const EnumNames<E>& names) {
+    if (Skip(key)) return;
+    out_[Path(key)] = v ? Json(JsonWriter::Name(*v, names)) : Json(nullptr);
+  }
+  template <class S>
+  void Section(const char* key, const S& s) {
+    if (Skip(key)) return;
+    FlatWriter sub(out_, Path(key), skip_);
+    Visit(sub, const_cast<S&>(s));
+  }
+  template <class S>
+  void Section(const char* key, const std::optional<S>& s) {
+    if (s) return Section(key, *s);
+    if (!Skip(key)) out_[Path(key)] = nullptr;
+  }
+  template <class S>
+  void List(const char* key, const std::vector<S>& v) {
+    if (!Skip(key)) out_[Path(key)] = JsonWriter::Items(v);
+  }
+  template <class S>
+  void List(const char* key, const std::optional<std::vector<S>>& v) {
+    if (!Skip(key)) out_[Path(key)] = v ? JsonWriter::Items(*v) : Json(nullptr);
+  }
+  void Require(bool, const std::string&, const std::string&) {}
+
+ private:
+  bool Skip(const char* key) const { return std::string(key) == skip_; }
+  std::string Path(const char* key) const {
+    return prefix_.empty() ? std::string(key) : prefix_ + "." + key;
   }
 
   Json& out_;
+  std::string prefix_;
+  const char* skip_;
 };
 
 // Strict: a key the record names that the object lacks, or a value of the wrong type, throws

@@ -53,6 +53,7 @@ class Trial : public TrialBase {
   // summary.json as it stands now (Run writes it at the end), and as Run wrote it.
   TrialSummary Summary() const;
   const TrialSummary& summary() const { return summary_; }
+  RunSummary record() const override { return summary_; }
 
   bool crashed() const { return status_.outcome == Outcome::kCrashed; }
   DroneState state() const { return drone_->State(); }

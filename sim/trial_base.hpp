@@ -41,9 +41,10 @@ class TrialBase {
 
   // Advances one tick. Returns false once the trial has ended (duration reached, or stopped).
   virtual bool Step() = 0;
-  // Steps to the end and writes summary.json. Returns the summary as written (the typed one:
-  // Trial::summary(), IdealTrial::summary()).
+  // Steps to the end and writes summary.json. Returns the summary as written.
   virtual Json Run() = 0;
+  // The summary as a record (after Run).
+  virtual RunSummary record() const = 0;
 
   RunMode mode() const { return mode_; }
   double time_s() const { return static_cast<double>(step_) * dt_s_; }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/settings.hpp"
@@ -286,5 +287,8 @@ void Visit(A& a, BothSummary& s) {
   a.Section("emulated", s.emulated);
   a.Section("ideal", s.ideal);
 }
+
+// The summary of a run in any mode.
+using RunSummary = std::variant<TrialSummary, IdealSummary, BothSummary>;
 
 }  // namespace zerog

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "sim/batch/batch.hpp"
@@ -19,19 +20,6 @@ namespace fs = std::filesystem;
 using namespace batch_detail;
 
 namespace {
-
-// Summary figures as dotted keys; wall-clock times are left out (they differ run to run).
-void Flatten(const Json& j, const std::string& prefix, Json& out) {
-  for (const auto& [k, v] : j.items()) {
-    const std::string key = prefix.empty() ? k : prefix + "." + k;
-    if (k == "wall_time_s") continue;
-    if (v.is_object()) {
-      Flatten(v, key, out);
-    } else {
-      out[key] = v;
-    }
-  }
-}
 
 // Percentile by linear interpolation between order statistics.
 double Percentile(std::vector<double> v, double p) {
@@ -135,7 +123,9 @@ ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
     const RunResult r = RunScene(sweep.SceneOf(t), sweep.mode, std::nullopt);
     row.ran = r.outcome;
     row.status = r.status;
-    Flatten(r.summary, "", row.figures);
+    // The summary's figures as dotted keys; wall-clock times are left out (they differ run to
+    // run).
+    std::visit([&](const auto& x) { FlatWriter::Write(x, "wall_time_s", row.figures); }, r.record);
     row.figures.erase("status");
     row.figures.erase("seed");  // the trial's own, already on the line
   } catch (const std::exception& e) {
