@@ -24,22 +24,21 @@ void FaultInjector::Apply(double t, const DroneState& s, const Vec3& phantom_v_W
     if (!f.started && *f.spec.t_s <= t + 0.5 * dt_s_) {
       f.started = f.active = changed = true;
       f.phantom_v0_W = phantom_v_W;
-      Json e = {
-          {"t_s", t}, {"type", "fault"}, {"fault", f.spec.TypeName()}, {"target", f.spec.Target()}};
-      if (f.spec.duration_s) e["duration_s"] = *f.spec.duration_s;
-      if (f.spec.thrust_fraction) e["thrust_fraction"] = *f.spec.thrust_fraction;
+      FaultEvent e = EventOf(t, FaultEventType::kStart, f.spec);
+      e.duration_s = f.spec.duration_s;
+      e.thrust_fraction = f.spec.thrust_fraction;
       if (f.spec.type == FaultType::kServoStall) {
         const int j = *f.spec.servo - 1;
         const bool limp = f.spec.mode == StallMode::kLimp;
-        e["mode"] = limp ? "limp" : "hold";
+        e.mode = limp ? StallMode::kLimp : StallMode::kHold;
         if (!limp) {
           servo_hold_rad_[static_cast<std::size_t>(j)] = j == 0 ? s.alpha_rad : s.beta_rad;
-          e["hold_deg"] = RadToDeg(*servo_hold_rad_[static_cast<std::size_t>(j)]);
+          e.hold_deg = RadToDeg(*servo_hold_rad_[static_cast<std::size_t>(j)]);
         }
       }
-      if (f.spec.force_N) e["force_N"] = *f.spec.force_N;
-      if (f.spec.torque_Nm) e["torque_Nm"] = *f.spec.torque_Nm;
-      event(std::move(e));
+      e.force_N = f.spec.force_N;
+      e.torque_Nm = f.spec.torque_Nm;
+      event(e);
     }
     if (f.active && f.end_s <= t + 0.5 * dt_s_) {
       f.active = false;
@@ -53,10 +52,7 @@ void FaultInjector::Apply(double t, const DroneState& s, const Vec3& phantom_v_W
         }
         if (!held) servo_hold_rad_[static_cast<std::size_t>(*f.spec.servo - 1)].reset();
       }
-      event({{"t_s", t},
-             {"type", "fault_end"},
-             {"fault", f.spec.TypeName()},
-             {"target", f.spec.Target()}});
+      event(EventOf(t, FaultEventType::kEnd, f.spec));
     }
   }
   if (!changed) return;
@@ -134,11 +130,9 @@ void FaultInjector::Track(double t, const DroneState& s, const References& refs,
     if (!f.within_since_s) f.within_since_s = t;
     if (t - *f.within_since_s >= rc.hold_s - 0.5 * dt_s_) {
       f.recovered_s = *f.within_since_s;
-      event({{"t_s", t},
-             {"type", "fault_recovered"},
-             {"fault", f.spec.TypeName()},
-             {"target", f.spec.Target()},
-             {"within_s", *f.recovered_s}});
+      FaultEvent e = EventOf(t, FaultEventType::kRecovered, f.spec);
+      e.within_s = f.recovered_s;
+      event(e);
     }
   }
 }
@@ -181,47 +175,45 @@ std::optional<std::string> FaultInjector::Unrecovered(bool has_virtual,
   return std::nullopt;
 }
 
-Json FaultInjector::Summary(Outcome ended, bool has_virtual, const Vec3& phantom_v_W) const {
-  Json list = Json::array();
+// What followed a fault, in one word: how the trial ended matters more than the fault's own
+// figure.
+std::string FaultInjector::Followed(const FaultRun& f, Outcome ended) {
+  if (!f.started) return "not reached";
+  if (ended == Outcome::kDiverged) return "diverged";
+  if (ended == Outcome::kCrashed) return "crashed";
+  if (f.recovered_s) return "recovered";
+  if (ended == Outcome::kAborted) return "aborted";
+  if (!f.assessed) return "not assessed";
+  return "not recovered";
+}
+
+std::vector<FaultSummary> FaultInjector::Summary(Outcome ended, bool has_virtual,
+                                                 const Vec3& phantom_v_W) const {
+  std::vector<FaultSummary> list;
   for (const FaultRun& f : faults_) {
     const FaultSpec& x = f.spec;
-    Json j;
-    j["type"] = x.TypeName();
-    j["target"] = x.Target();
-    j["t_s"] = *x.t_s;
-    j["duration_s"] = x.duration_s ? Json(*x.duration_s) : Json(nullptr);
-    if (x.thrust_fraction) j["thrust_fraction"] = *x.thrust_fraction;
-    if (x.type == FaultType::kServoStall) j["mode"] = x.mode == StallMode::kLimp ? "limp" : "hold";
-    if (x.force_N) j["force_N"] = *x.force_N;
-    if (x.torque_Nm) j["torque_Nm"] = *x.torque_Nm;
-    j["took_effect"] = f.started;
-    j["peak_pos_err_m"] = f.started && f.assessed ? Json(f.peak_pos_err_m) : Json(nullptr);
-    j["final_pos_err_m"] = f.started && f.assessed ? Json(f.last_pos_err_m) : Json(nullptr);
-    j["peak_servo_err_deg"] =
-        x.type == FaultType::kServoStall && f.started ? Json(f.peak_servo_err_deg) : Json(nullptr);
-    j["phantom_dv_m_s"] = x.type == FaultType::kFtBias && f.started && has_virtual
-                              ? Json((phantom_v_W - f.phantom_v0_W).norm())
-                              : Json(nullptr);
-    j["recovered"] = f.started && f.assessed ? Json(f.recovered_s.has_value()) : Json(nullptr);
-    j["recovered_s"] = f.recovered_s ? Json(*f.recovered_s) : Json(nullptr);
-    // What followed, in one word: how the trial ended matters more than the fault's own figure.
-    std::string outcome;
-    if (!f.started) {
-      outcome = "not reached";
-    } else if (ended == Outcome::kDiverged) {
-      outcome = "diverged";
-    } else if (ended == Outcome::kCrashed) {
-      outcome = "crashed";
-    } else if (f.recovered_s) {
-      outcome = "recovered";
-    } else if (ended == Outcome::kAborted) {
-      outcome = "aborted";
-    } else if (!f.assessed) {
-      outcome = "not assessed";
-    } else {
-      outcome = "not recovered";
+    FaultSummary j;
+    j.type = *x.type;
+    j.target = x.Target();
+    j.t_s = *x.t_s;
+    j.duration_s = x.duration_s;
+    j.thrust_fraction = x.thrust_fraction;
+    if (x.type == FaultType::kServoStall) j.mode = x.mode.value_or(StallMode::kHold);
+    j.force_N = x.force_N;
+    j.torque_Nm = x.torque_Nm;
+    j.took_effect = f.started;
+    const bool assessed = f.started && f.assessed;
+    if (assessed) {
+      j.peak_pos_err_m = f.peak_pos_err_m;
+      j.final_pos_err_m = f.last_pos_err_m;
+      j.recovered = f.recovered_s.has_value();
     }
-    j["outcome"] = outcome;
+    if (x.type == FaultType::kServoStall && f.started) j.peak_servo_err_deg = f.peak_servo_err_deg;
+    if (x.type == FaultType::kFtBias && f.started && has_virtual) {
+      j.phantom_dv_m_s = (phantom_v_W - f.phantom_v0_W).norm();
+    }
+    j.recovered_s = f.recovered_s;
+    j.outcome = Followed(f, ended);
     list.push_back(j);
   }
   return list;

@@ -1,6 +1,7 @@
 #include "sim/trial_base.hpp"
 
 #include <cmath>
+#include <variant>
 
 #include "sim/ideal.hpp"
 #include "sim/trial.hpp"
@@ -54,10 +55,6 @@ TrialBase::TrialBase(const SceneSpec& scene, RunMode mode,
 
 TrialBase::~TrialBase() = default;
 
-void TrialBase::Event(Json e) {
-  if (writer_) writer_->WriteEvent(e);
-}
-
 void TrialBase::End(Outcome outcome, std::string reason) {
   if (Precedence(outcome) <= Precedence(status_.outcome)) return;
   status_ = {outcome, std::move(reason)};
@@ -65,17 +62,13 @@ void TrialBase::End(Outcome outcome, std::string reason) {
 
 void TrialBase::Diverged() {
   End(Outcome::kDiverged, guard_.reason());
-  Json e = {{"t_s", time_s()}, {"type", "diverged"}};
-  e["body"] = guard_.body();
-  e["quantity"] = guard_.quantity();
-  e["reason"] = status();
-  Event(std::move(e));
+  Record(DivergedEvent{time_s(), guard_.body(), guard_.quantity(), status()});
 }
 
 void TrialBase::AccountContacts() {
-  std::vector<Json> events;
+  std::vector<ContactRecord> events;
   contacts_.Account(time_s(), dt_s_, events);
-  for (auto& e : events) Event(std::move(e));
+  for (const ContactRecord& e : events) std::visit([this](const auto& x) { Record(x); }, e);
   const std::string& why = actors().abort_reason();
   if (why.empty() || !status_.ok()) return;
   // An abort once the target is held is not a failed approach: say so.
@@ -88,22 +81,22 @@ void TrialBase::LogCage(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, cons
   cage_log_.push_back({time_s(), p_W, q_WC, v_W, w_W});
 }
 
-Json TrialBase::SummaryHead() const {
-  Json j;
-  j["status"] = status();
-  j["mode"] = RunModeName(mode_);
-  j["scene"] = scene_.name;
-  j["seed"] = scene_.seed;
-  j["sim_time_s"] = time_s();
-  j["wall_time_s"] =
+SummaryHead TrialBase::Head() const {
+  SummaryHead h;
+  h.status = status();
+  h.mode = mode_;
+  h.scene = scene_.name;
+  h.seed = scene_.seed;
+  h.sim_time_s = time_s();
+  h.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-  j["steps"] = step_;
-  return j;
+  h.steps = step_;
+  return h;
 }
 
-void TrialBase::Finish(const Json& summary) {
+void TrialBase::WriteEnd(const Json& summary) {
   if (!writer_) return;
-  Event({{"t_s", time_s()}, {"type", "end"}, {"status", status()}});
+  Record(EndEvent{time_s(), status()});
   writer_->WriteSummary(summary);
 }
 
