@@ -52,6 +52,17 @@ void ForceTorqueSensor::Update(std::int64_t step, const Vec3& f, const Vec3& t) 
   const double k = LowPassGain(spec_.filter_hz, every_ * dt_s_);
   filt_f_ += k * (fm - filt_f_);
   filt_t_ += k * (tm - filt_t_);
+  if (in_contact_ && spec_.open_in_contact) {
+    force_ = filt_f_ - tare_f_;
+    torque_ = filt_t_ - tare_t_;
+    return;
+  }
+  if (!in_contact_) {
+    // τ = tare_s: a first-order average of the idle reading (the bias, and what noise is left).
+    const double kt = LowPassGain(1.0 / (2.0 * kPi * spec_.tare_s), every_ * dt_s_);
+    tare_f_ += kt * (filt_f_ - tare_f_);
+    tare_t_ += kt * (filt_t_ - tare_t_);
+  }
   force_ = filt_f_.norm() < spec_.deadband_N ? Vec3::Zero() : filt_f_;
   torque_ = filt_t_.norm() < spec_.deadband_Nm ? Vec3::Zero() : filt_t_;
 }

@@ -25,6 +25,13 @@ struct ForceTorqueSpec {
   double filter_hz{200.0};    // first-order low-pass on the output
   double deadband_N{0.15};    // |F| below this reads as zero
   double deadband_Nm{0.006};  // |τ| below this reads as zero
+  // While the rig reports a contact (the gripper's pads or the probe's own sensing: the rig's
+  // equipment, not the sensor, knows it), the reading passes without the deadband, less the
+  // bias averaged over the last tare_s with nothing touching. A deadband in contact hides the
+  // held target's small forces from the virtual body, which then keeps the velocity they would
+  // have taken out and drifts from the cage the arm holds (docs/fidelity_levers.md).
+  bool open_in_contact{true};
+  double tare_s{1.0};
 };
 
 template <class A>
@@ -38,6 +45,8 @@ void Visit(A& a, ForceTorqueSpec& s) {
   a.Field("filter_hz", s.filter_hz, Check::Positive());
   a.Field("deadband_N", s.deadband_N, Check::NonNegative());
   a.Field("deadband_Nm", s.deadband_Nm, Check::NonNegative());
+  a.Field("open_in_contact", s.open_in_contact);
+  a.Field("tare_s", s.tare_s, Check::Positive());
 }
 
 class ForceTorqueSensor {
@@ -45,6 +54,8 @@ class ForceTorqueSensor {
   ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, std::uint64_t seed, double dt_s);
   // Once per physics step with the true wrench on the cage (cage frame).
   void Update(std::int64_t step, const Vec3& force_C, const Vec3& torque_C);
+  // Whether the rig reports a contact this step (ForceTorqueSpec::open_in_contact).
+  void SetInContact(bool in_contact) { in_contact_ = in_contact; }
   const Vec3& force_C() const { return force_; }
   const Vec3& torque_C() const { return torque_; }
   // Injected faults (sim/faults.hpp). Held: no new samples, the output keeps its last value
@@ -65,6 +76,8 @@ class ForceTorqueSensor {
   Rng rng_;
   Vec3 bias_f_{Vec3::Zero()}, bias_t_{Vec3::Zero()};
   Vec3 filt_f_{Vec3::Zero()}, filt_t_{Vec3::Zero()};
+  Vec3 tare_f_{Vec3::Zero()}, tare_t_{Vec3::Zero()};  // the idle reading's average
+  bool in_contact_{false};
   std::vector<Vec3> hist_f_, hist_t_;
   std::int64_t count_{0};
   Vec3 force_{Vec3::Zero()}, torque_{Vec3::Zero()};

@@ -13,8 +13,6 @@ target:
   mass_kg: 0.9
   inertia_kg_m2: [4.0e-3, 6.0e-3, 8.0e-3]
   position_m: [0.0, 0.0, 1.0]
-emulation:
-  passivity_control: true   # a held target closes the admittance loop through the arm
 contact:
   stiffness_N_m: 2.0e3    # rubber-padded fingers: a few mm of compression at the grip force
   damping_Ns_m: 20.0

@@ -149,6 +149,7 @@ void Trial::ApplyActuators(const DroneState& s, const ControlOutput& u) {
 void Trial::SenseAndAdmit(const DroneState& s) {
   const Mat3 R_WC = s.R_WC();
   emulator_.AddRealWork(applied_force_W_, applied_torque_W_, s.v_W, s.w_cage_W());
+  ft_.SetInContact(contacts_.in_contact());
   ft_.Update(step_, R_WC.transpose() * applied_force_W_, R_WC.transpose() * applied_torque_W_);
   AccountContacts();
   if (emulating()) {

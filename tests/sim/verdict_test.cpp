@@ -64,16 +64,19 @@ TEST(Verdict, MonitorNamesTheFirstExceedanceAndDecidesOnTheWholeWindow) {
       << v.Summary();
 }
 
-// The case that read "ok" and "detumbled" before there was a verdict: a 1.5 kg elongated target
-// spun at 8 °/s about its long axis, drifting at 3 cm/s.
-const std::vector<std::string> kElongated = {
-    "target.mass_kg=1.5", "target.inertia_kg_m2=[0.004, 0.012, 0.012]",
-    "target.angular_velocity_deg_s=[8.0, 0.0, 0.0]", "target.velocity_m_s=[0.03, 0.0, 0.0]"};
+// An emulation that departs from its free body once the target is held: the F/T deadband kept in
+// contact hides the held target's small forces, and the virtual body drifts from the cage the arm
+// holds (35 mm RMS on capture_tumble). The case that first showed the verdict was needed, a
+// 1.5 kg elongated target spun at 8 deg/s about its long axis, read "ok" and "detumbled" with
+// 8.5 N of peak force and 0.385 J injected; since the contact dampers are implicit, the bar is
+// segmented and the deadband opens in contact, it is faithful by what the testbed knows alone
+// (its attitude after contact stays 0.55 deg off the ideal body's in --mode both).
+const std::vector<std::string> kDeadbandInContact = {"sensors.force_torque.open_in_contact=false"};
 
 TEST(Verdict, AnUnfaithfulCaptureSaysSoInStatusSummaryEventsAndBatchRow) {
   const fs::path dir = fs::temp_directory_path() / "zerog_verdict_unfaithful";
   fs::remove_all(dir);
-  const SceneSpec scene = LoadScene(test::ScenePath("capture_tumble.yaml"), kElongated);
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_tumble.yaml"), kDeadbandInContact);
   const RunResult r = RunScene(scene, RunMode::kEmulated, dir);
   EXPECT_EQ(r.outcome.outcome, Outcome::kUnfaithful) << r.status;
   EXPECT_EQ(r.status.rfind("unfaithful: ", 0), 0u) << r.status;
@@ -93,8 +96,8 @@ TEST(Verdict, AnUnfaithfulCaptureSaysSoInStatusSummaryEventsAndBatchRow) {
 
   // The same trial as a batch row: the status, the column and the count.
   std::string sweep_text = "base: capture_tumble.yaml\nmode: emulated\nseed: 1\nset: [";
-  for (std::size_t i = 0; i < kElongated.size(); ++i) {
-    sweep_text += (i ? ", \"" : "\"") + kElongated[i] + "\"";
+  for (std::size_t i = 0; i < kDeadbandInContact.size(); ++i) {
+    sweep_text += (i ? ", \"" : "\"") + kDeadbandInContact[i] + "\"";
   }
   sweep_text += "]\n";
   const Sweep sweep =
