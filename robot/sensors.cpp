@@ -73,133 +73,139 @@ StateEstimatorSpec EstimatorSpecOf(const SensorsSpec& spec) {
   return e;
 }
 
+const Sensors::Sample& Sensors::Past(int delay) const {
+  // Entry `delay` steps back, or the oldest one held before the buffer has filled.
+  const auto n = static_cast<std::int64_t>(history_.size());
+  const std::int64_t back = std::min<std::int64_t>(delay, history_count_ - 1);
+  return history_[static_cast<size_t>((history_count_ - 1 - back) % n)];
+}
+
 void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W) {
-  const bool on = spec_.enabled;
   const size_t n = history_.size();
   history_[static_cast<size_t>(history_count_ % static_cast<std::int64_t>(n))] = {
       truth.p_W, EulerFromRotation(truth.R_WB)};
   ++history_count_;
-  // Entry `delay` steps back, or the oldest one held before the buffer has filled.
-  auto past = [&](int delay) -> const Sample& {
-    const std::int64_t back = std::min<std::int64_t>(delay, history_count_ - 1);
-    return history_[static_cast<size_t>((history_count_ - 1 - back) %
-                                        static_cast<std::int64_t>(n))];
-  };
-
   const auto fault = [&](SensorChannel c) { return fault_[static_cast<std::size_t>(c)]; };
-  if (step % imu_every_ == 0 && fault(SensorChannel::kImu) == SensorFault::kNone) {
-    const double dt_imu = imu_every_ * dt_s_;
-    const Vec3 f_B = truth.R_WB.transpose() * (accel_W + Vec3(0, 0, gravity_));
-    m_.gyro_B = truth.w_B;
-    m_.accel_B = f_B;
-    if (on) {
-      const double sg = spec_.imu.gyro_noise_rad_s_rt_hz / std::sqrt(dt_imu);
-      const double sa = spec_.imu.accel_noise_m_s2_rt_hz / std::sqrt(dt_imu);
-      const double walk = spec_.imu.gyro_bias_walk_rad_s2_rt_hz * std::sqrt(dt_imu);
-      for (int i = 0; i < 3; ++i) {
-        gyro_bias_[i] += walk * gyro_rng_.Normal();
-        m_.gyro_B[i] += gyro_bias_[i] + sg * gyro_rng_.Normal();
-        m_.accel_B[i] += accel_bias_[i] + sa * accel_rng_.Normal();
+  if (step % imu_every_ == 0) {
+    if (fault(SensorChannel::kImu) == SensorFault::kNone) SampleImu(truth, accel_W);
+    if (fault(SensorChannel::kAttitude) == SensorFault::kNone) SampleAttitude();
+    // Without fresh gyro samples (a dropout, or a freeze: a flight stack's stale-sample check
+    // sees a noisy MEMS repeat itself) the fusion would integrate a stale rate: the controller
+    // reads the estimate as it comes until the gyro is back, and the fusion restarts from it.
+    if (fusing_) {
+      if (fault(SensorChannel::kImu) == SensorFault::kNone) {
+        Fuse(raw_attitude_);
+      } else {
+        fused_started_ = false;
+        m_.attitude = raw_attitude_;
       }
     }
-  }
-  if (step % imu_every_ == 0 && fault(SensorChannel::kAttitude) == SensorFault::kNone) {
-    const double dt_imu = imu_every_ * dt_s_;
-    Euler att = past(attitude_delay_steps_).attitude;
-    if (on) {
-      // x ← a x + √(1 − a²) σ w keeps the stationary deviation at σ for any sample rate.
-      const double s = DegToRad(spec_.attitude.noise_deg);
-      const double a = std::exp(-dt_imu / spec_.attitude.noise_correlation_s);
-      const double b = std::sqrt(1.0 - a * a) * s;
-      for (int i = 0; i < 3; ++i)
-        attitude_error_rad_[i] = a * attitude_error_rad_[i] + b * att_rng_.Normal();
-      att.roll_rad += attitude_error_rad_[0];
-      att.pitch_rad += attitude_error_rad_[1];
-      att.yaw_rad = WrapAngle(att.yaw_rad + attitude_error_rad_[2]);
+    // The estimator advances on every IMU tick, with the held sample when the IMU is out: its
+    // clock must keep the physics' for the mocap time stamps to find their states. The
+    // accelerometer is rotated by the attitude estimate carried forward over its delay by the
+    // gyro (constant rate over the delay).
+    if (estimator_ && step > 0) {
+      const Mat3 R_WB = RotationFromEuler(raw_attitude_) *
+                        RotationVector(m_.gyro_B * (attitude_delay_steps_ * dt_s_)).matrix();
+      estimator_->Propagate(StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_));
     }
-    m_.attitude = att;
-    raw_attitude_ = att;
-  }
-  // Without fresh gyro samples (a dropout, or a freeze: a flight stack's stale-sample check
-  // sees a noisy MEMS repeat itself) the fusion would integrate a stale rate: the controller
-  // reads the estimate as it comes until the gyro is back, and the fusion restarts from it.
-  if (fusing_ && step % imu_every_ == 0) {
-    if (fault(SensorChannel::kImu) == SensorFault::kNone) {
-      Fuse(raw_attitude_);
-    } else {
-      fused_started_ = false;
-      m_.attitude = raw_attitude_;
+    // Servo encoders, read with the IMU.
+    if (fault(SensorChannel::kEncoder) != SensorFault::kDropout) {
+      SampleEncoders(truth, fault(SensorChannel::kEncoder) == SensorFault::kFreeze);
     }
   }
-
-  // The estimator advances on every IMU tick, with the held sample when the IMU is out: its
-  // clock must keep the physics' for the mocap time stamps to find their states. The
-  // accelerometer is rotated by the attitude estimate carried forward over its delay by the
-  // gyro (constant rate over the delay).
-  if (estimator_ && step > 0 && step % imu_every_ == 0) {
-    const Mat3 R_WB = RotationFromEuler(raw_attitude_) *
-                      RotationVector(m_.gyro_B * (attitude_delay_steps_ * dt_s_)).matrix();
-    estimator_->Propagate(StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_));
-  }
-
-  // Servo encoders, read with the IMU.
-  const SensorFault encoder_fault = fault(SensorChannel::kEncoder);
-  if (step % imu_every_ == 0 && encoder_fault != SensorFault::kDropout) {
-    const double dt_imu = imu_every_ * dt_s_;
-    const bool frozen = encoder_fault == SensorFault::kFreeze;
-    const std::array<double, 2> q = {truth.alpha_rad, truth.beta_rad};
-    const std::array<double, 2> qd = {truth.alpha_rate_rad_s, truth.beta_rate_rad_s};
-    for (int j = 0; j < 2; ++j) {
-      if (!on) {
-        m_.servo_rad[j] = frozen ? frozen_encoder_[j] : q[j];
-        m_.servo_rate_rad_s[j] = frozen ? 0.0 : qd[j];
-        continue;
-      }
-      const double meas =
-          frozen ? frozen_encoder_[j] : Quantize(q[j], DegToRad(spec_.encoder.resolution_deg));
-      if (have_encoder_) {
-        const double raw = (meas - last_encoder_[j]) / dt_imu;
-        m_.servo_rate_rad_s[j] +=
-            LowPassGain(spec_.encoder.velocity_cutoff_hz, dt_imu) * (raw - m_.servo_rate_rad_s[j]);
-      }
-      last_encoder_[j] = meas;
-      m_.servo_rad[j] = meas;
-    }
-    have_encoder_ = true;
-  }
-
   const SensorFault mocap_fault = fault(SensorChannel::kMocap);
   if (step % mocap_every_ == 0 && mocap_fault != SensorFault::kDropout) {
-    const bool frozen = mocap_fault == SensorFault::kFreeze;
-    if (!on) {
-      m_.p_W = frozen ? frozen_p_W_ : truth.p_W;
-      m_.v_W = frozen ? Vec3::Zero() : truth.v_W;
-    } else {
-      const double dt_mocap = mocap_every_ * dt_s_;
-      Vec3 p = past(mocap_delay_steps_).p_W;
-      for (int i = 0; i < 3; ++i) p[i] += spec_.mocap.noise_m * mocap_rng_.Normal();
-      if (frozen) p = frozen_p_W_;
-      if (estimator_) {
-        const double t_meas_s = static_cast<double>(step - mocap_delay_steps_) * dt_s_;
-        if (step == 0) {
-          estimator_->Reset(0.0, p);
-        } else {
-          estimator_->CorrectPosition(t_meas_s, p);
-        }
-      }
-      if (have_mocap_) {
-        const Vec3 raw = (p - last_mocap_p_) / dt_mocap;
-        m_.v_W += LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap) * (raw - m_.v_W);
-      }
-      last_mocap_p_ = p;
-      have_mocap_ = true;
-      m_.p_W = p;
-    }
+    SampleMocap(step, truth, mocap_fault == SensorFault::kFreeze);
   }
   if (estimator_) {
     m_.p_W = estimator_->p_W();
     m_.v_W = estimator_->v_W();
   }
+}
+
+void Sensors::SampleImu(const DroneState& truth, const Vec3& accel_W) {
+  const double dt_imu = imu_every_ * dt_s_;
+  const Vec3 f_B = truth.R_WB.transpose() * (accel_W + Vec3(0, 0, gravity_));
+  m_.gyro_B = truth.w_B;
+  m_.accel_B = f_B;
+  if (!spec_.enabled) return;
+  const double sg = spec_.imu.gyro_noise_rad_s_rt_hz / std::sqrt(dt_imu);
+  const double sa = spec_.imu.accel_noise_m_s2_rt_hz / std::sqrt(dt_imu);
+  const double walk = spec_.imu.gyro_bias_walk_rad_s2_rt_hz * std::sqrt(dt_imu);
+  for (int i = 0; i < 3; ++i) {
+    gyro_bias_[i] += walk * gyro_rng_.Normal();
+    m_.gyro_B[i] += gyro_bias_[i] + sg * gyro_rng_.Normal();
+    m_.accel_B[i] += accel_bias_[i] + sa * accel_rng_.Normal();
+  }
+}
+
+void Sensors::SampleAttitude() {
+  const double dt_imu = imu_every_ * dt_s_;
+  Euler att = Past(attitude_delay_steps_).attitude;
+  if (spec_.enabled) {
+    // x ← a x + √(1 − a²) σ w keeps the stationary deviation at σ for any sample rate.
+    const double s = DegToRad(spec_.attitude.noise_deg);
+    const double a = std::exp(-dt_imu / spec_.attitude.noise_correlation_s);
+    const double b = std::sqrt(1.0 - a * a) * s;
+    for (int i = 0; i < 3; ++i)
+      attitude_error_rad_[i] = a * attitude_error_rad_[i] + b * att_rng_.Normal();
+    att.roll_rad += attitude_error_rad_[0];
+    att.pitch_rad += attitude_error_rad_[1];
+    att.yaw_rad = WrapAngle(att.yaw_rad + attitude_error_rad_[2]);
+  }
+  m_.attitude = att;
+  raw_attitude_ = att;
+}
+
+void Sensors::SampleEncoders(const DroneState& truth, bool frozen) {
+  const double dt_imu = imu_every_ * dt_s_;
+  const std::array<double, 2> q = {truth.alpha_rad, truth.beta_rad};
+  const std::array<double, 2> qd = {truth.alpha_rate_rad_s, truth.beta_rate_rad_s};
+  for (int j = 0; j < 2; ++j) {
+    if (!spec_.enabled) {
+      m_.servo_rad[j] = frozen ? frozen_encoder_[j] : q[j];
+      m_.servo_rate_rad_s[j] = frozen ? 0.0 : qd[j];
+      continue;
+    }
+    const double meas =
+        frozen ? frozen_encoder_[j] : Quantize(q[j], DegToRad(spec_.encoder.resolution_deg));
+    if (have_encoder_) {
+      const double raw = (meas - last_encoder_[j]) / dt_imu;
+      m_.servo_rate_rad_s[j] +=
+          LowPassGain(spec_.encoder.velocity_cutoff_hz, dt_imu) * (raw - m_.servo_rate_rad_s[j]);
+    }
+    last_encoder_[j] = meas;
+    m_.servo_rad[j] = meas;
+  }
+  have_encoder_ = true;
+}
+
+void Sensors::SampleMocap(std::int64_t step, const DroneState& truth, bool frozen) {
+  if (!spec_.enabled) {
+    m_.p_W = frozen ? frozen_p_W_ : truth.p_W;
+    m_.v_W = frozen ? Vec3::Zero() : truth.v_W;
+    return;
+  }
+  const double dt_mocap = mocap_every_ * dt_s_;
+  Vec3 p = Past(mocap_delay_steps_).p_W;
+  for (int i = 0; i < 3; ++i) p[i] += spec_.mocap.noise_m * mocap_rng_.Normal();
+  if (frozen) p = frozen_p_W_;
+  if (estimator_) {
+    const double t_meas_s = static_cast<double>(step - mocap_delay_steps_) * dt_s_;
+    if (step == 0) {
+      estimator_->Reset(0.0, p);
+    } else {
+      estimator_->CorrectPosition(t_meas_s, p);
+    }
+  }
+  if (have_mocap_) {
+    const Vec3 raw = (p - last_mocap_p_) / dt_mocap;
+    m_.v_W += LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap) * (raw - m_.v_W);
+  }
+  last_mocap_p_ = p;
+  have_mocap_ = true;
+  m_.p_W = p;
 }
 
 void Sensors::Fuse(const Euler& estimate) {

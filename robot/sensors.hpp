@@ -173,6 +173,7 @@ class Sensors {
     Vec3 p_W;
     Euler attitude;
   };
+  const Sample& Past(int delay) const;
   SensorsSpec spec_;
   double dt_s_, gravity_;
   int imu_every_, mocap_every_;
@@ -199,6 +200,11 @@ class Sensors {
   std::size_t fused_count_{0}, fused_delay_ticks_{0};
   Euler raw_attitude_;  // the estimate as it comes (held through its faults)
   void Fuse(const Euler& estimate);
+  // The stages of Update, each on its own channel's tick.
+  void SampleImu(const DroneState& truth, const Vec3& accel_W);
+  void SampleAttitude();
+  void SampleEncoders(const DroneState& truth, bool frozen);
+  void SampleMocap(std::int64_t step, const DroneState& truth, bool frozen);
   // Present when sensors and estimator are enabled.
   std::unique_ptr<StateEstimator> estimator_;
 };
