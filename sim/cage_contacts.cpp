@@ -59,7 +59,7 @@ CageContacts::CageContacts(const SceneSpec& scene)
 CageContacts::~CageContacts() = default;
 
 void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Vec3& w,
-                           const Mobility& mobility) {
+                           const std::function<Mobility()>& target_mobility) {
   force_W_.setZero();
   torque_W_.setZero();
   in_contact_ = false;
@@ -93,6 +93,7 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
   if (far) ++culled_steps_;
   auto is_target = [](int body) { return body == kCage || body == kFixture; };
   int prev_a = -1, prev_b = -1, rank = 0;
+  std::optional<Mobility> mobility;  // the target's, at the first contact point
   for (ContactPoint c : far ? kNone : world_.Collide()) {
     // Body a the target (cage or fixture), body b the other: the law gives the force on b.
     if (!is_target(c.body_a)) {
@@ -112,8 +113,9 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
     }
     // The law reads the relative velocity its dampers see at the end of the step (b, the probe
     // or an arm body, is kinematic): given as the cage point's velocity that makes it.
+    if (!mobility) mobility = target_mobility();
     const Vec3 v_damped =
-        ImplicitDampingVelocity(law, c, v_other - v_cage_point, mobility.AtPoint(r), dt_s_);
+        ImplicitDampingVelocity(law, c, v_other - v_cage_point, mobility->AtPoint(r), dt_s_);
     const Vec3 v_cage_point_law = v_other - v_damped;
     rank = (c.shape_a == prev_a && c.shape_b == prev_b) ? rank + 1 : 0;
     prev_a = c.shape_a;

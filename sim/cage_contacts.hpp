@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,9 +70,10 @@ class CageContacts {
   // of this step: force, and torque about the cage centre. Moves nothing but the target's
   // shapes; then hands the actors what the capture's bookkeeping needs.
   // mobility: how the target answers a wrench about its centre over the step (zero while it is
-  // held); the law's dampers are integrated implicitly with it.
+  // held); the law's dampers are integrated implicitly with it. Asked for only when something
+  // touches (the emulated cage's costs a 5×5 solve).
   void Compute(const Vec3& p_W, const Quat& q_WC, const Vec3& v_W, const Vec3& w_W,
-               const Mobility& mobility);
+               const std::function<Mobility()>& mobility);
   const Vec3& force_W() const { return force_W_; }
   const Vec3& torque_W() const { return torque_W_; }
   bool in_contact() const { return in_contact_; }

@@ -116,7 +116,8 @@ void Trial::StepActorsAndContact(double t, const DroneState& s) {
   const EnvelopeViolation* active = emulator_.active_violation();
   actors.SetEnvelope(active == nullptr, active ? active->what : std::string());
   actors.Step(t, dt_s_, contacts_.X_WF(s.p_W, q_WC));
-  contacts_.Compute(s.p_W, q_WC, s.v_W, s.w_cage_W(), drone_->CageMobility(s));
+  contacts_.Compute(s.p_W, q_WC, s.v_W, s.w_cage_W(),
+                    [this, &s] { return drone_->CageMobility(s); });
   applied_force_W_ = contacts_.force_W();
   applied_torque_W_ = contacts_.torque_W();
 }
