@@ -9,6 +9,7 @@
 
 #include <array>
 
+#include "core/mobility.hpp"
 #include "core/rotation.hpp"
 #include "core/settings.hpp"
 
@@ -65,6 +66,11 @@ class FreeBody {
   double KineticEnergy_J() const;
   double mass_kg() const { return mass_kg_; }
   const Vec3& inertia_kg_m2() const { return J_; }
+  // How the body answers a wrench about its centre, world frame, in its present attitude.
+  Mobility mobility() const {
+    const Mat3 R_WC = x_.q_WC.toRotationMatrix();
+    return {1.0 / mass_kg_, R_WC * J_.cwiseInverse().asDiagonal() * R_WC.transpose()};
+  }
 
  private:
   double mass_kg_;

@@ -14,6 +14,9 @@ ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, 
       dt_s_(dt_s),
       every_(StepsPerSample(spec.rate_hz, dt_s, "sensors.force_torque.rate_hz")),
       delay_steps_(enabled ? static_cast<int>(std::lround(spec.delay_s / dt_s)) : 0),
+      filter_gain_(LowPassGain(spec.filter_hz, every_ * dt_s)),
+      // τ = tare_s: a first-order average of the idle reading (the bias, and what noise is left).
+      tare_gain_(LowPassGain(1.0 / (2.0 * kPi * spec.tare_s), every_ * dt_s)),
       rng_(seed, 5) {
   if (enabled) {
     for (int i = 0; i < 3; ++i) bias_f_[i] = spec.bias_N * rng_.Normal();
@@ -49,19 +52,16 @@ void ForceTorqueSensor::Update(std::int64_t step, const Vec3& f, const Vec3& t) 
     fm[i] += spec_.noise_N * rng_.Normal();
     tm[i] += spec_.noise_Nm * rng_.Normal();
   }
-  const double k = LowPassGain(spec_.filter_hz, every_ * dt_s_);
-  filt_f_ += k * (fm - filt_f_);
-  filt_t_ += k * (tm - filt_t_);
+  filt_f_ += filter_gain_ * (fm - filt_f_);
+  filt_t_ += filter_gain_ * (tm - filt_t_);
   if (in_contact_ && spec_.open_in_contact) {
     force_ = filt_f_ - tare_f_;
     torque_ = filt_t_ - tare_t_;
     return;
   }
   if (!in_contact_) {
-    // τ = tare_s: a first-order average of the idle reading (the bias, and what noise is left).
-    const double kt = LowPassGain(1.0 / (2.0 * kPi * spec_.tare_s), every_ * dt_s_);
-    tare_f_ += kt * (filt_f_ - tare_f_);
-    tare_t_ += kt * (filt_t_ - tare_t_);
+    tare_f_ += tare_gain_ * (filt_f_ - tare_f_);
+    tare_t_ += tare_gain_ * (filt_t_ - tare_t_);
   }
   force_ = filt_f_.norm() < spec_.deadband_N ? Vec3::Zero() : filt_f_;
   torque_ = filt_t_.norm() < spec_.deadband_Nm ? Vec3::Zero() : filt_t_;

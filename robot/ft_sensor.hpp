@@ -73,6 +73,7 @@ class ForceTorqueSensor {
   bool enabled_;
   double dt_s_;
   int every_, delay_steps_;
+  double filter_gain_, tare_gain_;  // per sample: the output filter's and the tare average's
   Rng rng_;
   Vec3 bias_f_{Vec3::Zero()}, bias_t_{Vec3::Zero()};
   Vec3 filt_f_{Vec3::Zero()}, filt_t_{Vec3::Zero()};

@@ -48,6 +48,7 @@ CageContacts::CageContacts(const SceneSpec& scene)
     world_.SetGroup(kFixture, kTargetGroup);
   }
   actors_ = std::make_unique<Actors>(scene, world_);
+  share_.resize(world_.shape_count(), 1.0);  // the actors' shapes: the whole law
   target_radius_m_ = std::max(world_.BoundingRadius(kCage), world_.BoundingRadius(kFixture));
   if (const ArmRig* arm = actors_->arm()) {
     for (const ArmRig::BodyPose& b : arm->body_poses()) {
@@ -107,10 +108,8 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
     const Vec3 v_other = c.body_b == kProbe ? probe_v : arm->PointVelocity(c.body_b, c.point_W);
     // The law of this shape pair: a bar segment's share of it.
     ContactSpec law = spec_;
-    if (c.shape_a < static_cast<int>(share_.size()) && share_[c.shape_a] != 1.0) {
-      law.stiffness_N_m *= share_[c.shape_a];
-      law.damping_Ns_m *= share_[c.shape_a];
-    }
+    law.stiffness_N_m *= share_[c.shape_a];
+    law.damping_Ns_m *= share_[c.shape_a];
     // The law reads the relative velocity its dampers see at the end of the step (b, the probe
     // or an arm body, is kinematic): given as the cage point's velocity that makes it.
     if (!mobility) mobility = target_mobility();

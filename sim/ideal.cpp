@@ -67,16 +67,8 @@ bool IdealTrial::Step() {
     actors.Step(time_s(), dt_s_, contacts_.X_WF(x.p_W, x.q_WC));
     // Held before the release, the body does not answer the contact; free, it answers with its
     // own mass and inertia.
-    contacts_.Compute(x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C, [this, &x] {
-      Mobility mobility;
-      if (released_) {
-        const Mat3 R_WC = x.q_WC.toRotationMatrix();
-        mobility.inv_mass_1_kg = 1.0 / body_.mass_kg();
-        mobility.inv_inertia_W =
-            R_WC * body_.inertia_kg_m2().cwiseInverse().asDiagonal() * R_WC.transpose();
-      }
-      return mobility;
-    });
+    contacts_.Compute(x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C,
+                      [this] { return released_ ? body_.mobility() : Mobility{}; });
   }
   if (released_) {
     if (contacts_.in_contact()) {
