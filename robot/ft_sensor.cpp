@@ -11,7 +11,6 @@ ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, 
                                      double dt_s)
     : spec_(spec),
       enabled_(enabled),
-      dt_s_(dt_s),
       every_(StepsPerSample(spec.rate_hz, dt_s, "sensors.force_torque.rate_hz")),
       delay_steps_(enabled ? static_cast<int>(std::lround(spec.delay_s / dt_s)) : 0),
       filter_gain_(LowPassGain(spec.filter_hz, every_ * dt_s)),

@@ -71,7 +71,6 @@ class ForceTorqueSensor {
  private:
   ForceTorqueSpec spec_;
   bool enabled_;
-  double dt_s_;
   int every_, delay_steps_;
   double filter_gain_, tare_gain_;  // per sample: the output filter's and the tare average's
   Rng rng_;
