@@ -110,6 +110,11 @@ void Visit(A& a, ArmSensingSpec& s) {
   a.Field("attitude_noise_deg", s.attitude_noise_deg, Check::NonNegative());
   a.Field("window_s", s.window_s, Check::Positive());
   a.Field("lost_after_s", s.lost_after_s, Check::Positive());
+  // The observer keeps the samples in flight and in its window: a bounded number of them.
+  a.Require(s.latency_s * s.rate_hz <= 1e5, "latency_s",
+            "times rate_hz must be at most 100000 samples in flight");
+  a.Require(s.window_s * s.rate_hz <= 1e5, "window_s",
+            "times rate_hz must be at most 100000 samples in the window");
 }
 
 template <class A>

@@ -12,6 +12,7 @@
 // echo of the effective scene into each run's output (sim/scene/yaml_archive.hpp).
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <string>
 #include <utility>
@@ -31,6 +32,15 @@ struct Check {
   static Check NonNegative() { return {0.0, std::numeric_limits<double>::infinity()}; }
   static Check Range(double lo, double hi) { return {lo, hi}; }
 
+  // This check with each unbounded side closed at ±magnitude: the physical ceiling of a key
+  // (sim/scene/key_reference.hpp, PhysicalMagnitude) over a check that only says "> 0".
+  Check Bounded(double magnitude) const {
+    Check c = *this;
+    if (!std::isfinite(c.lo)) c.lo = -magnitude, c.lo_open = false;
+    if (!std::isfinite(c.hi)) c.hi = magnitude, c.hi_open = false;
+    return c;
+  }
+
   bool Admits(double v) const {
     if (lo_open ? !(v > lo) : !(v >= lo)) return false;
     if (hi_open ? !(v < hi) : !(v <= hi)) return false;
@@ -42,6 +52,18 @@ struct Check {
 // "value unit (limit limit unit)" with the fewest significant digits (at least 3) at which value
 // and limit print differently: never "4.00 N m (limit 4.00 N m)" for a value past its limit.
 std::string FormatExceeds(double value, double limit, const char* unit);
+
+// A name a file may be given inside an output folder: letters, digits, '_', '-', '.', not
+// empty, not '.' or '..', at most 100 characters (no '/', so never a path out of the folder).
+inline bool IsFileName(const std::string& s) {
+  if (s.empty() || s.size() > 100 || s == "." || s == "..") return false;
+  for (const char ch : s) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                    ch == '_' || ch == '-' || ch == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
 
 template <class E>
 using EnumNames = std::vector<std::pair<const char*, E>>;

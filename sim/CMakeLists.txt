@@ -20,6 +20,7 @@ add_library(zerog_sim
   fault_injector.cpp
   faults.cpp
   feasibility.cpp
+  file_io.cpp
   ideal.cpp
   probe.cpp
   recorder.cpp

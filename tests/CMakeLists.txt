@@ -95,7 +95,7 @@ add_test(NAME cli.keys_markdown_is_the_docs
          COMMAND sh -c "$<TARGET_FILE:zerog> keys --markdown | cmp - ${PROJECT_SOURCE_DIR}/docs/scene_keys.md")
 add_test(NAME cli.keys_lists_scene_and_sweep_keys COMMAND zerog keys)
 set_tests_properties(cli.keys_lists_scene_and_sweep_keys PROPERTIES PASS_REGULAR_EXPRESSION
-                     "physics\\.dt_s +number +0\\.001 +in \\(0, 0\\.01\\] +s")
+                     "physics\\.dt_s +number +0\\.001 +in \\[1e-05, 0\\.01\\] +s")
 
 # Batches from the command line: 1 and 2 jobs agree, and a batch torn mid-write resumes to the
 # same files as an uninterrupted one.

@@ -1,6 +1,10 @@
 #include "sim/batch/batch.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,15 +13,21 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <optional>
+#include <utility>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "sim/batch/batch_files.hpp"
 #include "sim/cage_contacts.hpp"
+#include "sim/divergence_guard.hpp"
+#include "sim/file_io.hpp"
 
 namespace zerog {
 
@@ -25,33 +35,83 @@ namespace fs = std::filesystem;
 
 namespace batch_detail {
 
-// The finished trials in results.jsonl; a torn last line (a kill mid-write) is cut off.
-std::map<std::int64_t, std::string> ReadResults(const fs::path& path, bool repair) {
-  std::map<std::int64_t, std::string> done;
+ResultsScan ScanResults(const fs::path& path, const std::string& fingerprint,
+                        const Sweep* sweep) {
+  ResultsScan scan;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return done;
+  if (!in) return scan;
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
-  std::size_t pos = 0, good_end = 0;
+  std::size_t pos = 0, line_no = 0;
   while (pos < text.size()) {
+    ++line_no;
     const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) break;  // no newline: torn
-    const std::string line = text.substr(pos, nl - pos);
-    try {
-      done[ParseResultLine(line).trial] = line;
-      good_end = nl + 1;
-    } catch (const std::exception&) {
-      break;
+    const bool torn = nl == std::string::npos;  // no newline: cut by a kill mid-write
+    const std::string line = text.substr(pos, torn ? std::string::npos : nl - pos);
+    pos = torn ? text.size() : nl + 1;
+    auto reject = [&](const std::string& why) { scan.rejected.push_back({line_no, why, line}); };
+    if (torn) {
+      reject("torn: the last line has no newline (a kill mid-write)");
+      continue;
     }
-    pos = nl + 1;
+    ResultRow row;
+    try {
+      row = ParseResultLine(line);
+    } catch (const std::exception&) {
+      reject("not a result line");
+      continue;
+    }
+    if (row.sweep != fingerprint) {
+      reject("of another sweep (fingerprint '" + row.sweep + "', this one " + fingerprint + ")");
+      continue;
+    }
+    if (sweep) {
+      if (row.trial < 0 || row.trial >= static_cast<std::int64_t>(sweep->trials.size())) {
+        reject("trial " + std::to_string(row.trial) + " is not in this sweep (" +
+               std::to_string(sweep->trials.size()) + " trials)");
+        continue;
+      }
+      const SweepTrial& t = sweep->trials[static_cast<std::size_t>(row.trial)];
+      if (row.seed != t.seed || row.params != t.ParamsJson()) {
+        reject("trial " + std::to_string(row.trial) +
+               "'s seed or parameters are not the sweep's for that trial");
+        continue;
+      }
+    }
+    scan.done[row.trial] = line;
   }
-  if (good_end < text.size()) {
-    if (!repair)
-      throw std::runtime_error(path.string() + ": damaged after byte " + std::to_string(good_end));
-    fs::resize_file(path, good_end);
+  return scan;
+}
+
+std::map<std::int64_t, std::string> ReadResults(const fs::path& path,
+                                                const std::string& fingerprint) {
+  ResultsScan scan = ScanResults(path, fingerprint, nullptr);
+  if (!scan.rejected.empty()) {
+    const RejectedLine& r = scan.rejected.front();
+    throw std::runtime_error(path.string() + ":" + std::to_string(r.line_no) + ": " + r.why);
   }
-  return done;
+  return std::move(scan.done);
+}
+
+void SetAside(const fs::path& path, const ResultsScan& scan) {
+  if (scan.rejected.empty()) return;
+  const fs::path aside = path.parent_path() / "results.rejected.jsonl";
+  std::string text;
+  for (const RejectedLine& r : scan.rejected) {
+    text += Json{{"line", r.line_no}, {"why", r.why}, {"text", r.text}}.dump(
+                -1, ' ', false, Json::error_handler_t::replace) +
+            "\n";
+  }
+  {
+    std::ofstream out(aside, std::ios::binary | std::ios::app);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + aside.string());
+  }
+  std::string kept;
+  for (const auto& [k, line] : scan.done) kept += line + "\n";
+  WriteText(path, kept);
 }
 
 Json BatchInfo(const Sweep& s) {
@@ -66,15 +126,7 @@ Json ReadJson(const fs::path& p) {
   return Json::parse(in);
 }
 
-void WriteText(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
+void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p, text); }
 
 }  // namespace batch_detail
 
@@ -98,10 +150,11 @@ class ResultsFile {
     std::size_t done = 0;
     while (done < text.size()) {
       const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-      if (n < 0) throw std::runtime_error("write to results.jsonl failed");
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) ThrowFileError("results.jsonl", "cannot append a trial's line");
       done += static_cast<std::size_t>(n);
     }
-    ::fsync(fd_);
+    if (::fsync(fd_) != 0) ThrowFileError("results.jsonl", "cannot make a trial's line durable");
   }
 
  private:
@@ -158,16 +211,61 @@ void WarmUp() {
 }  // namespace
 
 namespace {
+
+// An exclusive lock on a batch folder for as long as a batch writes into it (flock on
+// DIR/.lock: released by the kernel when the process ends, however it ends).
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    const fs::path p = dir / ".lock";
+    fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open " + p.string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw std::runtime_error(dir.string() +
+                               " is in use by another batch (it holds the lock on .lock): wait for "
+                               "it to end, or choose another --out");
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FolderLock(FolderLock&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
+  FolderLock& operator=(FolderLock&& o) noexcept {
+    std::swap(fd_, o.fd_);
+    return *this;
+  }
+
+ private:
+  int fd_{-1};
+};
+
 struct Plan {
   std::vector<const SweepTrial*> pending;
   BatchReport rep;
+  std::optional<FolderLock> lock;
 };
 
-// Checks the output folder (resume or fresh), records batch.json, and lists the trials to run.
+bool OutcomeFailed(const std::string& line) {
+  return ParseResultLine(line).outcome().outcome == Outcome::kFailed;
+}
+
+// Checks the output folder (new, empty, or a batch's; resume or fresh), takes its lock, sets
+// aside every line of results.jsonl that is not a result of this sweep, records batch.json,
+// and lists the trials to run.
 Plan Prepare(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
-  fs::create_directories(dir);
   const fs::path results = dir / "results.jsonl", info_path = dir / "batch.json";
-  const Json info = BatchInfo(sweep);
+  if (fs::exists(dir) && !fs::is_directory(dir)) {
+    throw std::runtime_error(dir.string() + " is not a folder");
+  }
+  if (fs::exists(dir) && !fs::is_empty(dir) && !fs::exists(info_path) && !fs::exists(results)) {
+    throw std::runtime_error(dir.string() +
+                             " holds files that are not a batch's: choose a new or empty --out");
+  }
+  fs::create_directories(dir);
+  Plan plan;
+  plan.lock.emplace(dir);
   std::map<std::int64_t, std::string> done;
   if (fs::exists(results) && fs::file_size(results) > 0) {
     if (!opt.resume) {
@@ -175,37 +273,200 @@ Plan Prepare(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
           dir.string() +
           " already holds results.jsonl: add --resume to go on with it, or choose another --out");
     }
-    if (fs::exists(info_path) && ReadJson(info_path)["fingerprint"] != sweep.fingerprint) {
+    if (fs::exists(info_path) && ReadJson(info_path).value("fingerprint", "") != sweep.fingerprint) {
       throw std::runtime_error(dir.string() + " holds results of a different sweep (fingerprint " +
-                               ReadJson(info_path)["fingerprint"].get<std::string>() +
-                               ", this one " + sweep.fingerprint + ")");
+                               ReadJson(info_path).value("fingerprint", "?") + ", this one " +
+                               sweep.fingerprint + ")");
     }
-    done = ReadResults(results, true);
+    ResultsScan scan = ScanResults(results, sweep.fingerprint, &sweep);
+    if (!scan.rejected.empty()) {
+      std::fprintf(stderr, "zerog: batch: %zu line(s) of %s are not results of this sweep; set "
+                   "aside in results.rejected.jsonl:\n", scan.rejected.size(),
+                   results.string().c_str());
+      for (const RejectedLine& r : scan.rejected)
+        std::fprintf(stderr, "  line %zu: %s\n", r.line_no, r.why.c_str());
+      SetAside(results, scan);
+    }
+    done = std::move(scan.done);
+    if (opt.retry_failed) std::erase_if(done, [](const auto& kv) { return OutcomeFailed(kv.second); });
   }
-  WriteText(info_path, info.dump(2) + "\n");
+  WriteText(info_path, BatchInfo(sweep).dump(2) + "\n");
 
-  std::vector<const SweepTrial*> pending;
-  BatchReport rep;
   for (const SweepTrial& t : sweep.trials) {
     if (t.index % opt.shard_count != opt.shard_index) continue;
-    ++rep.trials;
+    ++plan.rep.trials;
     if (done.count(t.index)) {
-      ++rep.already;
+      ++plan.rep.already;
     } else {
-      pending.push_back(&t);
+      plan.pending.push_back(&t);
     }
   }
   // Longest first (by the sweep's cost estimate, ties in index order): the short trials fill in
   // at the end, so the jobs finish together instead of one running a long trial alone. Results
   // are recorded by index whatever the order they finish in.
-  std::stable_sort(pending.begin(), pending.end(),
+  std::stable_sort(plan.pending.begin(), plan.pending.end(),
                    [](const SweepTrial* a, const SweepTrial* b) { return a->cost > b->cost; });
-  if (opt.stop_after >= 0 && static_cast<std::int64_t>(pending.size()) > opt.stop_after) {
-    pending.resize(opt.stop_after);
+  if (opt.stop_after >= 0 && static_cast<std::int64_t>(plan.pending.size()) > opt.stop_after) {
+    plan.pending.resize(opt.stop_after);
   }
-  return {pending, rep};
+  return plan;
+}
+
+// SIGINT and SIGTERM while a batch runs: stop handing out trials, keep what is finished.
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted = true; }
+
+class InterruptScope {
+ public:
+  InterruptScope() {
+    g_interrupted = false;
+    struct sigaction sa {};
+    sa.sa_handler = OnInterrupt;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~InterruptScope() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string SignalText(int sig) {
+  const char* abbrev = ::sigabbrev_np(sig);
+  const char* text = ::strsignal(sig);
+  return "signal " + std::to_string(sig) + " (" + (abbrev ? "SIG" + std::string(abbrev) : "?") +
+         (text ? ", " + std::string(text) : "") + ")";
+}
+
+}  // namespace
+
+// The pool of trial processes: each trial is run in a child forked from this (single-threaded)
+// process, which sends its result line back through a pipe and exits. A child that dies (an
+// assertion deep in a library, a signal) or outlives the timeout gives a "failed: …" row naming
+// the signal or the time; nothing a trial does can take the batch down.
+TrialPool::TrialPool(const Sweep& sweep, int jobs, double timeout_s, TrialRunner runner)
+    : sweep_(sweep), jobs_(std::max(1, jobs)), timeout_s_(timeout_s), runner_(std::move(runner)) {
+  if (!runner_) runner_ = [this](const SweepTrial& t) { return ResultLine(sweep_, t); };
+}
+
+namespace {
+struct Child {
+  pid_t pid{-1};
+  int fd{-1};
+  std::string out;
+  const SweepTrial* trial{nullptr};
+  std::chrono::steady_clock::time_point start;
+  bool timed_out{false};
+};
+
+void WriteAll(int fd, const std::string& s) {
+  std::size_t done = 0;
+  while (done < s.size()) {
+    const ssize_t n = ::write(fd, s.data() + done, s.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
 }
 }  // namespace
+
+bool TrialPool::Run(const std::vector<const SweepTrial*>& trials,
+                    const std::function<void(const ResultRow&)>& on_row) {
+  std::vector<Child> running;
+  std::size_t next = 0;
+  auto launch = [&](const SweepTrial* t) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      ::signal(SIGINT, SIG_DFL);
+      ::signal(SIGTERM, SIG_DFL);
+      ::close(fds[0]);
+      std::string line;
+      try {
+        line = runner_(*t);
+      } catch (const std::exception& e) {
+        line = ResultLine(FailedRow(sweep_, *t, e.what()));
+      }
+      WriteAll(fds[1], line);
+      ::_exit(0);  // no destructors or atexit handlers of the parent's state
+    }
+    ::close(fds[1]);
+    running.push_back({pid, fds[0], {}, t, std::chrono::steady_clock::now(), false});
+  };
+  auto reap = [&](Child& c, bool keep) {
+    ::close(c.fd);
+    int status = 0;
+    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!keep) return;
+    std::optional<ResultRow> row;
+    if (c.timed_out) {
+      row = FailedRow(sweep_, *c.trial,
+                      "timed out: killed after " + DivergenceGuard::Num(timeout_s_) +
+                          " s (the batch's --trial-timeout)");
+    } else if (WIFSIGNALED(status)) {
+      row = FailedRow(sweep_, *c.trial, "the trial's process died on " + SignalText(WTERMSIG(status)));
+    } else {
+      try {
+        row = ParseResultLine(c.out);
+      } catch (const std::exception&) {
+        row = FailedRow(sweep_, *c.trial,
+                        "the trial's process exited with status " +
+                            std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                            " without a result");
+      }
+    }
+    on_row(*row);
+  };
+  while (next < trials.size() || !running.empty()) {
+    if (g_interrupted) {
+      for (Child& c : running) ::kill(c.pid, SIGKILL);
+      for (Child& c : running) reap(c, false);
+      return false;
+    }
+    while (running.size() < static_cast<std::size_t>(jobs_) && next < trials.size())
+      launch(trials[next++]);
+    std::vector<pollfd> fds;
+    for (const Child& c : running) fds.push_back({c.fd, POLLIN, 0});
+    int wait_ms = 200;  // at most: the interrupt flag and the timeouts are looked at this often
+    const auto now = std::chrono::steady_clock::now();
+    for (Child& c : running) {
+      if (timeout_s_ <= 0 || c.timed_out) continue;
+      const double left_s = timeout_s_ - std::chrono::duration<double>(now - c.start).count();
+      if (left_s <= 0) {
+        ::kill(c.pid, SIGKILL);
+        c.timed_out = true;
+      } else {
+        wait_ms = std::min(wait_ms, static_cast<int>(std::ceil(left_s * 1000.0)));
+      }
+    }
+    const int n = ::poll(fds.data(), fds.size(), wait_ms);
+    if (n < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    if (n <= 0) continue;
+    for (std::size_t i = fds.size(); i-- > 0;) {
+      if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      Child& c = running[i];
+      char buf[1 << 16];
+      const ssize_t got = ::read(c.fd, buf, sizeof buf);
+      if (got > 0) {
+        c.out.append(buf, static_cast<std::size_t>(got));
+        continue;
+      }
+      if (got < 0 && errno == EINTR) continue;
+      Child done = std::move(c);
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      reap(done, true);
+    }
+  }
+  return true;
+}
 
 // The report of the trials just run; with every trial in, the final files.
 static BatchReport Finish(BatchReport rep, std::int64_t finished, std::int64_t failed,
@@ -218,42 +479,25 @@ static BatchReport Finish(BatchReport rep, std::int64_t finished, std::int64_t f
   return rep;
 }
 
-BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
+BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt,
+                     TrialRunner runner) {
+  InterruptScope interrupts;
   Plan plan = Prepare(sweep, dir, opt);
-  const std::vector<const SweepTrial*>& pending = plan.pending;
   BatchReport rep = plan.rep;
-  WarmUp();
+  WarmUp();  // in the parent, so each child starts with FCL's tables built
   ResultsFile file(dir / "results.jsonl");
-  Progress progress(static_cast<std::int64_t>(pending.size()), opt.progress);
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::int64_t> finished{0}, failed{0};
-  std::mutex error_mu;
-  std::string error;
+  Progress progress(static_cast<std::int64_t>(plan.pending.size()), opt.progress);
+  std::int64_t finished = 0, failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= pending.size()) return;
-      try {
-        const ResultRow row = RunTrialRow(sweep, *pending[i]);
-        if (!row.outcome().ok()) ++failed;
-        file.Append(ResultLine(row));
-      } catch (const std::exception& e) {  // the results file itself failed: stop
-        std::lock_guard<std::mutex> lock(error_mu);
-        error = e.what();
-        next = pending.size();
-        return;
-      }
-      progress.Tick(++finished);
-    }
-  };
-  const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(pending.size())));
-  std::vector<std::thread> threads;
-  for (int k = 1; k < jobs; ++k) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (!error.empty()) throw std::runtime_error(error);
-  return Finish(rep, finished, failed, t0, dir);
+  TrialPool pool(sweep, opt.jobs, opt.trial_timeout_s, std::move(runner));
+  const bool complete = pool.Run(plan.pending, [&](const ResultRow& row) {
+    if (!row.outcome().ok()) ++failed;
+    file.Append(ResultLine(row));
+    progress.Tick(++finished);
+  });
+  rep = Finish(rep, finished, failed, t0, dir);
+  rep.interrupted = !complete;
+  return rep;
 }
 
 #ifdef ZEROG_HAVE_MPI
@@ -295,13 +539,16 @@ BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOpti
   }
   WarmUp();
   if (rank != 0) {
+    TrialPool pool(sweep, 1, opt.trial_timeout_s, nullptr);
     MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
     for (;;) {
       long long index = 0;
       MPI_Status st;
       MPI_Recv(&index, 1, MPI_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
       if (st.MPI_TAG == kStop) break;
-      const std::string line = ResultLine(sweep, sweep.trials.at(static_cast<std::size_t>(index)));
+      std::string line;
+      pool.Run({&sweep.trials.at(static_cast<std::size_t>(index))},
+               [&](const ResultRow& row) { line = ResultLine(row); });
       MPI_Send(line.data(), static_cast<int>(line.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD);
     }
     return {};
@@ -370,7 +617,7 @@ std::int64_t MergeBatches(const std::vector<fs::path>& shards, const fs::path& o
                                i["fingerprint"].get<std::string>() + ", expected " +
                                info["fingerprint"].get<std::string>() + ")");
     }
-    for (const auto& [k, line] : ReadResults(d / "results.jsonl", false)) {
+    for (const auto& [k, line] : ReadResults(d / "results.jsonl", i.value("fingerprint", ""))) {
       const auto it = all.find(k);
       if (it != all.end() && it->second != line) {
         throw std::runtime_error("merge: trial " + std::to_string(k) + " differs between shards");

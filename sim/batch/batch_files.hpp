@@ -6,15 +6,35 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "sim/run_writer.hpp"
 #include "sim/scene/sweep.hpp"
 
 namespace zerog::batch_detail {
 
-// The complete lines of results.jsonl by trial index; a damaged tail (a line cut by a kill) is
-// cut off when `repair`, an error otherwise.
-std::map<std::int64_t, std::string> ReadResults(const std::filesystem::path& path, bool repair);
+// A line of results.jsonl that is not a result of this batch: torn by a kill, garbage, of
+// another sweep, or of a trial the sweep does not have.
+struct RejectedLine {
+  std::size_t line_no{0};  // from 1
+  std::string why;
+  std::string text;
+};
+struct ResultsScan {
+  std::map<std::int64_t, std::string> done;  // by trial index; a trial run again: the last line
+  std::vector<RejectedLine> rejected;
+};
+// Every line of results.jsonl checked: a complete result row carrying `fingerprint`, and when
+// `sweep` is given, of a trial it has (index, seed and parameters as the sweep makes them).
+ResultsScan ScanResults(const std::filesystem::path& path, const std::string& fingerprint,
+                        const Sweep* sweep);
+// The same, for a folder whose results must all be good (finalizing, merging): throws naming
+// the first bad line.
+std::map<std::int64_t, std::string> ReadResults(const std::filesystem::path& path,
+                                                const std::string& fingerprint);
+// Appends the rejected lines to results.rejected.jsonl beside `path` (each as a JSON object
+// with its line number, reason and text) and rewrites `path` with the accepted lines only.
+void SetAside(const std::filesystem::path& path, const ResultsScan& scan);
 // batch.json's content for a sweep: its name, files, fingerprint, trial count and axes.
 Json BatchInfo(const Sweep& s);
 Json ReadJson(const std::filesystem::path& p);

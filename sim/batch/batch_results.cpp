@@ -119,6 +119,7 @@ ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
   row.seed = t.seed;
   row.params = t.ParamsJson();
   row.figures = Json::object();
+  row.sweep = sweep.fingerprint;
   try {
     const RunResult r = RunScene(sweep.SceneOf(t), sweep.mode, std::nullopt);
     row.ran = r.outcome;
@@ -135,7 +136,23 @@ ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
   return row;
 }
 
-std::string ResultLine(const ResultRow& row) { return JsonWriter::Write(row).dump(); }
+ResultRow FailedRow(const Sweep& sweep, const SweepTrial& t, const std::string& why) {
+  ResultRow row;
+  row.trial = t.index;
+  row.seed = t.seed;
+  row.params = t.ParamsJson();
+  row.figures = Json::object();
+  row.sweep = sweep.fingerprint;
+  row.ran = TrialStatus{Outcome::kFailed, why};
+  row.status = row.ran->Text();
+  return row;
+}
+
+// Text that is not UTF-8 (a name in a scene that slipped past validation) is written with
+// U+FFFD in its place rather than throwing: a line is always written.
+std::string ResultLine(const ResultRow& row) {
+  return JsonWriter::Write(row).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
 
 ResultRow ParseResultLine(const std::string& line) {
   return JsonReader::Read<ResultRow>(Json::parse(line));
@@ -147,7 +164,7 @@ std::string ResultLine(const Sweep& sweep, const SweepTrial& t) {
 
 void FinalizeBatch(const fs::path& dir) {
   const Json info = ReadJson(dir / "batch.json");
-  const auto done = ReadResults(dir / "results.jsonl", false);
+  const auto done = ReadResults(dir / "results.jsonl", info.value("fingerprint", ""));
   std::string sorted;
   std::vector<ResultRow> rows;
   for (const auto& [k, line] : done) {

@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -125,6 +126,18 @@ void PrintFeasibility(const std::vector<zerog::FeasibilityNote>& notes, bool all
   }
 }
 
+// A seed is digits, 0 to 2^64 - 1: "-1" or "2^64" are errors, not wrapped or clamped.
+const CLI::Validator kSeedText(
+    [](std::string& text) -> std::string {
+      std::uint64_t v = 0;
+      const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+        return "'" + text + "' is not an integer from 0 to 18446744073709551615";
+      }
+      return "";
+    },
+    "SEED");
+
 // zerog run: one trial of a scene, its outputs in --out.
 struct RunOptions {
   std::string scene, out, mode = "emulated";
@@ -137,7 +150,7 @@ CLI::App* AddRun(CLI::App& app, RunOptions& o) {
   auto* run = app.add_subcommand("run", "Run one trial of a scene and write its outputs");
   run->add_option("scene", o.scene, "Scene file (YAML)")->required();
   run->add_option("--out", o.out, "Output folder")->required();
-  run->add_option("--seed", o.seed, "Seed (overrides the scene's)");
+  run->add_option("--seed", o.seed, "Seed (overrides the scene's)")->check(kSeedText);
   run->add_option("--mode", o.mode,
                   "emulated: the drone emulates the target; ideal: the target as a free rigid "
                   "body; both: both, with fidelity figures")
@@ -197,15 +210,23 @@ int Check(const CheckOptions& o) {
 struct BatchCommandOptions {
   std::string sweep, out, shard;
   int jobs = 1;
-  bool resume = false, quiet = false;
+  double trial_timeout_s = 3600.0;
+  bool resume = false, retry_failed = false, quiet = false;
 };
 
 CLI::App* AddBatch(CLI::App& app, BatchCommandOptions& o) {
   auto* batch = app.add_subcommand("batch", "Run every trial of a sweep file");
   batch->add_option("sweep", o.sweep, "Sweep file (YAML)")->required();
   batch->add_option("--out", o.out, "Output folder")->required();
-  batch->add_option("--jobs", o.jobs, "Trials run at once (threads)")->check(CLI::Range(1, 1024));
+  batch->add_option("--jobs", o.jobs, "Trials run at once (each in a process of its own)")
+      ->check(CLI::Range(1, 1024));
   batch->add_flag("--resume", o.resume, "Go on with a batch in --out, running only missing trials");
+  batch->add_flag("--retry-failed", o.retry_failed,
+                  "With --resume: run again the trials recorded as failed (crashed, timed out)");
+  batch->add_option("--trial-timeout", o.trial_timeout_s,
+                    "Wall-clock seconds after which a trial is killed and recorded as failed "
+                    "(0: none; default 3600)")
+      ->check(CLI::Range(0.0, 1e7));
   batch->add_option("--shard", o.shard, "K/N: run only trials with index % N == K (job arrays)");
   batch->add_flag("--quiet", o.quiet, "No progress output");
   return batch;
@@ -239,7 +260,10 @@ int Batch(const BatchCommandOptions& o, int* argc, char*** argv) {
   zerog::BatchOptions opt;
   opt.jobs = o.jobs;
   opt.resume = o.resume;
+  opt.retry_failed = o.retry_failed;
+  opt.trial_timeout_s = o.trial_timeout_s;
   opt.progress = !o.quiet;
+  if (o.retry_failed && !o.resume) throw zerog::SceneError("--retry-failed needs --resume");
   if (!o.shard.empty()) {
     int k = -1, n = 0;
     char tail = 0;
@@ -252,6 +276,14 @@ int Batch(const BatchCommandOptions& o, int* argc, char*** argv) {
   const zerog::Sweep sweep = zerog::LoadSweep(o.sweep);
   if (zerog::LaunchedUnderMpi()) return BatchMpi(sweep, o, opt, argc, argv);
   const zerog::BatchReport r = zerog::RunBatch(sweep, o.out, opt);
+  if (r.interrupted) {
+    std::fprintf(stderr,
+                 "\nzerog: batch interrupted: %lld of %lld trials are kept in %s/results.jsonl "
+                 "(%lld run now); go on with: zerog batch %s --out %s --resume\n",
+                 static_cast<long long>(r.already + r.ran), static_cast<long long>(r.trials),
+                 o.out.c_str(), static_cast<long long>(r.ran), o.sweep.c_str(), o.out.c_str());
+    return 130;
+  }
   std::printf("zerog: batch %s -> %s/{results.jsonl,results.csv,summary.json}\n",
               sweep.name.c_str(), o.out.c_str());
   std::printf(
@@ -307,7 +339,7 @@ CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
   render->add_option("--gl", o.backend, "GL backend: auto, osmesa or egl")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}));
   render->add_option("--until", o.until, "Stop at this time, s");
-  render->add_option("--seed", o.seed, "Seed (a scene only)");
+  render->add_option("--seed", o.seed, "Seed (a scene only)")->check(kSeedText);
   render->add_option("--set", o.sets, "Override a scene key (a scene only)")->take_all();
   render->add_flag("--no-video", o.no_video, "PNG frames only");
   render->add_flag("--no-png", o.no_png, "Video only");
@@ -407,7 +439,12 @@ int main(int argc, char** argv) {
   const CLI::App* plot_cmd = AddPlot(app, plot);
   const CLI::App* render_cmd = AddRender(app, render);
   const CLI::App* keys_cmd = AddKeys(app, keys);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every command line error is bad input: 2, as documented.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   if (*plot_cmd) return Plot(argv[0], plot);
   return ReportingErrors([&] {

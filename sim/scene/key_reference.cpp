@@ -153,6 +153,7 @@ class KeyLister {
 
   template <class T>
   void Field(const char* key, T& v, Check c = Check::Any()) {
+    if constexpr (IsReal<T>::value) c = c.Bounded(PhysicalMagnitude(key));
     Add(key, TypeOf(v), ValueOf(v), RangeOf(v, c));
   }
   template <class E>
@@ -283,51 +284,77 @@ std::string MarkdownTable(const std::vector<KeyRow>& rows) {
 
 }  // namespace
 
-std::string UnitOfKey(const std::string& name) {
-  // Complete suffixes, so that `_N_m` (N/m) and `_kg_m2` (kg·m²) each read as the project
-  // writes them.
-  static const std::map<std::string, std::string> kUnits = {
-      {"m", "m"},
-      {"m2", "m²"},
-      {"s", "s"},
-      {"kg", "kg"},
-      {"N", "N"},
-      {"Nm", "N·m"},
-      {"N_m", "N/m"},
-      {"J", "J"},
-      {"W", "W"},
-      {"deg", "deg"},
-      {"rad", "rad"},
-      {"hz", "Hz"},
-      {"m_s", "m/s"},
-      {"m_s2", "m/s²"},
-      {"deg_s", "deg/s"},
-      {"deg_s2", "deg/s²"},
-      {"rad_s", "rad/s"},
-      {"rad_s2", "rad/s²"},
-      {"kg_m2", "kg·m²"},
-      {"Ns_m", "N·s/m"},
-      {"N_s2", "N·s²"},
-      {"m_N", "m/N"},
-      {"Nm_s2", "N·m·s²"},
-      {"Nm_rad", "N·m/rad"},
-      {"Nm_rad_s", "N·m/(rad·s)"},
-      {"Nm_s_rad", "N·m·s/rad"},
-      {"Nms_rad", "N·m·s/rad"},
-      {"Nm_s2_rad", "N·m·s²/rad"},
-      {"1_s", "1/s"},
-      {"1_s2", "1/s²"},
-      {"1_s3", "1/s³"},
-      {"m_s2_rt_hz", "m/s²/√Hz"},
-      {"rad_s_rt_hz", "rad/s/√Hz"},
-      {"rad_s2_rt_hz", "rad/s²/√Hz"},
+namespace {
+
+struct UnitInfo {
+  const char* text;
+  double magnitude;  // PhysicalMagnitude of a key in this unit
+};
+
+// Complete suffixes, so that `_N_m` (N/m) and `_kg_m2` (kg·m²) each read as the project writes
+// them. Magnitudes: a lab is tens of metres, a trial hours, the drone a few kilograms, its
+// thrust tens of newtons; each bound is orders of magnitude past that (a contact stiffness of
+// 1e12 N/m is past steel on steel, 1 MHz past any control loop), so no experiment meets them.
+const std::map<std::string, UnitInfo>& Units() {
+  static const std::map<std::string, UnitInfo> kUnits = {
+      {"m", {"m", 1e2}},
+      {"m2", {"m²", 1e4}},
+      {"s", {"s", 1e6}},
+      {"kg", {"kg", 1e4}},
+      {"N", {"N", 1e6}},
+      {"Nm", {"N·m", 1e5}},
+      {"N_m", {"N/m", 1e12}},
+      {"J", {"J", 1e9}},
+      {"W", {"W", 1e9}},
+      {"deg", {"deg", 1e5}},
+      {"rad", {"rad", 1e3}},
+      {"hz", {"Hz", 1e6}},
+      {"m_s", {"m/s", 1e3}},
+      {"m_s2", {"m/s²", 1e5}},
+      {"deg_s", {"deg/s", 1e6}},
+      {"deg_s2", {"deg/s²", 1e8}},
+      {"rad_s", {"rad/s", 1e4}},
+      {"rad_s2", {"rad/s²", 1e6}},
+      {"kg_m2", {"kg·m²", 1e4}},
+      {"Ns_m", {"N·s/m", 1e9}},
+      {"N_s2", {"N·s²", 1e3}},
+      {"m_N", {"m/N", 1e3}},
+      {"Nm_s2", {"N·m·s²", 1e3}},
+      {"Nm_rad", {"N·m/rad", 1e9}},
+      {"Nm_rad_s", {"N·m/(rad·s)", 1e9}},
+      {"Nm_s_rad", {"N·m·s/rad", 1e9}},
+      {"Nms_rad", {"N·m·s/rad", 1e9}},
+      {"Nm_s2_rad", {"N·m·s²/rad", 1e6}},
+      {"1_s", {"1/s", 1e6}},
+      {"1_s2", {"1/s²", 1e12}},
+      {"1_s3", {"1/s³", 1e18}},
+      {"m_s2_rt_hz", {"m/s²/√Hz", 1e3}},
+      {"rad_s_rt_hz", {"rad/s/√Hz", 1e3}},
+      {"rad_s2_rt_hz", {"rad/s²/√Hz", 1e3}},
   };
-  // The longest suffix after the first word that is a unit.
+  return kUnits;
+}
+
+// The longest suffix after the first word that is a unit.
+const UnitInfo* UnitOf(const std::string& name) {
   for (std::size_t at = name.find('_'); at != std::string::npos; at = name.find('_', at + 1)) {
-    const auto u = kUnits.find(name.substr(at + 1));
-    if (u != kUnits.end()) return u->second;
+    const auto u = Units().find(name.substr(at + 1));
+    if (u != Units().end()) return &u->second;
   }
-  return kNone;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string UnitOfKey(const std::string& name) {
+  const UnitInfo* u = UnitOf(name);
+  return u ? u->text : kNone;
+}
+
+double PhysicalMagnitude(const std::string& name) {
+  // Ratios, fractions, gains without a unit in their name: 1e9.
+  const UnitInfo* u = UnitOf(name);
+  return u ? u->magnitude : 1e9;
 }
 
 std::vector<KeyRow> SceneKeys() {

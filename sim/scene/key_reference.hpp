@@ -25,6 +25,12 @@ std::vector<KeyRow> SweepKeys();
 // "settle_band" → "—".
 std::string UnitOfKey(const std::string& name);
 
+// The largest magnitude a number of this key may have, by the unit its name ends in: past what
+// any lab rig or capture experiment reaches by orders of magnitude, and small enough that no
+// product of two such values overflows or loses the contact queries' precision (a finger 1e308 m
+// thick sent FCL's GJK into an assertion). Applies where the key's own check leaves a side open.
+double PhysicalMagnitude(const std::string& name);
+
 // Aligned columns (`zerog keys`) and the Markdown of docs/scene_keys.md (`--markdown`).
 std::string KeysText();
 std::string KeysMarkdown();

@@ -1,6 +1,7 @@
 #include "sim/scene/scene.hpp"
 
 #include <filesystem>
+#include <vector>
 
 #include "arm/arm_model.hpp"
 #include "robot/sensors.hpp"
@@ -10,13 +11,21 @@ namespace zerog {
 
 namespace {
 
-// "file:line" of a dotted key's node, or the file alone.
-std::string Where(const YAML::Node& root, std::initializer_list<const char*> keys,
-                  const YamlSource& source) {
+// "file:line" of a dotted key's node ("sensors.imu.rate_hz"), or the file alone; the `--set`
+// that set the key (or a section above it), when one did.
+std::string WhereDotted(const YAML::Node& root, const std::string& dotted,
+                        const YamlSource& source) {
+  for (const auto& [k, origin] : source.overrides) {
+    if (k == dotted || dotted.rfind(k + ".", 0) == 0) return origin;
+  }
   YAML::Node n = root;
-  for (const char* k : keys) {
-    if (!n.IsMap() || !n[k]) return source.file;
-    n = n[k];
+  for (std::size_t start = 0;;) {
+    const auto dot = dotted.find('.', start);
+    const std::string part = dotted.substr(start, dot - start);
+    if (!n.IsMap() || !n[part]) return source.file;
+    n = n[part];
+    if (dot == std::string::npos) break;
+    start = dot + 1;
   }
   return source.file + ":" + std::to_string(n.Mark().line + 1);
 }
@@ -34,13 +43,15 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
     arm.urdf = p.lexically_normal().string();
     std::string why;
     if (!ReadTextFile(arm.urdf, &xml, &why)) {
-      throw SceneError(Where(root, {"arm", "urdf"}, source) + ": arm.urdf: '" + arm.urdf +
+      throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
                        "': " + why);
     }
   }
+  const char* key = "arm.urdf";  // what an error is about: the description, then the joints
   try {
     const ArmModel model =
         LoadArmUrdf(xml, arm.urdf.empty() ? "space_arm7" : arm.urdf, arm.base_link, arm.tool_link);
+    key = "arm.initial_joints_deg";
     if (static_cast<int>(arm.initial_joints_deg.size()) != model.dof()) {
       throw std::runtime_error("initial_joints_deg has " +
                                std::to_string(arm.initial_joints_deg.size()) + " values, the arm " +
@@ -54,7 +65,7 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
       }
     }
   } catch (const std::runtime_error& e) {
-    throw SceneError(Where(root, {"arm"}, source) + ": arm: '" +
+    throw SceneError(WhereDotted(root, key, source) + ": arm: '" +
                      (arm.urdf.empty() ? std::string("space_arm7") : arm.urdf) + "': " + e.what());
   }
 }
@@ -68,20 +79,30 @@ SceneSpec Parse(YAML::Node root, YamlSource source, const std::vector<std::strin
   Visit(reader, scene);
   reader.Finish();
 
-  // Rates must divide the physics rate: checked here so that the message names the key.
+  // Rates must divide the physics rate: checked here, for every rate a trial steps at, so that
+  // `check` refuses what building the trial would, with the key's line.
   const double dt = scene.physics.dt_s;
-  const std::pair<const char*, double> rates[] = {
+  std::vector<std::pair<const char*, double>> rates = {
       {"sensors.imu.rate_hz", scene.sensors.imu.rate_hz},
       {"sensors.mocap.rate_hz", scene.sensors.mocap.rate_hz},
+      {"sensors.force_torque.rate_hz", scene.sensors.force_torque.rate_hz},
       {"control.rates.position_hz", scene.control.rates.position_hz},
       {"control.rates.attitude_hz", scene.control.rates.attitude_hz},
       {"control.rates.rate_hz", scene.control.rates.rate_hz},
       {"log.rate_hz", scene.log.rate_hz}};
+  if (scene.arm.enabled) {
+    rates.push_back({"arm.control_rate_hz", scene.arm.control_rate_hz});
+    rates.push_back({"arm.sensing.rate_hz", scene.arm.sensing.rate_hz});
+  }
   for (const auto& [key, hz] : rates) {
     try {
       StepsPerSample(hz, dt, key);
     } catch (const std::invalid_argument& e) {
-      throw SceneError(source.file + ": " + e.what());
+      const auto dt_set = source.overrides.find("physics.dt_s");
+      throw SceneError((dt_set != source.overrides.end() && !source.overrides.count(key)
+                            ? dt_set->second
+                            : WhereDotted(root, key, source)) +
+                       ": " + e.what());
     }
   }
   CheckArm(root, scene, source, scene_dir);
@@ -114,12 +135,15 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& child) {
 }
 
 YAML::Node ParseText(const std::string& yaml, const std::string& name) {
+  YAML::Node root;
   try {
-    return YAML::Load(yaml);
+    root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     throw SceneError(name + ":" + std::to_string(e.mark.line + 1) +
                      ": YAML syntax error: " + e.msg);
   }
+  CheckDuplicateKeys(root, name);
+  return root;
 }
 
 SceneSpec LoadSceneText(const std::string& yaml, const std::string& name,
@@ -168,6 +192,12 @@ SceneSpec LoadScene(const std::string& path, const std::vector<std::string>& ove
   if (!ReadTextFile(path, &text, &why)) {
     throw SceneError(path + ": " +
                      (why == "cannot open the file" ? std::string("cannot open scene file") : why));
+  }
+  // A file with no keys at all (empty, or only comments) is a mistake, not a default trial.
+  const YAML::Node root = ParseText(text, path);
+  if (!root || root.IsNull()) {
+    throw SceneError(path + ": the scene file holds no keys (a scene needs at least one; "
+                     "`zerog keys` lists them)");
   }
   return LoadSceneFromString(text, path, overrides);
 }

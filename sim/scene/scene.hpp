@@ -103,7 +103,8 @@ struct SceneSpec {
 
 template <class A>
 void Visit(A& a, PhysicsSpec& s) {
-  a.Field("dt_s", s.dt_s, Check{0.0, 0.01, true, false});
+  // From 100 kHz (a finer step only multiplies the cost and the sensors' delay lines) to 100 Hz.
+  a.Field("dt_s", s.dt_s, Check{1e-5, 0.01});
   a.Field("gravity_m_s2", s.gravity_m_s2, Check::NonNegative());
   a.Field("floor_friction", s.floor_friction, Check::NonNegative());
 }
@@ -127,6 +128,9 @@ template <class A>
 void Visit(A& a, CameraSpec& s) {
   a.Field("name", s.name);
   a.Require(!s.name.empty(), "name", "a camera needs a name");
+  // Its frames and video are named after it inside the output folder: a name, never a path.
+  a.Require(IsFileName(s.name), "name",
+            "must be a name of letters, digits, '_', '-' and '.' (not a path, not '.' or '..')");
   a.Field("position_m", s.position_m);
   a.Field("look_at_m", s.look_at_m);
   a.Field("fov_deg", s.fov_deg, Check{0.0, 170.0, true, true});
@@ -162,12 +166,18 @@ void Visit(A& a, ScriptEntry& s) {
   a.Field("servo2_deg", s.servo2_deg, Check::Range(-360, 360));
   a.Field("servo_move_s", s.servo_move_s, Check::NonNegative());
 }
+// The most physics steps one trial may take: a bound on its run time and on what a typo in
+// duration_s or physics.dt_s can cost (1e8 steps are about an hour of wall time).
+inline constexpr double kMaxTrialSteps = 1e8;
+
 template <class A>
 void Visit(A& a, SceneSpec& s) {
   a.Field("name", s.name);
   a.Field("duration_s", s.duration_s, Check::Positive());
   a.Field("seed", s.seed);
   a.Section("physics", s.physics);
+  a.Require(s.duration_s / s.physics.dt_s <= kMaxTrialSteps, "duration_s",
+            "must be at most 100000000 physics steps of physics.dt_s (28 h at 1 kHz)");
   a.Section("drone", s.drone);
   a.Section("sensors", s.sensors);
   a.Section("control", s.control);

@@ -3,8 +3,11 @@
 // sim/scene/key_reference.hpp know them.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace zerog {
@@ -27,5 +30,20 @@ struct NumberOrList {
 struct WholeNumber {
   std::uint64_t value{0};
 };
+
+// Values made of real numbers: the ones bounded by their key's physical magnitude
+// (PhysicalMagnitude in sim/scene/key_reference.hpp). Integers (seeds, counts) are not.
+template <class T>
+struct IsReal : std::false_type {};
+template <>
+struct IsReal<double> : std::true_type {};
+template <std::size_t N>
+struct IsReal<std::array<double, N>> : std::true_type {};
+template <>
+struct IsReal<std::vector<double>> : std::true_type {};
+template <>
+struct IsReal<NumberOrList> : std::true_type {};
+template <class T>
+struct IsReal<std::optional<T>> : IsReal<T> {};
 
 }  // namespace zerog

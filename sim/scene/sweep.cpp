@@ -217,6 +217,7 @@ Sweep LoadSweepFromString(const std::string& yaml, const std::string& path,
                      ": YAML syntax error: " + e.msg);
   }
   if (!root || root.IsNull()) throw SceneError(path + ": empty sweep file");
+  CheckDuplicateKeys(root, path);
   const YamlSource source{path, {}};
   YamlReader reader(root, "", &source);
   reader.KeysFirst();

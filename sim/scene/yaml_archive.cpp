@@ -37,6 +37,56 @@ bool ReadTextFile(const std::string& path, std::string* text, std::string* why) 
   return true;
 }
 
+bool IsUtf8(const std::string& text) {
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = s[i];
+    std::size_t len = 0;
+    unsigned cp = 0, min = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      len = 2, cp = c & 0x1F, min = 0x80;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3, cp = c & 0x0F, min = 0x800;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4, cp = c & 0x07, min = 0x10000;
+    } else {
+      return false;
+    }
+    if (i + len > n) return false;
+    for (std::size_t k = 1; k < len; ++k) {
+      if ((s[i + k] & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (s[i + k] & 0x3F);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+
+void CheckDuplicateKeys(const YAML::Node& node, const std::string& file) {
+  if (node.IsSequence()) {
+    for (const YAML::Node& item : node) CheckDuplicateKeys(item, file);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node) {
+    if (kv.first.IsScalar()) {
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), line);
+      if (!fresh) {
+        throw SceneError(file + ":" + std::to_string(line) + ": " + kv.first.Scalar() +
+                         ": duplicate key (first on line " + std::to_string(it->second) + ")");
+      }
+    }
+    CheckDuplicateKeys(kv.second, file);
+  }
+}
+
 std::string YamlWriter::Num(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof(buf), v);
@@ -111,6 +161,12 @@ void YamlReader::Convert(const YAML::Node& n, const std::string& path, double& v
   // yaml-cpp accepts "true"-like spellings for nothing numeric, but does accept .nan / .inf.
   if (!std::isfinite(x)) Fail(n, path, Show(n) + " must be finite");
   if (!c.Admits(x)) Fail(n, path, Show(n) + " must be " + c.Describe());
+  if (physical_ && !physical_->Admits(x)) {
+    Fail(n, path,
+         Show(n) + " is past what the testbed simulates: must be " + physical_->Describe() +
+             (physical_unit_ == "—" ? std::string(" (the bound of every key without a unit)")
+                                    : " (the bound of every key in " + physical_unit_ + ")"));
+  }
   v = x;
 }
 
@@ -126,6 +182,14 @@ void YamlReader::Convert(const YAML::Node& n, const std::string& path, bool& v,
 void YamlReader::Convert(const YAML::Node& n, const std::string& path, std::string& v,
                          const Check&) const {
   if (!n.IsScalar()) Fail(n, path, Show(n) + " is not a string");
+  // Names, labels and paths end up in JSON and file names: text, never arbitrary bytes.
+  if (!IsUtf8(n.Scalar())) Fail(n, path, "is not valid UTF-8 text");
+  for (const char ch : n.Scalar()) {
+    if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t') {
+      Fail(n, path, "holds a control character (code " +
+                        std::to_string(static_cast<int>(static_cast<unsigned char>(ch))) + ")");
+    }
+  }
   v = n.Scalar();
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/settings.hpp"
+#include "sim/scene/key_reference.hpp"
 #include "sim/scene/scene_error.hpp"
 #include "sim/scene/spec_values.hpp"
 
@@ -32,6 +33,13 @@ struct YamlSource {
 // false, with `why`, for a file that cannot be opened, that is not a regular file (a FIFO,
 // /dev/zero: read, they would hang) or that is larger than 16 MiB.
 bool ReadTextFile(const std::string& path, std::string* text, std::string* why);
+
+// Throws SceneError "file:line: key: duplicate key (first on line N)" for a mapping anywhere in
+// the document that names a key twice (YAML forbids it; yaml-cpp would keep the first quietly).
+void CheckDuplicateKeys(const YAML::Node& root, const std::string& file);
+
+// Whether text is valid UTF-8 (no overlong forms, no surrogates, nothing past U+10FFFF).
+bool IsUtf8(const std::string& text);
 
 // Sets `dotted_key` (e.g. "drone.airframe.mass_kg" or "script.2.t_s") in `root` to the YAML value
 // `value_text`, creating maps on the way. Throws SceneError for malformed input.
@@ -49,7 +57,12 @@ class YamlReader {
     seen_.insert(key);
     const YAML::Node n = Child(key);
     if (!n) return;
+    if constexpr (IsReal<T>::value) {
+      physical_ = check.Bounded(PhysicalMagnitude(key));
+      physical_unit_ = UnitOfKey(key);
+    }
     Convert(n, Path(key), value, check);
+    physical_.reset();
   }
 
   template <class E>
@@ -232,6 +245,10 @@ class YamlReader {
   const YamlSource* source_;
   std::set<std::string> seen_;
   bool keys_first_{false};
+  // The physical bound of the real-valued key being read (its check with open sides closed at
+  // PhysicalMagnitude) and the key's unit, for the message.
+  std::optional<Check> physical_;
+  std::string physical_unit_;
   mutable bool finished_{false};  // after Finish, a broken rule is reported at once
   struct Pending {
     YAML::Node node;

@@ -62,11 +62,12 @@ TEST(KeyReference, ListsTypesDefaultsRangesAndRules) {
   ASSERT_NE(dt, nullptr);
   EXPECT_EQ(dt->type, "number");
   EXPECT_EQ(dt->value, "0.001");
-  EXPECT_EQ(dt->range, "in (0, 0.01]");
+  EXPECT_EQ(dt->range, "in [1e-05, 0.01]");
   EXPECT_EQ(dt->unit, "s");
   const KeyRow* t = Find(scene, "script[].t_s");
   ASSERT_NE(t, nullptr);
-  EXPECT_EQ(t->range, ">= 0");
+  // ">= 0" in the schema, closed above by the physical bound of every key in s.
+  EXPECT_EQ(t->range, "in [0, 1e+06]");
   const KeyRow* mode = Find(scene, "script[].mode");
   ASSERT_NE(mode, nullptr);
   EXPECT_EQ(mode->type.rfind("optional enum (", 0), 0u) << mode->type;

@@ -25,7 +25,7 @@ TEST(Scene, ErrorsNameFileLineKeyAndValue) {
   EXPECT_EQ(ErrorOf("duration_s: 1\nphysics:\n  dtt_s: 0.001\n"),
             "s.yaml:3: physics.dtt_s: unknown key");
   EXPECT_EQ(ErrorOf("physics:\n  dt_s: fast\n"), "s.yaml:2: physics.dt_s: 'fast' is not a number");
-  EXPECT_EQ(ErrorOf("physics:\n  dt_s: 0\n"), "s.yaml:2: physics.dt_s: '0' must be in (0, 0.01]");
+  EXPECT_EQ(ErrorOf("physics:\n  dt_s: 0\n"), "s.yaml:2: physics.dt_s: '0' must be in [1e-05, 0.01]");
   EXPECT_EQ(ErrorOf("duration_s: .nan\n"), "s.yaml:1: duration_s: '.nan' must be finite");
   EXPECT_EQ(ErrorOf("sensors:\n  enabled: maybe\n"),
             "s.yaml:2: sensors.enabled: 'maybe' is not a boolean (true or false)");
