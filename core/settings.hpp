@@ -58,8 +58,8 @@ std::string FormatExceeds(double value, double limit, const char* unit);
 inline bool IsFileName(const std::string& s) {
   if (s.empty() || s.size() > 100 || s == "." || s == "..") return false;
   for (const char ch : s) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '-' || ch == '.';
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.';
     if (!ok) return false;
   }
   return true;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "sim/file_io.hpp"
 #include "sim/ideal.hpp"
 #include "sim/summary_archive.hpp"
 #include "sim/trial.hpp"
@@ -281,13 +282,15 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   r.summary = JsonWriter::Write(j);
   r.record = j;
   if (out_dir) {
-    RunWriter::WriteJson(*out_dir / "summary.json", r.summary);
-    // The comparison's events: each tolerance it found exceeded.
-    std::ofstream ev(*out_dir / "events.jsonl");
+    // The comparison's events (each tolerance it found exceeded), then the summary: written
+    // last, so that a run folder with a summary.json is a complete one.
+    std::string events;
     for (const FidelityReason& x : compared) {
       const FidelityEvent e{x.t_s, x.what, x.value, x.limit, x.unit, x.text};
-      ev << JsonWriter::Write(e).dump() << "\n";
+      events += JsonWriter::Write(e).dump() + "\n";
     }
+    WriteFileAtomic(*out_dir / "events.jsonl", events);
+    RunWriter::WriteJson(*out_dir / "summary.json", r.summary);
   }
   r.diverged = trial.diverged() || ideal.diverged();
   r.outcome = outcome;

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "sim/file_io.hpp"
+
 namespace zerog {
 
 namespace {
@@ -12,9 +14,13 @@ std::FILE* Open(const std::filesystem::path& p) {
   return f;
 }
 void WriteText(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  if (!out) throw std::runtime_error(p.string() + ": cannot write");
+  WriteFileAtomic(p, text);
+}
+
+// Every byte written to a stream reached the file: flushed, and no error on the way (a full
+// disk sets the stream's error flag on the write that failed; it stays set).
+void CheckFlushed(std::FILE* f, const std::filesystem::path& p) {
+  if (std::fflush(f) != 0 || std::ferror(f)) ThrowFileError(p, "cannot write (disk full?)");
 }
 }  // namespace
 
@@ -51,7 +57,10 @@ void RunWriter::WriteRow(const double* values, std::size_t n) {
     line_.append(buf, static_cast<std::size_t>(len));
     line_.push_back(i + 1 < n ? ',' : '\n');
   }
-  std::fwrite(line_.data(), 1, line_.size(), csv_);
+  // Checked as it goes (a full disk stops the run at once, not at its end).
+  if (std::fwrite(line_.data(), 1, line_.size(), csv_) != line_.size()) {
+    ThrowFileError(dir_ / "timeseries.csv", "cannot write (disk full?)");
+  }
 }
 
 void RunWriter::WriteContact(double t, const double p[3], const double f[3]) {
@@ -71,8 +80,9 @@ void RunWriter::WriteJson(const std::filesystem::path& path, const Json& j) {
 }
 
 void RunWriter::WriteSummary(const Json& summary) {
-  std::fflush(csv_);
-  std::fflush(contacts_);
+  CheckFlushed(csv_, dir_ / "timeseries.csv");
+  CheckFlushed(contacts_, dir_ / "contacts.csv");
+  CheckFlushed(events_, dir_ / "events.jsonl");
   WriteText(dir_ / "summary.json", summary.dump(2) + "\n");
 }
 

@@ -32,10 +32,12 @@ zerog_test_executable(arm_tests
 
 zerog_test_executable(sim_tests
   sim/batch/batch_test.cpp
+  sim/batch/reliability_test.cpp
   sim/capture_test.cpp
   sim/contact_test.cpp
   sim/determinism_test.cpp
   sim/faults_test.cpp
+  sim/file_io_test.cpp
   sim/ideal_test.cpp
   sim/scene/scene_test.cpp
   sim/trial_test.cpp

@@ -14,15 +14,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
-#include <optional>
-#include <utility>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "sim/batch/batch_files.hpp"
 #include "sim/cage_contacts.hpp"
@@ -35,8 +35,7 @@ namespace fs = std::filesystem;
 
 namespace batch_detail {
 
-ResultsScan ScanResults(const fs::path& path, const std::string& fingerprint,
-                        const Sweep* sweep) {
+ResultsScan ScanResults(const fs::path& path, const std::string& fingerprint, const Sweep* sweep) {
   ResultsScan scan;
   std::ifstream in(path, std::ios::binary);
   if (!in) return scan;
@@ -219,7 +218,8 @@ class FolderLock {
   explicit FolderLock(const fs::path& dir) {
     const fs::path p = dir / ".lock";
     fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open " + p.string() + ": " + std::strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + p.string() + ": " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
       fd_ = -1;
@@ -273,22 +273,25 @@ Plan Prepare(const Sweep& sweep, const fs::path& dir, const BatchOptions& opt) {
           dir.string() +
           " already holds results.jsonl: add --resume to go on with it, or choose another --out");
     }
-    if (fs::exists(info_path) && ReadJson(info_path).value("fingerprint", "") != sweep.fingerprint) {
+    if (fs::exists(info_path) &&
+        ReadJson(info_path).value("fingerprint", "") != sweep.fingerprint) {
       throw std::runtime_error(dir.string() + " holds results of a different sweep (fingerprint " +
                                ReadJson(info_path).value("fingerprint", "?") + ", this one " +
                                sweep.fingerprint + ")");
     }
     ResultsScan scan = ScanResults(results, sweep.fingerprint, &sweep);
     if (!scan.rejected.empty()) {
-      std::fprintf(stderr, "zerog: batch: %zu line(s) of %s are not results of this sweep; set "
-                   "aside in results.rejected.jsonl:\n", scan.rejected.size(),
-                   results.string().c_str());
+      std::fprintf(stderr,
+                   "zerog: batch: %zu line(s) of %s are not results of this sweep; set "
+                   "aside in results.rejected.jsonl:\n",
+                   scan.rejected.size(), results.string().c_str());
       for (const RejectedLine& r : scan.rejected)
         std::fprintf(stderr, "  line %zu: %s\n", r.line_no, r.why.c_str());
       SetAside(results, scan);
     }
     done = std::move(scan.done);
-    if (opt.retry_failed) std::erase_if(done, [](const auto& kv) { return OutcomeFailed(kv.second); });
+    if (opt.retry_failed)
+      std::erase_if(done, [](const auto& kv) { return OutcomeFailed(kv.second); });
   }
   WriteText(info_path, BatchInfo(sweep).dump(2) + "\n");
 
@@ -332,7 +335,8 @@ class InterruptScope {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string SignalText(int sig) {
@@ -380,7 +384,8 @@ bool TrialPool::Run(const std::vector<const SweepTrial*>& trials,
   std::size_t next = 0;
   auto launch = [&](const SweepTrial* t) {
     int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    if (::pipe2(fds, O_CLOEXEC) != 0)
+      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     std::fflush(nullptr);
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
@@ -412,7 +417,8 @@ bool TrialPool::Run(const std::vector<const SweepTrial*>& trials,
                       "timed out: killed after " + DivergenceGuard::Num(timeout_s_) +
                           " s (the batch's --trial-timeout)");
     } else if (WIFSIGNALED(status)) {
-      row = FailedRow(sweep_, *c.trial, "the trial's process died on " + SignalText(WTERMSIG(status)));
+      row = FailedRow(sweep_, *c.trial,
+                      "the trial's process died on " + SignalText(WTERMSIG(status)));
     } else {
       try {
         row = ParseResultLine(c.out);
@@ -448,7 +454,8 @@ bool TrialPool::Run(const std::vector<const SweepTrial*>& trials,
       }
     }
     const int n = ::poll(fds.data(), fds.size(), wait_ms);
-    if (n < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    if (n < 0 && errno != EINTR)
+      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
     if (n <= 0) continue;
     for (std::size_t i = fds.size(); i-- > 0;) {
       if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;

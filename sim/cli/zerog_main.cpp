@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "sim/batch/batch.hpp"
+#include "sim/file_io.hpp"
 #include "sim/feasibility.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/run.hpp"
@@ -143,7 +145,7 @@ struct RunOptions {
   std::string scene, out, mode = "emulated";
   std::vector<std::string> sets;
   std::optional<std::uint64_t> seed;
-  bool strict{false};
+  bool strict{false}, force{false};
 };
 
 CLI::App* AddRun(CLI::App& app, RunOptions& o) {
@@ -157,6 +159,8 @@ CLI::App* AddRun(CLI::App& app, RunOptions& o) {
       ->check(CLI::IsMember({"emulated", "ideal", "both"}));
   run->add_option("--set", o.sets, "Override a scene key: --set drone.airframe.mass_kg=0.9")
       ->take_all();
+  run->add_flag("--force", o.force,
+                "Write into an --out folder that holds files that are not a zerog output");
   run->add_flag("--strict", o.strict,
                 "Exit 3 when the trial ran but its status is not ok (unfaithful, envelope, ...)");
   return run;
@@ -170,6 +174,7 @@ int Run(const RunOptions& o) {
     if (o.mode == name) mode = m;
   }
   PrintFeasibility(zerog::CheckFeasibility(scene), false);
+  zerog::PrepareOutputFolder(o.out, o.force);
   const zerog::RunResult r = zerog::RunScene(scene, mode, std::filesystem::path(o.out));
   PrintHeadline(r.summary, o.out);
   if (r.diverged) {
@@ -321,7 +326,7 @@ struct RenderOptions {
   std::optional<double> fps, until;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> sets;
-  bool no_video = false, no_png = false, quiet = false;
+  bool no_video = false, no_png = false, quiet = false, force = false;
 };
 
 CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
@@ -344,6 +349,8 @@ CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
   render->add_flag("--no-video", o.no_video, "PNG frames only");
   render->add_flag("--no-png", o.no_png, "Video only");
   render->add_flag("--quiet", o.quiet, "No progress output");
+  render->add_flag("--force", o.force,
+                   "Write into an --out folder that holds files that are not a zerog output");
   return render;
 }
 
@@ -370,6 +377,17 @@ int Render(const RenderOptions& o) {
     req.width = w;
     req.height = h;
   }
+  {
+    // Replaying a run into its own folder (or one above it) would empty the run first.
+    namespace fs = std::filesystem;
+    const fs::path in = fs::weakly_canonical(o.input), out = fs::weakly_canonical(o.out);
+    const auto [mismatch, rest] = std::mismatch(out.begin(), out.end(), in.begin(), in.end());
+    if (mismatch == out.end() && fs::is_directory(in)) {
+      throw zerog::SceneError("--out " + o.out + ": must not hold the run folder it replays (" +
+                              o.input + ")");
+    }
+  }
+  zerog::PrepareOutputFolder(o.out, o.force);
   const zerog::Json j = zerog::render::Render(req);
   const double wall = j["wall_time_s"].get<double>();
   std::printf("zerog: render %s (%s, %s camera) -> %s/{frames/,%s,render.json}\n", o.input.c_str(),

@@ -41,6 +41,16 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
     std::filesystem::path p(arm.urdf);
     if (p.is_relative()) p = std::filesystem::absolute(scene_dir / p);
     arm.urdf = p.lexically_normal().string();
+    const std::string kind = p.extension().string();
+    if (kind == ".xacro") {
+      throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
+                       "' is a xacro macro file: expand it first (xacro FILE > arm.urdf) and "
+                       "name the .urdf");
+    }
+    if (kind != ".urdf" && kind != ".xml") {
+      throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
+                       "' is not a URDF file (it ends in .urdf or .xml)");
+    }
     std::string why;
     if (!ReadTextFile(arm.urdf, &xml, &why)) {
       throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
@@ -98,11 +108,10 @@ SceneSpec Parse(YAML::Node root, YamlSource source, const std::vector<std::strin
     try {
       StepsPerSample(hz, dt, key);
     } catch (const std::invalid_argument& e) {
-      const auto dt_set = source.overrides.find("physics.dt_s");
-      throw SceneError((dt_set != source.overrides.end() && !source.overrides.count(key)
-                            ? dt_set->second
-                            : WhereDotted(root, key, source)) +
-                       ": " + e.what());
+      // Blamed on the rate where it was written, else on the step that it does not divide.
+      std::string where = WhereDotted(root, key, source);
+      if (where == source.file) where = WhereDotted(root, "physics.dt_s", source);
+      throw SceneError(where + ": " + e.what());
     }
   }
   CheckArm(root, scene, source, scene_dir);
@@ -160,6 +169,12 @@ YAML::Node ResolveExtends(YAML::Node root, const std::string& name, int depth) {
   if (depth > 8) throw SceneError(where + ": more than 8 levels of extends (a cycle?)");
   std::filesystem::path base(ext.as<std::string>());
   if (base.is_relative()) base = std::filesystem::path(name).parent_path() / base;
+  // Only scene files: any other file would be parsed and its first key echoed in the error.
+  const std::string kind = base.extension().string();
+  if (kind != ".yaml" && kind != ".yml") {
+    throw SceneError(where + ": '" + ext.as<std::string>() +
+                     "' is not a scene file (a base scene ends in .yaml or .yml)");
+  }
   std::string text, why;
   if (!ReadTextFile(base.string(), &text, &why))
     throw SceneError(where + ": '" + ext.as<std::string>() + "' " + why);
@@ -196,7 +211,8 @@ SceneSpec LoadScene(const std::string& path, const std::vector<std::string>& ove
   // A file with no keys at all (empty, or only comments) is a mistake, not a default trial.
   const YAML::Node root = ParseText(text, path);
   if (!root || root.IsNull()) {
-    throw SceneError(path + ": the scene file holds no keys (a scene needs at least one; "
+    throw SceneError(path +
+                     ": the scene file holds no keys (a scene needs at least one; "
                      "`zerog keys` lists them)");
   }
   return LoadSceneFromString(text, path, overrides);

@@ -186,8 +186,9 @@ void YamlReader::Convert(const YAML::Node& n, const std::string& path, std::stri
   if (!IsUtf8(n.Scalar())) Fail(n, path, "is not valid UTF-8 text");
   for (const char ch : n.Scalar()) {
     if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t') {
-      Fail(n, path, "holds a control character (code " +
-                        std::to_string(static_cast<int>(static_cast<unsigned char>(ch))) + ")");
+      Fail(n, path,
+           "holds a control character (code " +
+               std::to_string(static_cast<int>(static_cast<unsigned char>(ch))) + ")");
     }
   }
   v = n.Scalar();

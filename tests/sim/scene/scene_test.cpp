@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
+#include "sim/run.hpp"
 #include "test_util.hpp"
 
 namespace zerog {
@@ -25,7 +27,8 @@ TEST(Scene, ErrorsNameFileLineKeyAndValue) {
   EXPECT_EQ(ErrorOf("duration_s: 1\nphysics:\n  dtt_s: 0.001\n"),
             "s.yaml:3: physics.dtt_s: unknown key");
   EXPECT_EQ(ErrorOf("physics:\n  dt_s: fast\n"), "s.yaml:2: physics.dt_s: 'fast' is not a number");
-  EXPECT_EQ(ErrorOf("physics:\n  dt_s: 0\n"), "s.yaml:2: physics.dt_s: '0' must be in [1e-05, 0.01]");
+  EXPECT_EQ(ErrorOf("physics:\n  dt_s: 0\n"),
+            "s.yaml:2: physics.dt_s: '0' must be in [1e-05, 0.01]");
   EXPECT_EQ(ErrorOf("duration_s: .nan\n"), "s.yaml:1: duration_s: '.nan' must be finite");
   EXPECT_EQ(ErrorOf("sensors:\n  enabled: maybe\n"),
             "s.yaml:2: sensors.enabled: 'maybe' is not a boolean (true or false)");
@@ -158,11 +161,116 @@ TEST(SceneExtends, ACycleIsAnErrorNotEndlessRecursion) {
 
 TEST(Scene, AFileThatIsNotARegularFileIsAnErrorNotAHang) {
   // /dev/zero never ends: reading it as a base scene, an arm's URDF or a scene filled memory.
-  EXPECT_EQ(ErrorOf("extends: /dev/zero\n"), "s.yaml:1: extends: '/dev/zero' not a regular file");
-  EXPECT_NE(ErrorOf("", {"drone.fixture.enabled=true", "arm.enabled=true", "arm.urdf=/dev/zero"})
-                .find("arm.urdf: '/dev/zero': not a regular file"),
+  // Named through links with the extensions a base scene and a URDF must have.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "zerog_special";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.yaml");
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.urdf");
+  const std::string base = (dir / "zero.yaml").string(), urdf = (dir / "zero.urdf").string();
+  EXPECT_EQ(ErrorOf("extends: " + base + "\n"),
+            "s.yaml:1: extends: '" + base + "' not a regular file");
+  EXPECT_NE(ErrorOf("", {"drone.fixture.enabled=true", "arm.enabled=true", "arm.urdf=" + urdf})
+                .find("arm.urdf: '" + urdf + "': not a regular file"),
             std::string::npos);
   EXPECT_THROW(LoadScene("/dev/zero"), SceneError);
+}
+
+// Paths from a scene stay what they are for: a base scene is a scene file (any other file would
+// be parsed and its first key echoed in the message), a camera's name is a file name inside the
+// output folder, never a path out of it.
+TEST(Scene, PathsFromASceneAreConfined) {
+  EXPECT_EQ(ErrorOf("extends: /etc/passwd\n"),
+            "s.yaml:1: extends: '/etc/passwd' is not a scene file (a base scene ends in .yaml or "
+            ".yml)");
+  for (const char* name : {"../x/report", "/tmp/report", "..", "a b"}) {
+    EXPECT_NE(ErrorOf(std::string("render:\n  cameras:\n    - {name: '") + name +
+                      "', position_m: [1, 1, 1], look_at_m: [0, 0, 1]}\n")
+                  .find("render.cameras.0.name: '" + std::string(name) + "' must be a name of"),
+              std::string::npos)
+        << name;
+  }
+  EXPECT_EQ(ErrorOf("render:\n  cameras:\n    - {name: side.view-2, position_m: [1, 1, 1], "
+                    "look_at_m: [0, 0, 1]}\n"),
+            "");
+  EXPECT_NE(
+      ErrorOf("", {"drone.fixture.enabled=true", "arm.enabled=true", "arm.urdf=panda.urdf.xacro"})
+          .find("is a xacro macro file: expand it first"),
+      std::string::npos);
+}
+
+// Every real-valued key has a ceiling from its unit, past anything a lab reaches: the values
+// that passed validation and then aborted the process inside FCL (1e308) are refused by name.
+TEST(Scene, EveryNumberIsBoundedByWhatIsPhysical) {
+  EXPECT_EQ(ErrorOf("arm:\n  gripper:\n    finger_thickness_m: 1.0e308\n"),
+            "s.yaml:3: arm.gripper.finger_thickness_m: '1.0e308' is past what the testbed "
+            "simulates: must be in (0, 100] (the bound of every key in m)");
+  EXPECT_NE(ErrorOf("", {"arm.position_gain_1_s=1e308"}).find("must be in [0, 1e+06]"),
+            std::string::npos);
+  // A key whose own check is tighter keeps it.
+  EXPECT_EQ(ErrorOf("physics:\n  dt_s: 1.0e-12\n"),
+            "s.yaml:2: physics.dt_s: '1.0e-12' must be in [1e-05, 0.01]");
+  // The step count: finite, and reported before anything runs (it once overflowed to 0 steps).
+  EXPECT_EQ(ErrorOf("duration_s: 900000\n"),
+            "s.yaml:1: duration_s: '900000' must be at most 100000000 physics steps of "
+            "physics.dt_s (28 h at 1 kHz)");
+  EXPECT_NE(ErrorOf("arm:\n  sensing:\n    window_s: 1000\n    rate_hz: 1000\n")
+                .find("window_s: '1000' times rate_hz must be at most 100000 samples"),
+            std::string::npos);
+}
+
+TEST(Scene, TextIsCheckedAsText) {
+  EXPECT_EQ(ErrorOf("name: ab\xFF"
+                    "cd\n"),
+            "s.yaml:1: name: is not valid UTF-8 text");  // a raw byte 0xFF: never UTF-8
+  EXPECT_EQ(ErrorOf("name: caf\u00e9\n"), "");           // UTF-8 is welcome
+  EXPECT_EQ(ErrorOf("duration_s: 1\nseed: 2\nduration_s: 3\n"),
+            "s.yaml:3: duration_s: duplicate key (first on line 1)");
+  EXPECT_EQ(ErrorOf("drone:\n  airframe: {mass_kg: 1, mass_kg: 2}\n"),
+            "s.yaml:2: mass_kg: duplicate key (first on line 2)");
+  const std::filesystem::path p = std::filesystem::temp_directory_path() / "zerog_comments.yaml";
+  std::ofstream(p) << "# only a comment\n\n";
+  try {
+    LoadScene(p.string());
+    ADD_FAILURE() << "a scene file with no keys ran a default trial";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no keys"), std::string::npos) << e.what();
+  }
+}
+
+// `check` refuses what building the trial would: each of these once passed check and failed
+// only when the trial was built (no file, no line). Each is now a scene error at its key's line;
+// and what the scene loader accepts, a trial is built from and runs.
+TEST(Scene, CheckAndRunAgree) {
+  const std::string arm = "drone:\n  fixture: {enabled: true}\narm:\n  enabled: true\n";
+  EXPECT_EQ(ErrorOf("sensors:\n  force_torque:\n    rate_hz: 333\n"),
+            "s.yaml:3: sensors.force_torque.rate_hz = 333.000000 Hz does not divide the physics "
+            "rate 1000.000000 Hz");
+  EXPECT_EQ(ErrorOf(arm + "  control_rate_hz: 333\n"),
+            "s.yaml:5: arm.control_rate_hz = 333.000000 Hz does not divide the physics rate "
+            "1000.000000 Hz");
+  EXPECT_EQ(ErrorOf("physics: {dt_s: 0.0005}\n", {"log.rate_hz=3000"}),
+            "--set log.rate_hz=3000: log.rate_hz = 3000.000000 Hz does not divide the physics "
+            "rate 2000.000000 Hz");
+  // A rate left at its default is blamed on the step it does not divide.
+  EXPECT_EQ(ErrorOf("duration_s: 1\nphysics:\n  dt_s: 0.003\n"),
+            "s.yaml:3: sensors.imu.rate_hz = 1000.000000 Hz does not divide the physics rate "
+            "333.333333 Hz");
+  for (const std::vector<std::string>& sets : std::vector<std::vector<std::string>>{
+           {"sensors.force_torque.rate_hz=500"},
+           {"arm.control_rate_hz=500"},
+           {"physics.dt_s=0.0005", "sensors.force_torque.rate_hz=400"},
+           {"physics.dt_s=0.002"}}) {
+    std::vector<std::string> all = {"duration_s=0.05"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    std::optional<SceneSpec> scene;
+    try {
+      scene = LoadScene(test::ScenePath("capture_static.yaml"), all);
+    } catch (const SceneError&) {
+      continue;  // refused by check: fine, as long as it is refused there
+    }
+    EXPECT_NO_THROW(RunScene(*scene, RunMode::kEmulated, std::nullopt)) << sets[0];
+  }
 }
 
 }  // namespace

@@ -1,0 +1,93 @@
+// Output files: a run goes into a folder that is new, empty or zerog's, never over a user's
+// files; a marked folder is emptied first (no stale emulated/ or ideal/ from an earlier run);
+// and a write that fails (a full disk) is an error naming the file, never a torn output that
+// looks complete.
+#include "sim/file_io.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "sim/run.hpp"
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("zerog_file_io_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(OutputFolder, NewEmptyOrOursNeverAUsers) {
+  const fs::path d = Fresh("folder");
+  PrepareOutputFolder(d, false);  // new
+  EXPECT_TRUE(fs::exists(d / ".zerog"));
+  fs::create_directories(d / "ideal");
+  std::ofstream(d / "ideal" / "summary.json") << "{}";  // left by an earlier --mode both run
+  PrepareOutputFolder(d, false);                        // ours: emptied
+  EXPECT_FALSE(fs::exists(d / "ideal"));
+  EXPECT_TRUE(fs::exists(d / ".zerog"));
+
+  const fs::path user = Fresh("user");
+  fs::create_directories(user);
+  std::ofstream(user / "notes.txt") << "mine";
+  try {
+    PrepareOutputFolder(user, false);
+    ADD_FAILURE() << "wrote into a folder of the user's";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds files that are not a zerog output"),
+              std::string::npos);
+  }
+  PrepareOutputFolder(user, true);  // --force: written into, nothing of the user's removed
+  EXPECT_TRUE(fs::exists(user / "notes.txt"));
+}
+
+// A full disk, made with a file-size limit (RLIMIT_FSIZE: no mount or privilege needed): the
+// write that fails is reported with its file, and no summary.json claims a complete run.
+TEST(OutputFolder, AFullDiskIsAnErrorAndLeavesNoSummary) {
+  const fs::path d = Fresh("full");
+  const SceneSpec scene = LoadScene(test::ScenePath("hover.yaml"), {"duration_s=3"});
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);                // then a write past the limit fails with EFBIG
+    const rlimit limit{64 * 1024, 64 * 1024};  // a 3 s hover writes about 230 kB
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      RunScene(scene, RunMode::kEmulated, d);
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      ::_exit(what.find("timeseries.csv: cannot write") != std::string::npos ? 0 : 2);
+    }
+    ::_exit(1);  // no error: the run claimed success
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no error; 2: an error not naming the file";
+  EXPECT_FALSE(fs::exists(d / "summary.json"));
+}
+
+TEST(OutputFolder, AtomicWritesLeaveTheOldFileOrTheNew) {
+  const fs::path d = Fresh("atomic");
+  fs::create_directories(d);
+  WriteFileAtomic(d / "a.json", "old\n");
+  WriteFileAtomic(d / "a.json", "new\n");
+  std::ifstream in(d / "a.json");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "new");
+  EXPECT_FALSE(fs::exists(d / "a.json.tmp"));
+  EXPECT_THROW(WriteFileAtomic(d / "no_such_folder" / "b.json", "x"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace zerog
