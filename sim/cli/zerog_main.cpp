@@ -3,7 +3,7 @@
 //   zerog check SCENE [--set KEY=VALUE]...
 //   zerog batch SWEEP --out DIR [--jobs N] [--resume] [--shard K/N]
 //   zerog merge SHARD_DIR... --out DIR
-//   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2] [--metric KEY]...
+//   zerog plot RUN_DIR|BATCH_DIR [RUN_DIR...] [--out DIR] [--axes KEY1,KEY2] [--metric KEY]...
 //   (sim/plots/zerog_plot.py) zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera
 //   NAME]  (sim/render/) zerog keys [--markdown]   every scene and sweep key (docs/scene_keys.md is
 //   --markdown's)
@@ -80,17 +80,20 @@ std::string PlotScript(const char* argv0) {
 
 // zerog plot: figures of a run or a batch.
 struct PlotOptions {
-  std::string dir, out, axes;
+  std::vector<std::string> dirs;  // one run or batch; two or more runs are compared
+  std::string out, axes;
   std::vector<std::string> metrics;
 };
 
 CLI::App* AddPlot(CLI::App& app, PlotOptions& o) {
   auto* plot = app.add_subcommand("plot", "Figures and report.html from a run or batch folder");
-  plot->add_option("dir", o.dir, "A zerog run or batch output folder")->required();
+  plot->add_option("dir", o.dirs, "A zerog run or batch output folder; two or more runs compared")
+      ->required();
   plot->add_option("--out", o.out, "Where the figures go (default: DIR/plots)");
   plot->add_option("--axes", o.axes, "Batch heat map axes: KEY1,KEY2");
-  plot->add_option("--metric", o.metrics,
-                   "A batch figure (a results.csv column) to map over the axes; repeatable");
+  plot->add_option(
+      "--metric", o.metrics,
+      "A batch figure (a results.csv column) to map and plot over the axes; repeatable");
   return plot;
 }
 
@@ -102,7 +105,8 @@ int Plot(const char* argv0, const PlotOptions& o) {
                              : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
                                                                            : "python3";
   const std::string script = PlotScript(argv0);
-  std::vector<std::string> args = {python, script, o.dir};
+  std::vector<std::string> args = {python, script};
+  args.insert(args.end(), o.dirs.begin(), o.dirs.end());
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.axes.empty()) args.insert(args.end(), {"--axes", o.axes});
   for (const std::string& m : o.metrics) args.insert(args.end(), {"--metric", m});
@@ -285,8 +289,8 @@ int Merge(const MergeOptions& o) {
 
 // zerog render: frames and a video of a scene (simulated while drawn) or of a recorded run.
 struct RenderOptions {
-  std::string input, out, size, camera, backend = "auto", mode = "emulated";
-  std::optional<double> fps, until;
+  std::string input, out, size, camera, backend = "auto", mode = "emulated", layout = "single";
+  std::optional<double> fps, from, until;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> sets;
   bool no_video = false, no_png = false, quiet = false;
@@ -306,7 +310,13 @@ CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
       ->check(CLI::IsMember({"emulated", "ideal"}));
   render->add_option("--gl", o.backend, "GL backend: auto, osmesa or egl")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}));
+  render->add_option("--from", o.from,
+                     "Start at this time, s (the trial is still simulated from 0)");
   render->add_option("--until", o.until, "Stop at this time, s");
+  render
+      ->add_option("--layout", o.layout,
+                   "single (the --mode trial) or side-by-side (emulated | ideal in one frame)")
+      ->check(CLI::IsMember({"single", "side-by-side"}));
   render->add_option("--seed", o.seed, "Seed (a scene only)");
   render->add_option("--set", o.sets, "Override a scene key (a scene only)")->take_all();
   render->add_flag("--no-video", o.no_video, "PNG frames only");
@@ -322,7 +332,9 @@ int Render(const RenderOptions& o) {
   req.overrides = o.sets;
   req.seed = o.seed;
   req.fps = o.fps;
+  req.from_s = o.from;
   req.until_s = o.until;
+  req.side_by_side = o.layout == "side-by-side";
   req.mode = o.mode == "ideal" ? zerog::RunMode::kIdeal : zerog::RunMode::kEmulated;
   req.backend = zerog::render::ParseBackend(o.backend);
   req.video = !o.no_video;

@@ -16,6 +16,7 @@ const Rgba kDisc(0.85, 0.85, 0.85, 0.25);
 const Rgba kCarbon(0.08, 0.08, 0.09, 1.0);
 const Rgba kResin(0.95, 0.62, 0.20, 1.0);
 const Rgba kGhost(0.20, 0.65, 1.00, 0.30);
+const Rgba kBody(0.20, 0.65, 1.00, 0.22);
 const Rgba kFixture(0.75, 0.76, 0.78, 1.0);
 const Rgba kProbe(0.80, 0.15, 0.12, 1.0);
 const Rgba kLink(0.90, 0.90, 0.88, 1.0);
@@ -42,6 +43,16 @@ Mesh ShapeMesh(const ContactWorld::ShapeInfo& s) {
 }
 
 Eigen::Vector3d V(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+// Half extents of the uniform box with the target's mass and principal moments (cage axes):
+// I_x = m (b² + c²) / 12 and its like give a² = 6 (I_y + I_z − I_x) / m.
+Vec3 InertiaBoxHalfExtents(const TargetSpec& t) {
+  const auto& I = t.inertia_kg_m2;
+  auto half = [&](double a, double b, double c) {
+    return 0.5 * std::sqrt(std::max(0.0, 6.0 * (b + c - a) / t.mass_kg));
+  };
+  return {half(I[0], I[1], I[2]), half(I[1], I[2], I[0]), half(I[2], I[0], I[1])};
+}
 
 Eigen::Isometry3d Pose(const Vec3& p, const Mat3& R) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -70,6 +81,7 @@ CaptureView::CaptureView(const SceneSpec& scene, Renderer& renderer)
   lattice_ = r_.AddMesh(Lattice(a.cage_radius_m, 0.0025, 6, 4));
   marker_ = r_.AddMesh(Sphere(1.0, 12, 8));
   arrow_ = r_.AddMesh(Arrow(0.06, 0.16, 0.3));
+  body_ = r_.AddMesh(Box(InertiaBoxHalfExtents(scene.target)));
 
   const ArmRig* arm = geometry_.arm();
   for (const ContactWorld::ShapeInfo& s : geometry_.world().Shapes()) {
@@ -127,16 +139,19 @@ Camera CaptureView::CameraFor(const std::string& name, const FrameState& f) cons
     return c;
   }
   if (name == "gripper" && geometry_.has_arm()) {
-    // Behind and above the palm, looking along the approach axis z_T.
-    const Eigen::Isometry3d& X = geometry_.arm()->X_WT();
-    c.eye_W = X * Eigen::Vector3d(0.0, 0.0, -0.30) + 0.12 * Eigen::Vector3d::UnitZ();
-    c.target_W = X * Eigen::Vector3d(0.0, 0.0, 0.25);
-    c.up_W = Eigen::Vector3d::UnitZ();
-    c.fov_y_deg = 55.0;
+    // Beside the fingers, out along their width x_T and a little behind the pads, looking at the
+    // grasp point: the pads close left and right across the picture (y_T), the approach z_T up.
+    const ArmRig& arm = *geometry_.arm();
+    const Eigen::Isometry3d& X = arm.X_WT();
+    const double depth = arm.gripper().grasp_depth_m();
+    c.eye_W = X * Eigen::Vector3d(0.28, 0.0, depth - 0.10);
+    c.target_W = X * Eigen::Vector3d(0.0, 0.0, depth + 0.02);
+    c.up_W = X.linear() * Eigen::Vector3d::UnitZ();
+    c.fov_y_deg = 50.0;
     return c;
   }
   // Overview: frames where the cage hovers (its initial position, else the script's first
-  // position setpoint) and the arm's base, from the side, slightly above.
+  // position setpoint) and, with an arm, the arm's base, from the side, slightly above.
   Eigen::Vector3d centre(0.0, 0.0, r);
   if (scene_.drone.initial_position_m) {
     centre = V(*scene_.drone.initial_position_m);
@@ -148,14 +163,27 @@ Camera CaptureView::CameraFor(const std::string& name, const FrameState& f) cons
       }
     }
   }
-  double extent = 4.0 * r;
-  if (geometry_.has_arm()) {
-    const Eigen::Vector3d base = V(scene_.arm.base_position_m);
-    extent = std::max(extent, (base - centre).norm() + 2.0 * r);
-    centre = 0.5 * (centre + base);
-  }
   c.fov_y_deg = 40.0;
-  const double dist = 0.55 * extent / std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180.0);
+  const double tan_y = std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180.0);
+  if (geometry_.has_arm()) {
+    // The drone and the arm: looked at across the line from the hover point to the arm's base
+    // (so the two are left and right in the picture), from slightly above, as close as fits
+    // both with a margin of a few cage radii for the arm's elbow and the drone's drift.
+    const Eigen::Vector3d base = V(scene_.arm.base_position_m);
+    const Eigen::Vector3d d = base - centre;
+    Eigen::Vector3d side(-d.y(), d.x(), 0.0);
+    if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitY();
+    side.normalize();
+    if (side.y() > 0.0) side = -side;  // from the -y side, as without an arm
+    const double tan_x = tan_y * r_.width() / std::max(1, r_.height());
+    const double half_w = 0.5 * d.head<2>().norm() + 2.5 * r;
+    const double half_h = 0.5 * std::abs(d.z()) + 2.5 * r;
+    c.target_W = centre + 0.5 * d;
+    c.eye_W = c.target_W + std::max(half_w / tan_x, half_h / tan_y) *
+                               (side + 0.3 * Eigen::Vector3d::UnitZ()).normalized();
+    return c;
+  }
+  const double dist = 0.55 * 4.0 * r / tan_y;
   c.target_W = centre;
   c.eye_W = centre + dist * Eigen::Vector3d(0.45, -0.85, 0.30).normalized();
   return c;
@@ -261,7 +289,14 @@ void CaptureView::Render(const FrameState& f, const std::string& camera,
   const Eigen::Isometry3d X_WC = Isometry(f.p_W, f.q_WC);
   if (f.has_drone) DrawDrone(f);
   DrawCage(X_WC, kResin, true);
-  if (f.ghost_W && scene_.render.ghost) DrawCage(*f.ghost_W, kGhost, false);
+  // The body being emulated: the box with the target's inertia, translucent, where the virtual
+  // free body is (emulated) or on the cage, which is the free body (ideal); the virtual body's
+  // cage as a ghost beside it.
+  if (scene_.render.ghost) {
+    if (f.ghost_W) DrawCage(*f.ghost_W, kGhost, false);
+    if (f.ghost_W) r_.Draw(body_, *f.ghost_W, kBody, Vec3::Ones(), false);
+    if (!f.has_drone) r_.Draw(body_, X_WC, kBody, Vec3::Ones(), false);
+  }
   if (f.probe_p_W) {
     for (const Part& p : parts_) {
       if (p.body == CageContacts::kProbe)

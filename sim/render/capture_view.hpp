@@ -2,7 +2,8 @@
 // from a running trial or from a recorded run) and the drawing of it (CaptureView): the lab
 // floor, the drone (fuselage, arms, ducts, spinning rotors, the two rings, the cage lattice),
 // the grasp fixture, the probe, the arm's links and fingers, and the overlays of
-// RenderSpec — contact points with force arrows, the virtual body as a translucent ghost, the
+// RenderSpec — contact points with force arrows, the virtual body as a translucent ghost and the
+// target it emulates as a translucent box of the target's inertia, the
 // trails of the cage and the tool, and a HUD line.
 #pragma once
 
@@ -72,7 +73,7 @@ class CaptureView {
   };
   std::vector<Part> parts_;  // fixture, probe, arm
   int fuselage_{-1}, boom_{-1}, duct_{-1}, blade_{-1}, disc_{-1}, inner_ring_{-1}, outer_ring_{-1},
-      lattice_{-1}, marker_{-1}, arrow_{-1};
+      lattice_{-1}, marker_{-1}, arrow_{-1}, body_{-1};
   std::deque<std::pair<double, Eigen::Vector3f>> cage_trail_, tool_trail_;
 };
 

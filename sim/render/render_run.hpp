@@ -2,9 +2,11 @@
 //
 //   OUT/frames/frame_000000.png …   every frame, numbered from 0 at t = 0
 //   OUT/<camera>.mp4                 H.264 video, where the ffmpeg command exists
+//                                    (side by side: <camera>_side_by_side.mp4)
 //   OUT/render.json                  what was rendered: source, camera, size, fps, frames, GL
 //                                    backend and renderer, wall time, the trial's status
 //   OUT/run/                         (a scene only) the trial's own files, as `zerog run` writes
+//                                    (side by side: run/emulated/ and run/ideal/)
 #pragma once
 
 #include <filesystem>
@@ -30,7 +32,11 @@ struct RenderRequest {
   Backend backend{Backend::kAuto};
   bool png{true};
   bool video{true};
+  std::optional<double> from_s;   // the first frame drawn (default: 0; frames keep t = k / fps)
   std::optional<double> until_s;  // stop at this time (default: the end)
+  // Emulated | ideal in one frame, each half as wide: a scene's two trials simulated side by
+  // side, or a --mode both run folder's two trials replayed (`mode` is then not used).
+  bool side_by_side{false};
   bool quiet{false};
 };
 

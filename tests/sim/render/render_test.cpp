@@ -1,7 +1,8 @@
 // Rendering: golden images of a capture from each built-in camera (compared with a tolerance;
 // ZEROG_UPDATE_GOLDEN=1 rewrites them), the same frame twice is the same bytes, replaying a
-// recorded run draws what the live trial drew, both GL backends agree, every shipped scene
-// renders, and the video path with and without ffmpeg.
+// recorded run draws what the live trial drew, both GL backends agree, --from and the
+// side-by-side layout, the free body's inertia box, every shipped scene renders, and the video
+// path with and without ffmpeg.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -226,6 +227,77 @@ TEST(Render, TheIdealTrialIsDrawnAndReplayedAsIdeal) {
   const SceneSpec scene = LoadScene(test::ScenePath("hover.yaml"));
   EXPECT_THROW(LiveFrames(scene, RunMode::kBoth, std::nullopt), std::invalid_argument);
   fs::remove_all(out);
+}
+
+TEST(Render, FromStartsLaterAndSideBySideDrawsBothTrials) {
+  const fs::path out = fs::temp_directory_path() / "zerog_render_side_by_side";
+  fs::remove_all(out);
+  RenderRequest r = SmallRequest(test::ScenePath("hover.yaml"), out / "live", 4.0);
+  r.width = 2 * kW;
+  r.height = kH;
+  r.from_s = 0.5;
+  r.until_s = 1.0;
+  r.video = false;
+  r.side_by_side = true;
+  const Json a = Render(r);
+  EXPECT_EQ(a["mode"], "side-by-side");
+  // Frames keep t = k / fps: 0.5, 0.75 and 1.0 s are frames 2, 3 and 4.
+  EXPECT_EQ(a["frames"], 3);
+  EXPECT_FALSE(fs::exists(out / "live/frames/frame_000001.png"));
+  ASSERT_TRUE(fs::exists(out / "live/frames/frame_000004.png"));
+  EXPECT_TRUE(test::RanToEnd(a["trial_status"]["emulated"])) << a["trial_status"];
+  EXPECT_TRUE(test::RanToEnd(a["trial_status"]["ideal"])) << a["trial_status"];
+  EXPECT_TRUE(fs::exists(out / "live/run/emulated/summary.json"));
+  EXPECT_TRUE(fs::exists(out / "live/run/ideal/summary.json"));
+  // The left half is the emulated trial (the drone), the right half the ideal (the free body
+  // alone): each as the single-trial render draws it at half the width.
+  int w = 0, h = 0;
+  const auto both = ReadPng(out / "live/frames/frame_000004.png", w, h);
+  ASSERT_EQ(w, 2 * kW);
+  for (const RunMode m : {RunMode::kEmulated, RunMode::kIdeal}) {
+    RenderRequest one = r;
+    one.side_by_side = false;
+    one.mode = m;
+    one.width = kW;
+    one.out = out / RunModeName(m);
+    Render(one);
+    int w1 = 0, h1 = 0;
+    const auto single = ReadPng(one.out / "frames/frame_000004.png", w1, h1);
+    std::vector<std::uint8_t> half;
+    const std::size_t x0 = m == RunMode::kEmulated ? 0 : 3 * kW;
+    for (int y = 0; y < kH; ++y) {
+      const auto row = both.begin() + static_cast<std::ptrdiff_t>(y * 3 * 2 * kW + x0);
+      half.insert(half.end(), row, row + 3 * kW);
+    }
+    ExpectLooksLike(half, single, RunModeName(m));
+  }
+  // A --from after the last frame, and a replay side by side of a run that has one trial.
+  RenderRequest late = r;
+  late.from_s = 2.0;
+  EXPECT_THROW(Render(late), std::invalid_argument);
+  RenderRequest replay = r;
+  replay.input = (out / "emulated" / "run").string();
+  replay.out = out / "replay";
+  replay.from_s.reset();
+  EXPECT_THROW(Render(replay), std::invalid_argument);
+  fs::remove_all(out);
+}
+
+TEST(Render, TheFreeBodyIsDrawnAsTheBoxOfItsInertia) {
+  // The ideal trial's cage is the free body: with render.ghost the box of the target's inertia
+  // is drawn on it, and an elongated target's box differs from the shipped one's.
+  SceneSpec scene = LoadScene(test::ScenePath("hover.yaml"));
+  LiveFrames live(scene, RunMode::kIdeal, std::nullopt);
+  FrameState f;
+  ASSERT_TRUE(live.At(0.5, f));
+  const auto with_box = Draw(scene, f, "follow", Context());
+  SceneSpec elongated = scene;
+  elongated.target.inertia_kg_m2 = {2.0e-3, 9.0e-3, 9.0e-3};
+  const auto long_box = Draw(elongated, f, "follow", Context());
+  scene.render.ghost = false;
+  const auto without = Draw(scene, f, "follow", Context());
+  EXPECT_GT(Compare(with_box, without).share_over_32, 0.005);
+  EXPECT_GT(Compare(with_box, long_box).share_over_32, 0.002);
 }
 
 TEST(Render, EveryShippedSceneRenders) {
