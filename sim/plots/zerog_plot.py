@@ -338,7 +338,7 @@ def run_figures(ts, events, out, title, ideal=None, ideal_events=(), described=N
         finish(fig, axes, what, "contact.png")
         contact_windows(sides, eps, spans, out, title, made, described)
 
-    if has(ts, "cage_x_m"):
+    if has(ts, "cage_x_m") and (has(ts, "cage_ref_x_m") or ideal is not None):
         cage_figure(ts, sides, events, spans, finish)
     if has(ts, "capture_phase"):
         capture_figure(sides, spans, finish, t)
@@ -612,8 +612,9 @@ def batch_figures(folder, out, axes_arg, metrics=(), described=None):
                                     and (bv is None or value(r, ax_by) == bv)])
                 mean.append(np.mean(sel) if sel else np.nan)
                 sd.append(np.std(sel) if len(sel) > 1 else 0.0)
-            ax.errorbar(pos, mean, yerr=sd, fmt="o-", color=f"C{c % 10}", capsize=3, lw=1.2,
-                        label=f"{ax_by} = {label(bv)}" if ax_by else metric)
+            ax.plot(pos, mean, "o-", color=f"C{c % 10}", lw=1.2,
+                    label=f"{ax_by} = {label(bv)}" if ax_by else metric)
+            ax.errorbar(pos, mean, yerr=sd, fmt="none", ecolor=f"C{c % 10}", capsize=3, lw=1)
         if numeric and min(pos) > 0 and max(pos) / min(pos) > 20:
             ax.set_xscale("log")
         if not numeric:
