@@ -17,6 +17,7 @@ const Rgba kCarbon(0.08, 0.08, 0.09, 1.0);
 const Rgba kResin(0.95, 0.62, 0.20, 1.0);
 const Rgba kGhost(0.20, 0.65, 1.00, 0.30);
 const Rgba kBody(0.20, 0.65, 1.00, 0.22);
+const Rgba kIdealGhost(0.25, 0.85, 0.35, 0.35);
 const Rgba kFixture(0.75, 0.76, 0.78, 1.0);
 const Rgba kProbe(0.80, 0.15, 0.12, 1.0);
 const Rgba kLink(0.90, 0.90, 0.88, 1.0);
@@ -296,6 +297,7 @@ void CaptureView::Render(const FrameState& f, const std::string& camera,
     if (f.ghost_W) DrawCage(*f.ghost_W, kGhost, false);
     if (f.ghost_W) r_.Draw(body_, *f.ghost_W, kBody, Vec3::Ones(), false);
     if (!f.has_drone) r_.Draw(body_, X_WC, kBody, Vec3::Ones(), false);
+    if (f.ideal_W) DrawCage(*f.ideal_W, kIdealGhost, false);
   }
   if (f.probe_p_W) {
     for (const Part& p : parts_) {

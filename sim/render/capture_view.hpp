@@ -32,6 +32,8 @@ struct FrameState {
   Vec3 v_W{Vec3::Zero()};
   std::array<double, 4> rotor_angle_rad{};
   std::optional<Eigen::Isometry3d> ghost_W;  // the virtual free body, where emulated
+  std::optional<Eigen::Isometry3d> ideal_W;  // the ideal body, where known (a replay of an
+                                             // emulated trial beside its ideal one)
   Eigen::VectorXd arm_q;                     // empty without an arm
   double grip_opening_m{0.0};
   std::optional<Vec3> probe_p_W;

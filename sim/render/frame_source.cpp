@@ -156,6 +156,33 @@ ReplayFrames::ReplayFrames(const std::filesystem::path& dir, RunMode mode,
       contacts_.push_back({v[0], {Vec3(v[1], v[2], v[3]), Vec3(v[4], v[5], v[6])}});
     }
   }
+  if (mode_ == RunMode::kEmulated && folder_ != dir) LoadIdeal(dir / "ideal");
+}
+
+void ReplayFrames::LoadIdeal(const std::filesystem::path& ideal) {
+  std::ifstream csv(ideal / "timeseries.csv");
+  std::ifstream summary(ideal / "summary.json");
+  std::string line;
+  if (!csv || !summary || !std::getline(csv, line)) return;
+  const Json s = Json::parse(summary, nullptr, false);
+  if (s.is_discarded() || !s.contains("release_s") || !s["release_s"].is_number()) return;
+  const double release_s = s["release_s"].get<double>();
+  const std::vector<std::string> names = SplitCsv(line);
+  static const char* kWanted[] = {"t_s",     "cage_x_m", "cage_y_m", "cage_z_m",
+                                  "cage_qw", "cage_qx",  "cage_qy",  "cage_qz"};
+  std::array<std::size_t, 8> at{};
+  for (int i = 0; i < 8; ++i) {
+    const auto it = std::find(names.begin(), names.end(), kWanted[i]);
+    if (it == names.end()) return;
+    at[i] = static_cast<std::size_t>(it - names.begin());
+  }
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> cells = SplitCsv(line);
+    if (cells.size() != names.size()) break;
+    std::array<double, 8> row{};
+    for (int i = 0; i < 8; ++i) row[i] = std::strtod(cells[at[i]].c_str(), nullptr);
+    if (row[0] >= release_s - 1e-9) ideal_.push_back(row);
+  }
 }
 
 bool ReplayFrames::Has(const char* column) const {
@@ -217,6 +244,14 @@ bool ReplayFrames::At(double t, FrameState& f) {
   auto lo = std::lower_bound(contacts_.begin(), contacts_.end(), t_row - 1e-9,
                              [](const Contact& c, double x) { return c.t_s < x; });
   for (; lo != contacts_.end() && lo->t_s <= t_row + 1e-9; ++lo) f.contacts.push_back(lo->pf);
+  if (!ideal_.empty() && t_row >= ideal_.front()[0] - 1e-9 && t_row <= ideal_.back()[0] + 1e-9) {
+    const auto r =
+        std::upper_bound(ideal_.begin(), ideal_.end(), t_row + 1e-9,
+                         [](double x, const std::array<double, 8>& row) { return x < row[0]; });
+    const std::array<double, 8>& x = *(r == ideal_.begin() ? r : r - 1);
+    const Quat q(x[4], x[5], x[6], x[7]);
+    if (q.coeffs().allFinite()) f.ideal_W = Isometry(Vec3(x[1], x[2], x[3]), q.normalized());
+  }
   return true;
 }
 

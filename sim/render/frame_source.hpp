@@ -4,6 +4,7 @@
 // way up to the log's rounding (10 significant digits).
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -68,6 +69,7 @@ class ReplayFrames final : public FrameSource {
 
  private:
   double Get(std::size_t row, const char* column) const;
+  void LoadIdeal(const std::filesystem::path& ideal_dir);
   bool Has(const char* column) const;
 
   std::filesystem::path folder_;
@@ -83,6 +85,9 @@ class ReplayFrames final : public FrameSource {
   };
   std::vector<Contact> contacts_;  // in time order
   int arm_dof_{0};
+  // The ideal trial's cage (t, x, y, z, qw, qx, qy, qz) from its release, where an emulated
+  // trial is replayed from a --mode both folder: drawn as the ideal body's ghost.
+  std::vector<std::array<double, 8>> ideal_;
 };
 
 // Whether `path` is a run folder ReplayFrames can read (directly or through emulated/, ideal/).

@@ -18,6 +18,7 @@
 #include "sim/render/gl_context.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/render/renderer.hpp"
+#include "sim/run.hpp"
 #include "sim/scene/scene.hpp"
 #include "sim/scene/sweep.hpp"
 #include "test_util.hpp"
@@ -280,6 +281,33 @@ TEST(Render, FromStartsLaterAndSideBySideDrawsBothTrials) {
   replay.out = out / "replay";
   replay.from_s.reset();
   EXPECT_THROW(Render(replay), std::invalid_argument);
+  fs::remove_all(out);
+}
+
+TEST(Render, AReplayBesideItsIdealTrialDrawsTheIdealBody) {
+  // An emulated trial replayed from a --mode both folder knows where the ideal body is: its
+  // ghost is drawn (render.ghost), which a replay of the emulated folder alone cannot do.
+  const fs::path out = fs::temp_directory_path() / "zerog_render_ideal_ghost";
+  fs::remove_all(out);
+  RunScene(LoadScene(test::ScenePath("capture_static.yaml")), RunMode::kBoth, out / "run");
+  auto frame = [&](const fs::path& input, const std::string& name, bool ghost) {
+    RenderRequest r = SmallRequest(input.string(), out / name, 1.0);
+    r.width = kW;
+    r.height = kH;
+    r.camera = "follow";
+    r.from_s = 16.0;
+    r.until_s = 16.0;
+    r.video = false;
+    if (!ghost) r.overrides = {"render.ghost=false"};
+    Render(r);
+    int w = 0, h = 0;
+    return ReadPng(out / name / "frames/frame_000016.png", w, h);
+  };
+  const auto beside = frame(out / "run", "beside", true);
+  const auto alone = frame(out / "run" / "emulated", "alone", true);
+  EXPECT_GT(Compare(beside, alone).share_over_32, 0.002);
+  ExpectLooksLike(frame(out / "run", "beside_no_ghost", false),
+                  frame(out / "run" / "emulated", "alone_no_ghost", false), "render.ghost=false");
   fs::remove_all(out);
 }
 
