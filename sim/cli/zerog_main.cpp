@@ -293,7 +293,7 @@ struct RenderOptions {
   std::optional<double> fps, from, until;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> sets;
-  bool no_video = false, no_png = false, quiet = false;
+  bool no_video = false, no_png = false, quiet = false, scale_bar = false, axes = false;
 };
 
 CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
@@ -319,6 +319,8 @@ CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
       ->check(CLI::IsMember({"single", "side-by-side"}));
   render->add_option("--seed", o.seed, "Seed (a scene only)");
   render->add_option("--set", o.sets, "Override a scene key (a scene only)")->take_all();
+  render->add_flag("--scale-bar", o.scale_bar, "A 0.5 m bar (five 0.1 m segments) on the floor");
+  render->add_flag("--axes", o.axes, "World axes at the scale bar's start, body axes on the cage");
   render->add_flag("--no-video", o.no_video, "PNG frames only");
   render->add_flag("--no-png", o.no_png, "Video only");
   render->add_flag("--quiet", o.quiet, "No progress output");
@@ -335,6 +337,8 @@ int Render(const RenderOptions& o) {
   req.from_s = o.from;
   req.until_s = o.until;
   req.side_by_side = o.layout == "side-by-side";
+  req.scale_bar = o.scale_bar;
+  req.axes = o.axes;
   req.mode = o.mode == "ideal" ? zerog::RunMode::kIdeal : zerog::RunMode::kEmulated;
   req.backend = zerog::render::ParseBackend(o.backend);
   req.video = !o.no_video;

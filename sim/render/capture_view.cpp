@@ -18,6 +18,9 @@ const Rgba kResin(0.95, 0.62, 0.20, 1.0);
 const Rgba kGhost(0.20, 0.65, 1.00, 0.30);
 const Rgba kBody(0.20, 0.65, 1.00, 0.22);
 const Rgba kIdealGhost(0.25, 0.85, 0.35, 0.35);
+const Rgba kBarDark(0.05, 0.05, 0.05, 1.0);
+const Rgba kBarLight(0.97, 0.97, 0.97, 1.0);
+const Rgba kAxis[3] = {{0.85, 0.15, 0.15, 1.0}, {0.15, 0.70, 0.20, 1.0}, {0.15, 0.35, 0.90, 1.0}};
 const Rgba kFixture(0.75, 0.76, 0.78, 1.0);
 const Rgba kProbe(0.80, 0.15, 0.12, 1.0);
 const Rgba kLink(0.90, 0.90, 0.88, 1.0);
@@ -83,6 +86,7 @@ CaptureView::CaptureView(const SceneSpec& scene, Renderer& renderer)
   marker_ = r_.AddMesh(Sphere(1.0, 12, 8));
   arrow_ = r_.AddMesh(Arrow(0.06, 0.16, 0.3));
   body_ = r_.AddMesh(Box(InertiaBoxHalfExtents(scene.target)));
+  unit_box_ = r_.AddMesh(Box(Vec3::Constant(0.5)));
 
   const ArmRig* arm = geometry_.arm();
   for (const ContactWorld::ShapeInfo& s : geometry_.world().Shapes()) {
@@ -151,19 +155,9 @@ Camera CaptureView::CameraFor(const std::string& name, const FrameState& f) cons
     c.fov_y_deg = 50.0;
     return c;
   }
-  // Overview: frames where the cage hovers (its initial position, else the script's first
-  // position setpoint) and, with an arm, the arm's base, from the side, slightly above.
-  Eigen::Vector3d centre(0.0, 0.0, r);
-  if (scene_.drone.initial_position_m) {
-    centre = V(*scene_.drone.initial_position_m);
-  } else {
-    for (const ScriptEntry& e : scene_.script) {
-      if (e.position_m) {
-        centre = V(*e.position_m);
-        break;
-      }
-    }
-  }
+  // Overview: frames where the cage hovers and, with an arm, the arm's base, from the side,
+  // slightly above.
+  const Eigen::Vector3d centre = HoverPoint();
   c.fov_y_deg = 40.0;
   const double tan_y = std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180.0);
   if (geometry_.has_arm()) {
@@ -188,6 +182,37 @@ Camera CaptureView::CameraFor(const std::string& name, const FrameState& f) cons
   c.target_W = centre;
   c.eye_W = centre + dist * Eigen::Vector3d(0.45, -0.85, 0.30).normalized();
   return c;
+}
+
+// Where the cage hovers: its initial position, else the script's first position setpoint.
+Eigen::Vector3d CaptureView::HoverPoint() const {
+  if (scene_.drone.initial_position_m) return V(*scene_.drone.initial_position_m);
+  for (const ScriptEntry& e : scene_.script) {
+    if (e.position_m) return V(*e.position_m);
+  }
+  return {0.0, 0.0, scene_.drone.airframe.cage_radius_m};
+}
+
+void CaptureView::DrawGuides(const FrameState& f) {
+  const double r = scene_.drone.airframe.cage_radius_m;
+  const Eigen::Vector3d h = HoverPoint();
+  const Eigen::Vector3d start(h.x() - 0.25, h.y(), 0.004);  // on the floor under the hover point
+  auto arrow = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double len, int k) {
+    const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), dir).toRotationMatrix();
+    r_.Draw(arrow_, Pose(p, R), kAxis[k], {0.02 + 0.05 * len, 0.02 + 0.05 * len, len}, false);
+  };
+  if (scale_bar_) {
+    for (int i = 0; i < 5; ++i) {
+      const Eigen::Vector3d c = start + Eigen::Vector3d(0.1 * i + 0.05, 0.0, 0.0);
+      r_.Draw(unit_box_, Pose(c, Mat3::Identity()), i % 2 ? kBarLight : kBarDark,
+              {0.1, 0.02, 0.008}, false);
+    }
+  }
+  if (axes_) {
+    for (int k = 0; k < 3; ++k) arrow(start, Vec3::Unit(k), 0.2, k);
+    const Mat3 R_WC = f.q_WC.toRotationMatrix();
+    for (int k = 0; k < 3; ++k) arrow(f.p_W, R_WC.col(k), 1.4 * r, k);
+  }
 }
 
 void CaptureView::DrawDrone(const FrameState& f) {
@@ -306,6 +331,7 @@ void CaptureView::Render(const FrameState& f, const std::string& camera,
     }
   }
   if (arm) DrawArm(f);
+  if (scale_bar_ || axes_) DrawGuides(f);
   DrawOverlays(f);
   r_.Finish(rgb);
 }

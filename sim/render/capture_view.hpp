@@ -52,6 +52,14 @@ class CaptureView {
   // Throws std::invalid_argument for a camera the scene does not have (listing those it has).
   void CheckCamera(const std::string& name) const;
 
+  // Guides drawn on request (`zerog render --scale-bar --axes`): a 0.5 m bar of five 0.1 m
+  // segments on the floor beside the hover point, with the world axes at its start; the cage's
+  // body axes on the cage.
+  void SetGuides(bool scale_bar, bool axes) {
+    scale_bar_ = scale_bar;
+    axes_ = axes;
+  }
+
   // Draws one frame into `rgb` (top-down RGB). Frames must come in time order: the trails are
   // built from them.
   void Render(const FrameState& frame, const std::string& camera, std::vector<std::uint8_t>& rgb);
@@ -62,6 +70,8 @@ class CaptureView {
   void DrawCage(const Eigen::Isometry3d& X_WC, const Rgba& lattice, bool with_fixture);
   void DrawArm(const FrameState& f);
   void DrawOverlays(const FrameState& f);
+  void DrawGuides(const FrameState& f);
+  Eigen::Vector3d HoverPoint() const;
 
   SceneSpec scene_;
   Renderer& r_;
@@ -75,7 +85,8 @@ class CaptureView {
   };
   std::vector<Part> parts_;  // fixture, probe, arm
   int fuselage_{-1}, boom_{-1}, duct_{-1}, blade_{-1}, disc_{-1}, inner_ring_{-1}, outer_ring_{-1},
-      lattice_{-1}, marker_{-1}, arrow_{-1}, body_{-1};
+      lattice_{-1}, marker_{-1}, arrow_{-1}, body_{-1}, unit_box_{-1};
+  bool scale_bar_{false}, axes_{false};
   std::deque<std::pair<double, Eigen::Vector3f>> cage_trail_, tool_trail_;
 };
 

@@ -192,7 +192,10 @@ Json Render(const RenderRequest& req) {
   ro.height = rs.height;
   ro.shadows = rs.shadows;
   Renderer renderer(*gl, ro);
-  for (Side& s : sides) s.view = std::make_unique<CaptureView>(scene, renderer);
+  for (Side& s : sides) {
+    s.view = std::make_unique<CaptureView>(scene, renderer);
+    s.view->SetGuides(req.scale_bar, req.axes);
+  }
   sides.front().view->CheckCamera(rs.camera);
 
   std::error_code ec;

@@ -37,6 +37,8 @@ struct RenderRequest {
   // Emulated | ideal in one frame, each half as wide: a scene's two trials simulated side by
   // side, or a --mode both run folder's two trials replayed (`mode` is then not used).
   bool side_by_side{false};
+  bool scale_bar{false};  // a 0.5 m bar on the floor (five 0.1 m segments)
+  bool axes{false};       // the world axes at the bar's start, the cage's body axes on it
   bool quiet{false};
 };
 

@@ -311,6 +311,25 @@ TEST(Render, AReplayBesideItsIdealTrialDrawsTheIdealBody) {
   fs::remove_all(out);
 }
 
+TEST(Render, TheScaleBarAndTheAxesAreDrawnOnRequest) {
+  const Held& h = HeldFrame();
+  auto draw = [&](bool bar, bool axes) {
+    RendererOptions o;
+    o.width = kW;
+    o.height = kH;
+    Renderer r(Context(), o);
+    CaptureView view(h.scene, r);
+    view.SetGuides(bar, axes);
+    std::vector<std::uint8_t> rgb;
+    view.Render(h.frame, "overview", rgb);
+    return rgb;
+  };
+  const auto plain = draw(false, false);
+  EXPECT_EQ(plain, Draw(h.scene, h.frame, "overview", Context()));  // off by default
+  EXPECT_GT(Compare(draw(true, false), plain).share_over_32, 0.001);
+  EXPECT_GT(Compare(draw(false, true), plain).share_over_32, 0.001);
+}
+
 TEST(Render, TheFreeBodyIsDrawnAsTheBoxOfItsInertia) {
   // The ideal trial's cage is the free body: with render.ghost the box of the target's inertia
   // is drawn on it, and an elongated target's box differs from the shipped one's.
