@@ -158,6 +158,13 @@ def describe(fig, name):
     return {"file": name, "title": title, "axes": axes}
 
 
+def layout(fig):
+    """Fixed margins for the run figures (room for twin axes on the right and the phase legend
+    below): tight_layout's measuring pass cost as much as drawing them."""
+    h = fig.get_figheight()
+    fig.subplots_adjust(left=0.11, right=0.9, top=1 - 0.75 / h, bottom=0.55 / h + 0.03, hspace=0.22)
+
+
 def save(fig, out, name, made, described=None):
     path = os.path.join(out, name)
     if described is not None:
@@ -250,7 +257,7 @@ def run_figures(ts, events, out, title, ideal=None, ideal_events=(), described=N
         for ax in axes:
             ax.grid(alpha=0.3)
         fig.suptitle(f"{title}: {what}", fontsize=10)
-        fig.tight_layout(rect=(0, 0.03, 1, 1))
+        layout(fig)
         if phase_legend:
             legend_phases(fig, spans)
         save(fig, out, name, made, described)
@@ -491,7 +498,7 @@ def contact_windows(sides, eps, spans, out, title, made, described):
         both = ", emulated solid, ideal dashed" if len(sides) > 1 else ""
         fig.suptitle(f"{title}: contact {i + 1} with the {e[2]} at {e[0]:.3f} s\n({state}{both})",
                      fontsize=10)
-        fig.tight_layout(rect=(0, 0.03, 1, 1))
+        layout(fig)
         legend_phases(fig, spans)
         save(fig, out, f"contact_window_{i + 1}.png", made, described)
 

@@ -148,14 +148,14 @@ for scene in sorted(glob.glob(os.path.join(src, "scenes", "*.yaml"))):
 
 batch = os.path.join(work, "batch")
 run("batch", os.path.join(src, "tests", "data", "sweep_small.yaml"), "--out", batch, "--quiet")
-run("plot", batch)
+# One plot of the batch (each costs seconds): the main figures, and a metric's map and lines.
+run("plot", batch, "--metric", "contact.peak_force_N")
 for f in ("distributions.png",):
     png = os.path.join(batch, "plots", f)
     check(os.path.exists(png) and not_blank(png), f"batch: {f} missing or blank")
 check(os.path.exists(os.path.join(batch, "plots", "report.html")), "batch: no report")
 # A metric map over the two axes and over every pair (sweep_small has two axes: one pair, so the
 # pair grid is left out), the envelope verdict's map, and a metric no trial has refused.
-run("plot", batch, "--metric", "contact.peak_force_N")
 for f in ("map_contact_peak_force_N.png", "map_envelope_ok.png"):
     png = os.path.join(batch, "plots", f)
     check(os.path.exists(png) and not_blank(png), f"batch --metric: {f} missing or blank")
