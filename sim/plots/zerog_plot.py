@@ -622,7 +622,7 @@ def batch_figures(folder, out, axes_arg, metrics=(), described=None):
             ax.plot(pos, mean, "o-", color=f"C{c % 10}", lw=1.2,
                     label=f"{ax_by} = {label(bv)}" if ax_by else metric)
             ax.errorbar(pos, mean, yerr=sd, fmt="none", ecolor=f"C{c % 10}", capsize=3, lw=1)
-        if numeric and min(pos) > 0 and max(pos) / min(pos) > 20:
+        if numeric and min(pos) > 0 and max(pos) / min(pos) >= 10:  # a decade or more: log
             ax.set_xscale("log")
         if not numeric:
             ax.set_xticks(pos, [label(x) for x in xs], fontsize=7)
