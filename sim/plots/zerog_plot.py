@@ -672,6 +672,8 @@ def batch_figures(folder, out, axes_arg, metrics=(), described=None):
 
     if len(axes) >= 2 and cap_key:
         one_map(cap_key, "capture_rate.png")
+    if cap_key:  # where the two axes shown leave it flat, another pair may not
+        pair_maps(cap_key, "pairs_capture_rate.png")
     # The verdicts: faithful (fidelity.faithful, --mode both) and inside the vehicle's envelope.
     verdicts = [k for k in ("fidelity.faithful", "emulated.envelope.ok", "envelope.ok")
                 if any(isinstance(r["figures"].get(k), bool) for r in rows)]
