@@ -53,7 +53,7 @@ class CaptureView {
   void CheckCamera(const std::string& name) const;
 
   // Guides drawn on request (`zerog render --scale-bar --axes`): a 0.5 m bar of five 0.1 m
-  // segments on the floor beside the hover point, with the world axes at its start; the cage's
+  // segments on the floor under the hover point, with the world axes at its start; the cage's
   // body axes on the cage.
   void SetGuides(bool scale_bar, bool axes) {
     scale_bar_ = scale_bar;
