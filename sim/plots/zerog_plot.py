@@ -189,6 +189,14 @@ def quats(ts, prefix, n):
     return np.stack([ts[prefix + k][:n] for k in ("qw", "qx", "qy", "qz")], axis=1)
 
 
+def curve(ax, x, y, *args, step=False, **kwargs):
+    """A curve, only where it has points to draw (a legend entry for nothing is a false claim)."""
+    ok = np.isfinite(np.asarray(x, dtype=float)) & np.isfinite(np.asarray(y, dtype=float))
+    if ok.sum() < 2:
+        return
+    (ax.step if step else ax.plot)(x, y, *args, **({"where": "post"} if step else {}), **kwargs)
+
+
 def spans_of(t, mask):
     """[(start, end)] of the runs where mask holds."""
     out, start = [], None
@@ -366,20 +374,20 @@ def cage_figure(ts, sides, events, spans, finish):
     for ax in axes:
         shade(ax, spans)
     for k, c in XYZ:
-        axes[0].plot(t, ts[f"cage_{k}_m"], c, lw=1.4, label=f"cage {k}")
+        curve(axes[0], t, ts[f"cage_{k}_m"], c, lw=1.4, label=f"cage {k}")
     for label, src, prefix, st, t_rel in refs:
         n = min(len(t), len(src["t_s"]))
         defined = np.isfinite(src[prefix + "qw"][:n])
         if t_rel is not None:
             defined &= src["t_s"][:n] >= t_rel
         for k, c in XYZ:
-            axes[0].plot(src["t_s"][:n], np.where(defined, src[f"{prefix}{k}_m"][:n], np.nan), c,
-                         lw=1, ls=st, label=f"{label} {k}")
+            curve(axes[0], src["t_s"][:n], np.where(defined, src[f"{prefix}{k}_m"][:n], np.nan), c,
+                  lw=1, ls=st, label=f"{label} {k}")
         dp = np.stack([ts[f"cage_{k}_m"][:n] - src[f"{prefix}{k}_m"][:n] for k, _ in XYZ], axis=1)
-        axes[1].plot(t[:n], np.where(defined, 1000 * np.linalg.norm(dp, axis=1), np.nan), lw=1,
-                     label=f"vs {label}")
+        curve(axes[1], t[:n], np.where(defined, 1000 * np.linalg.norm(dp, axis=1), np.nan), lw=1,
+              label=f"vs {label}")
         err = quat_err_deg(quats(ts, "cage_", n), quats(src, prefix, n))
-        axes[2].plot(t[:n], np.where(defined, err, np.nan), lw=1, label=f"vs {label}")
+        curve(axes[2], t[:n], np.where(defined, err, np.nan), lw=1, label=f"vs {label}")
     axes[0].set_ylabel("position (m)")
     axes[1].set_ylabel("position error (mm)")
     axes[2].set_ylabel("attitude error (deg)")
@@ -401,28 +409,29 @@ def capture_figure(sides, spans, finish, t):
     for lab, s, _, st in sides:
         m = s["t_s"] >= start
         x = s["t_s"][m]
-        # The planner's tool error exists once it has a target (not while idle or aborted).
-        # (a zero error is one it does not compute).
+        # The planner's tool error exists once it has a target (not while idle or aborted; a
+        # zero error is one it does not compute).
         active = (s["capture_phase"][m] > 0) & (s["capture_phase"][m] < len(PHASE_NAMES) - 1)
         if has(s, "tool_err_m"):
             active &= s["tool_err_m"][m] > 0
-        if has(s, "tool_err_m"):
-            axes[0].plot(x, np.where(active, 1000 * s["tool_err_m"][m], np.nan), "C0", ls=st, lw=1, label=prefixed(lab, "position"))
+            curve(axes[0], x, np.where(active, 1000 * s["tool_err_m"][m], np.nan), "C0", ls=st, lw=1,
+                  label=prefixed(lab, "position"))
         if has(s, "tool_err_deg"):
-            axes[1].plot(x, np.where(active, s["tool_err_deg"][m], np.nan), "C1", ls=st, lw=1, label=prefixed(lab, "orientation"))
+            curve(axes[1], x, np.where(active, s["tool_err_deg"][m], np.nan), "C1", ls=st, lw=1,
+                  label=prefixed(lab, "orientation"))
         for i, c in ((1, "C3"), (2, "C4")):
             if has(s, f"pad{i}_force_N"):
-                axes[2].plot(x, s[f"pad{i}_force_N"][m], c, ls=st, lw=1, label=prefixed(lab, f"pad {i}"))
+                curve(axes[2], x, s[f"pad{i}_force_N"][m], c, ls=st, lw=1, label=prefixed(lab, f"pad {i}"))
         if has(s, "grip_opening_m"):
-            twins[0].plot(x, 1000 * s["grip_opening_m"][m], "k", ls=st, lw=0.8,
-                          label=prefixed(lab, "grip opening"))
+            curve(twins[0], x, 1000 * s["grip_opening_m"][m], "k", ls=st, lw=0.8,
+                  label=prefixed(lab, "grip opening"))
         if has(s, "fc_x_N"):
-            axes[3].plot(x, norm3(s, "fc_{}_N")[m], "C3", ls=st, lw=1, label=prefixed(lab, "|F| on cage"))
+            curve(axes[3], x, norm3(s, "fc_{}_N")[m], "C3", ls=st, lw=1, label=prefixed(lab, "|F| on cage"))
         if has(s, "enclosed"):
-            twins[1].step(x, s["enclosed"][m], "C2", ls=st, lw=0.8, where="post",
-                          label=prefixed(lab, "enclosed"))
+            curve(twins[1], x, s["enclosed"][m], "C2", step=True, ls=st, lw=0.8,
+                  label=prefixed(lab, "enclosed"))
         if has(s, "arm_sigma_min"):
-            axes[4].plot(x, s["arm_sigma_min"][m], "C5", ls=st, lw=1, label=prefixed(lab, "σ_min"))
+            curve(axes[4], x, s["arm_sigma_min"][m], "C5", ls=st, lw=1, label=prefixed(lab, "σ_min"))
     axes[0].set_xlim(start, t[-1])
     shade(axes[0], spans, names=True)
     axes[0].set_ylabel("tool pos. error (mm)")
