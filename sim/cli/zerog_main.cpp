@@ -3,7 +3,7 @@
 //   zerog check SCENE [--set KEY=VALUE]...
 //   zerog batch SWEEP --out DIR [--jobs N] [--resume] [--shard K/N]
 //   zerog merge SHARD_DIR... --out DIR
-//   zerog plot RUN_DIR|BATCH_DIR [--out DIR] [--axes KEY1,KEY2] [--metric KEY]...
+//   zerog plot RUN_DIR|BATCH_DIR [RUN_DIR...] [--out DIR] [--axes KEY1,KEY2] [--metric KEY]...
 //   (sim/plots/zerog_plot.py) zerog render SCENE|RUN_DIR --out DIR [--fps F] [--size WxH] [--camera
 //   NAME]  (sim/render/) zerog keys [--markdown]   every scene and sweep key (docs/scene_keys.md is
 //   --markdown's)
@@ -83,17 +83,20 @@ std::string PlotScript(const char* argv0) {
 
 // zerog plot: figures of a run or a batch.
 struct PlotOptions {
-  std::string dir, out, axes;
+  std::vector<std::string> dirs;  // one run or batch; two or more runs are compared
+  std::string out, axes;
   std::vector<std::string> metrics;
 };
 
 CLI::App* AddPlot(CLI::App& app, PlotOptions& o) {
   auto* plot = app.add_subcommand("plot", "Figures and report.html from a run or batch folder");
-  plot->add_option("dir", o.dir, "A zerog run or batch output folder")->required();
+  plot->add_option("dir", o.dirs, "A zerog run or batch output folder; two or more runs compared")
+      ->required();
   plot->add_option("--out", o.out, "Where the figures go (default: DIR/plots)");
   plot->add_option("--axes", o.axes, "Batch heat map axes: KEY1,KEY2");
-  plot->add_option("--metric", o.metrics,
-                   "A batch figure (a results.csv column) to map over the axes; repeatable");
+  plot->add_option(
+      "--metric", o.metrics,
+      "A batch figure (a results.csv column) to map and plot over the axes; repeatable");
   return plot;
 }
 
@@ -105,7 +108,8 @@ int Plot(const char* argv0, const PlotOptions& o) {
                              : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
                                                                            : "python3";
   const std::string script = PlotScript(argv0);
-  std::vector<std::string> args = {python, script, o.dir};
+  std::vector<std::string> args = {python, script};
+  args.insert(args.end(), o.dirs.begin(), o.dirs.end());
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.axes.empty()) args.insert(args.end(), {"--axes", o.axes});
   for (const std::string& m : o.metrics) args.insert(args.end(), {"--metric", m});
@@ -322,11 +326,12 @@ int Merge(const MergeOptions& o) {
 
 // zerog render: frames and a video of a scene (simulated while drawn) or of a recorded run.
 struct RenderOptions {
-  std::string input, out, size, camera, backend = "auto", mode = "emulated";
-  std::optional<double> fps, until;
+  std::string input, out, size, camera, backend = "auto", mode = "emulated", layout = "single";
+  std::optional<double> fps, from, until;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> sets;
-  bool no_video = false, no_png = false, quiet = false, force = false;
+  bool no_video = false, no_png = false, quiet = false, scale_bar = false, axes = false,
+       force = false;
 };
 
 CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
@@ -343,9 +348,17 @@ CLI::App* AddRender(CLI::App& app, RenderOptions& o) {
       ->check(CLI::IsMember({"emulated", "ideal"}));
   render->add_option("--gl", o.backend, "GL backend: auto, osmesa or egl")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}));
+  render->add_option("--from", o.from,
+                     "Start at this time, s (the trial is still simulated from 0)");
   render->add_option("--until", o.until, "Stop at this time, s");
+  render
+      ->add_option("--layout", o.layout,
+                   "single (the --mode trial) or side-by-side (emulated | ideal in one frame)")
+      ->check(CLI::IsMember({"single", "side-by-side"}));
   render->add_option("--seed", o.seed, "Seed (a scene only)")->check(kSeedText);
   render->add_option("--set", o.sets, "Override a scene key (a scene only)")->take_all();
+  render->add_flag("--scale-bar", o.scale_bar, "A 0.5 m bar (five 0.1 m segments) on the floor");
+  render->add_flag("--axes", o.axes, "World axes at the scale bar's start, body axes on the cage");
   render->add_flag("--no-video", o.no_video, "PNG frames only");
   render->add_flag("--no-png", o.no_png, "Video only");
   render->add_flag("--quiet", o.quiet, "No progress output");
@@ -361,7 +374,11 @@ int Render(const RenderOptions& o) {
   req.overrides = o.sets;
   req.seed = o.seed;
   req.fps = o.fps;
+  req.from_s = o.from;
   req.until_s = o.until;
+  req.side_by_side = o.layout == "side-by-side";
+  req.scale_bar = o.scale_bar;
+  req.axes = o.axes;
   req.mode = o.mode == "ideal" ? zerog::RunMode::kIdeal : zerog::RunMode::kEmulated;
   req.backend = zerog::render::ParseBackend(o.backend);
   req.video = !o.no_video;
