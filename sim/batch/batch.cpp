@@ -22,6 +22,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "sim/batch/batch_files.hpp"
@@ -565,23 +566,54 @@ BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOpti
   Progress progress(static_cast<std::int64_t>(plan.pending.size()), opt.progress);
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t next = 0;
-  int stopped = 0;
+  int stopped = 0, lost = 0;
   std::int64_t finished = 0, failed = 0;
-  while (stopped < size - 1) {
+  // A rank holding a trial must answer within the trial timeout (its own pool kills a trial
+  // past it) and a grace: one that does not (stopped, wedged, cut off) is given up on, its
+  // trial recorded as failed, and the batch goes on with the others.
+  using Clock = std::chrono::steady_clock;
+  std::map<int, std::pair<const SweepTrial*, Clock::time_point>> holding;
+  const double answer_s = opt.trial_timeout_s > 0 ? opt.trial_timeout_s + 60.0 : 0.0;
+  while (stopped + lost < size - 1) {
+    int flag = 0;
     MPI_Status st;
-    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    if (!flag) {
+      const auto now = Clock::now();
+      for (auto it = holding.begin(); answer_s > 0 && it != holding.end();) {
+        if (std::chrono::duration<double>(now - it->second.second).count() <= answer_s) {
+          ++it;
+          continue;
+        }
+        const ResultRow row =
+            FailedRow(sweep, *it->second.first,
+                      "MPI rank " + std::to_string(it->first) +
+                          " gave no result within the trial timeout "
+                          "and 60 s (stopped or lost); the batch went on without it");
+        ++failed;
+        file.Append(ResultLine(row));
+        progress.Tick(++finished);
+        ++lost;
+        it = holding.erase(it);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
     int count = 0;
     MPI_Get_count(&st, MPI_CHAR, &count);
     std::string line(static_cast<std::size_t>(count), '\0');
     MPI_Recv(line.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
     if (st.MPI_TAG == kResult) {
+      if (!holding.erase(st.MPI_SOURCE)) continue;  // a rank given up on answered late: ignored
       if (!ParseResultLine(line).outcome().ok()) ++failed;
       file.Append(line);
       progress.Tick(++finished);
     }
     if (next < plan.pending.size()) {
-      const long long index = plan.pending[next++]->index;
+      const SweepTrial* t = plan.pending[next++];
+      const long long index = t->index;
+      holding[st.MPI_SOURCE] = {t, Clock::now()};
       MPI_Send(&index, 1, MPI_LONG_LONG, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
     } else {
       const long long none = -1;
@@ -589,7 +621,16 @@ BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOpti
       ++stopped;
     }
   }
-  return Finish(rep, finished, failed, t0, dir);
+  rep = Finish(rep, finished, failed, t0, dir);
+  if (lost > 0) {
+    // MPI_Finalize would wait for the lost ranks for ever: the files are complete, end the job.
+    std::fprintf(stderr,
+                 "zerog: batch: %d MPI rank(s) stopped answering; their trials are recorded as "
+                 "failed and the batch's files are complete; ending the MPI job\n",
+                 lost);
+    MPI_Abort(MPI_COMM_WORLD, 4);
+  }
+  return rep;
 }
 bool MpiBuilt() { return true; }
 void StartMpi(int* argc, char*** argv) { MPI_Init(argc, argv); }

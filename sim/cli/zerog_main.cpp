@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "sim/batch/batch.hpp"
-#include "sim/file_io.hpp"
 #include "sim/feasibility.hpp"
+#include "sim/file_io.hpp"
 #include "sim/render/render_run.hpp"
 #include "sim/run.hpp"
 #include "sim/scene/key_reference.hpp"
@@ -232,9 +232,10 @@ CLI::App* AddBatch(CLI::App& app, BatchCommandOptions& o) {
   batch->add_flag("--resume", o.resume, "Go on with a batch in --out, running only missing trials");
   batch->add_flag("--retry-failed", o.retry_failed,
                   "With --resume: run again the trials recorded as failed (crashed, timed out)");
-  batch->add_option("--trial-timeout", o.trial_timeout_s,
-                    "Wall-clock seconds after which a trial is killed and recorded as failed "
-                    "(0: none; default 3600)")
+  batch
+      ->add_option("--trial-timeout", o.trial_timeout_s,
+                   "Wall-clock seconds after which a trial is killed and recorded as failed "
+                   "(0: none; default 3600)")
       ->check(CLI::Range(0.0, 1e7));
   batch->add_option("--shard", o.shard, "K/N: run only trials with index % N == K (job arrays)");
   batch->add_flag("--quiet", o.quiet, "No progress output");

@@ -903,6 +903,12 @@ def main(argv):
     except NotAnOutput as e:
         print(f"zerog plot: error: {e}", file=sys.stderr)
         return 2
+    except (ValueError, KeyError, IndexError, OSError) as e:
+        # A file cut short or garbled (a run or batch killed mid-write, a disk that filled):
+        # said in one line, not as a traceback.
+        print(f"zerog plot: error: {' '.join(a.dir)}: a file cannot be read as zerog wrote it "
+              f"(a run killed before its end?): {type(e).__name__}: {e}", file=sys.stderr)
+        return 2
     print(f"zerog plot: {len(made)} figures and {os.path.basename(rep)} -> {out}")
     for p in made:
         print(f"  {os.path.basename(p)}")

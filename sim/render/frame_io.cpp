@@ -1,9 +1,12 @@
 #include "sim/render/frame_io.hpp"
 
+#include <fcntl.h>
 #include <png.h>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -112,8 +115,8 @@ std::string FindFfmpeg() {
 }
 
 VideoPipe::VideoPipe(const std::string& ffmpeg, const std::filesystem::path& path, int w, int h,
-                     double fps)
-    : frame_bytes_(static_cast<std::size_t>(w) * h * 3) {
+                     double fps, double stall_s)
+    : frame_bytes_(static_cast<std::size_t>(w) * h * 3), stall_s_(stall_s) {
   if (w % 2 != 0 || h % 2 != 0) {
     throw std::invalid_argument("video needs an even width and height (yuv420p)");
   }
@@ -136,8 +139,32 @@ VideoPipe::~VideoPipe() {
 
 void VideoPipe::Write(const std::vector<std::uint8_t>& rgb) {
   if (!pipe_) return;
-  if (rgb.size() != frame_bytes_ || std::fwrite(rgb.data(), 1, rgb.size(), pipe_) != rgb.size()) {
-    throw std::runtime_error("ffmpeg stopped taking frames (see " + log_path_.string() + ")");
+  if (rgb.size() != frame_bytes_) throw std::invalid_argument("frame of the wrong size");
+  // Straight to the pipe, non-blocking, with a deadline: an ffmpeg that stops reading (stopped,
+  // wedged) is an error after stall_s, not a render that blocks for ever.
+  const int fd = fileno(pipe_);
+  if (!nonblocking_) {
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+    nonblocking_ = true;
+  }
+  std::size_t done = 0;
+  while (done < rgb.size()) {
+    const ssize_t n = ::write(fd, rgb.data() + done, rgb.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno != EAGAIN && errno != EINTR) {
+      throw std::runtime_error("ffmpeg stopped taking frames (see " + log_path_.string() + ")");
+    }
+    pollfd p{fd, POLLOUT, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(stall_s_ * 1000.0));
+    if (ready == 0) {
+      std::ostringstream s;
+      s << stall_s_;
+      throw std::runtime_error("ffmpeg took no frame data for " + s.str() +
+                               " s: stopped or wedged (see " + log_path_.string() + ")");
+    }
   }
 }
 

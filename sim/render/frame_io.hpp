@@ -21,9 +21,10 @@ std::string FindFfmpeg();
 
 class VideoPipe {
  public:
-  // Starts `ffmpeg` writing `path` (width and height must be even for yuv420p).
+  // Starts `ffmpeg` writing `path` (width and height must be even for yuv420p). A frame that
+  // ffmpeg does not take within `stall_s` is an error (an ffmpeg that stopped reading).
   VideoPipe(const std::string& ffmpeg, const std::filesystem::path& path, int width, int height,
-            double fps);
+            double fps, double stall_s = 60.0);
   ~VideoPipe();
   VideoPipe(const VideoPipe&) = delete;
   VideoPipe& operator=(const VideoPipe&) = delete;
@@ -33,7 +34,9 @@ class VideoPipe {
 
  private:
   FILE* pipe_{nullptr};
+  bool nonblocking_{false};
   std::size_t frame_bytes_;
+  double stall_s_;
   std::filesystem::path log_path_;
 };
 

@@ -179,8 +179,11 @@ YAML::Node ResolveExtends(YAML::Node root, const std::string& name, int depth) {
   if (!ReadTextFile(base.string(), &text, &why))
     throw SceneError(where + ": '" + ext.as<std::string>() + "' " + why);
   const std::string base_name = base.lexically_normal().string();
-  LoadSceneText(text, base_name, {}, depth + 1);  // the base is valid by itself
+  // The base's own chain resolved once, then the base checked as a scene by itself (loading it
+  // whole and then resolving it again parsed each level twice: 2^depth parses).
   YAML::Node base_root = ResolveExtends(ParseText(text, base_name), base_name, depth + 1);
+  Parse(YAML::Clone(base_root), YamlSource{base_name, {}}, {},
+        std::filesystem::path(base_name).parent_path());
   root.remove("extends");
   if (!root["name"]) root["name"] = std::filesystem::path(name).stem().string();
   return Merge(base_root, root);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -106,6 +107,27 @@ RenderRequest SmallRequest(const std::string& input, const fs::path& out, double
   r.height = 72;
   r.quiet = true;
   return r;
+}
+
+// An ffmpeg that stops reading (here a stand-in that never reads its input) makes the render
+// fail after the stall limit, instead of blocking on the pipe for ever.
+TEST(VideoPipe, AnFfmpegThatStopsReadingIsAnErrorNotAHang) {
+  ::signal(SIGPIPE, SIG_IGN);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "zerog_stalled";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path fake = dir / "ffmpeg";
+  std::ofstream(fake) << "#!/bin/sh\nexec sleep 2\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  VideoPipe pipe(fake.string(), dir / "v.mp4", 640, 480, 30.0, 0.5);
+  const std::vector<std::uint8_t> frame(640u * 480u * 3u, 128);  // 900 kB: past a pipe's buffer
+  try {
+    pipe.Write(frame);
+    ADD_FAILURE() << "a frame nobody read was taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ffmpeg took no frame data for 0.5 s"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Render, ContextIsCoreProfileOnAFastRasterizer) {
