@@ -40,6 +40,7 @@ zerog_test_executable(sim_tests
   sim/file_io_test.cpp
   sim/ideal_test.cpp
   sim/scene/scene_test.cpp
+  sim/trial_property_test.cpp
   sim/trial_test.cpp
   sim/verdict_test.cpp)
 
@@ -74,6 +75,17 @@ add_test(NAME cli.bad_scene_message
          COMMAND sh -c "$<TARGET_FILE:zerog> check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml 2>&1; test $? -eq 2")
 set_tests_properties(cli.bad_scene_message PROPERTIES PASS_REGULAR_EXPRESSION
                      "unknown_key.yaml:6: drone.airframe.mas_kg: unknown key")
+# Command line errors exit 2, as documented (CLI11's own codes are 104, 105, ...); a seed is an
+# integer from 0 to 2^64 - 1, neither wrapped nor clamped.
+add_test(NAME cli.command_line_errors_exit_2
+         COMMAND sh -c "$<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --out x --bogus >/dev/null 2>&1; a=$?; $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --out x --seed -1 2>&1; b=$?; $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --out x --seed 18446744073709551616 >/dev/null 2>&1; echo exits $a $b $?")
+set_tests_properties(cli.command_line_errors_exit_2 PROPERTIES PASS_REGULAR_EXPRESSION
+                     "--seed: '-1' is not an integer from 0 to 18446744073709551615.*exits 2 2 2")
+# A run never writes over a user's files: a folder holding other files is refused (exit 2).
+add_test(NAME cli.run_refuses_a_users_folder
+         COMMAND sh -c "rm -rf cu && mkdir cu && echo mine > cu/notes.txt && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --set duration_s=0.1 --out cu 2>&1; echo exit $? && cat cu/notes.txt")
+set_tests_properties(cli.run_refuses_a_users_folder PROPERTIES PASS_REGULAR_EXPRESSION
+                     "cu: holds files that are not a zerog output.*exit 2.*mine")
 add_test(NAME cli.bad_set_message
          COMMAND sh -c "$<TARGET_FILE:zerog> check ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --set drone.airframe.mass_kg=-1 2>&1; test $? -eq 2")
 set_tests_properties(cli.bad_set_message PROPERTIES PASS_REGULAR_EXPRESSION
@@ -124,6 +136,12 @@ endif()
 # zerog plot (matplotlib) on every shipped scene and a batch, where Debian's python3 has it.
 find_program(ZEROG_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(ZEROG_DEBIAN_PYTHON)
+  # A run killed mid-write leaves a torn timeseries: plot says so in one line and exits 2.
+  add_test(NAME plots.torn_run_is_an_error_not_a_traceback
+           COMMAND sh -c "rm -rf ct && $<TARGET_FILE:zerog> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --set duration_s=0.5 --out ct >/dev/null && head -c 2000 ct/timeseries.csv > ct/t && mv ct/t ct/timeseries.csv && $<TARGET_FILE:zerog> plot ct 2>&1; echo exit $?")
+  set_tests_properties(plots.torn_run_is_an_error_not_a_traceback PROPERTIES
+                       PASS_REGULAR_EXPRESSION "a file cannot be read as zerog wrote it.*exit 2"
+                       FAIL_REGULAR_EXPRESSION "Traceback")
   add_test(NAME plots.every_scene_and_a_batch
            COMMAND ${ZEROG_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_test.py
                    $<TARGET_FILE:zerog> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_runs)
