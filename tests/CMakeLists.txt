@@ -62,6 +62,13 @@ zerog_warnings(render_tests)
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
                      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
 
+# A GALLIUM_DRIVER that Mesa does not have crashed inside OSMesa: now a note and llvmpipe.
+add_test(NAME cli.render_with_a_bogus_gallium_driver
+         COMMAND sh -c "rm -rf cg && GALLIUM_DRIVER=bogus $<TARGET_FILE:zerog> render ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --set duration_s=0.1 --out cg --no-video --quiet 2>&1; echo exit $?")
+set_tests_properties(cli.render_with_a_bogus_gallium_driver PROPERTIES
+                     PASS_REGULAR_EXPRESSION "GALLIUM_DRIVER=bogus is not one of.*exit 0"
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
+
 # The command line: every shipped scene validates; bad input exits 2 with file, line and key.
 file(GLOB shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
 foreach(scene ${shipped_scenes})

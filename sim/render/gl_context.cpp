@@ -5,6 +5,7 @@
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
@@ -21,6 +22,21 @@ void DefaultRasterizerThreads() {
     const unsigned n = std::max(1u, std::thread::hardware_concurrency());
     setenv("LP_NUM_THREADS", std::to_string(n).c_str(), 0);
   }
+}
+
+// Mesa dereferences a null screen when GALLIUM_DRIVER names a driver it does not have (a
+// segmentation fault inside OSMesa, not an error). zerog renders in software: a driver other
+// than Mesa's software rasterizers is replaced by llvmpipe, with a note.
+void SoftwareGalliumDriver() {
+  const char* d = std::getenv("GALLIUM_DRIVER");
+  if (d == nullptr) return;
+  const std::string driver = d;
+  if (driver == "llvmpipe" || driver == "softpipe") return;
+  std::fprintf(stderr,
+               "zerog: note: GALLIUM_DRIVER=%s is not one of Mesa's software rasterizers "
+               "(llvmpipe, softpipe): rendering with llvmpipe\n",
+               driver.c_str());
+  setenv("GALLIUM_DRIVER", "llvmpipe", 1);
 }
 
 class Library {
@@ -193,6 +209,7 @@ std::string GlContext::version() const {
 
 std::unique_ptr<GlContext> CreateGlContext(Backend backend) {
   DefaultRasterizerThreads();
+  SoftwareGalliumDriver();
   std::vector<std::string> tried;
   auto attempt = [&](auto make, const char* what) -> std::unique_ptr<GlContext> {
     try {
