@@ -6,9 +6,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS models/space_arm7
 
 add_library(zerog_arm
   arm_model.cpp
+  capture_law.cpp
   capture_planner.cpp
   gripper.cpp
   kinematics.cpp
+  straight_line_planner.cpp
   target_observer.cpp)
 add_library(zerog::arm ALIAS zerog_arm)
 target_include_directories(zerog_arm PUBLIC ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS}

@@ -37,8 +37,27 @@ struct ArmSensingSpec {
   double lost_after_s{0.5};  // no new sample for this long: the target is lost
 };
 
+// Which capture law drives the arm (arm/capture_law.hpp): the shipped state machine
+// (arm/capture_planner.hpp) or the straight-line baseline (arm/straight_line_planner.hpp).
+enum class PlannerKind { kShipped, kStraightLine };
+inline const EnumNames<PlannerKind> kPlannerNames = {{"shipped", PlannerKind::kShipped},
+                                                     {"straight_line", PlannerKind::kStraightLine}};
+
+// The straight-line baseline's own settings (arm.straight_line): after arm.observe_s the tool
+// moves at speed_m_s along a straight line to the pre-grasp pose at arm.standoff_m, then at
+// close_in_speed_m_s along a second straight line into the grasp pose; it waits dwell_s there,
+// closes the gripper, and grasp_s later checks once whether the fixture is held (captured) or
+// not (aborted: missed).
+struct StraightLineSpec {
+  double speed_m_s{0.15};
+  double close_in_speed_m_s{0.03};
+  double dwell_s{0.3};
+  double grasp_s{2.0};  // the fingers close the 8 cm stroke onto a 2 cm bar in 1 s
+};
+
 struct ArmSpec {
   bool enabled{false};
+  PlannerKind planner{PlannerKind::kShipped};
   // URDF of the arm: empty for the shipped space_arm7 (arm/models/space_arm7.urdf), otherwise a
   // path, relative to the scene file. The chain runs from base_link to tool_link (empty: the
   // root link and the one leaf).
@@ -87,6 +106,7 @@ struct ArmSpec {
   bool abort_on_envelope{true};    // an envelope violation of the emulator aborts
   GripperSpec gripper;
   ArmSensingSpec sensing;
+  StraightLineSpec straight_line;
 };
 
 template <class A>
@@ -113,8 +133,17 @@ void Visit(A& a, ArmSensingSpec& s) {
 }
 
 template <class A>
+void Visit(A& a, StraightLineSpec& s) {
+  a.Field("speed_m_s", s.speed_m_s, Check{0.0, 1.0, true, false});
+  a.Field("close_in_speed_m_s", s.close_in_speed_m_s, Check{0.0, 1.0, true, false});
+  a.Field("dwell_s", s.dwell_s, Check::NonNegative());
+  a.Field("grasp_s", s.grasp_s, Check::Positive());
+}
+
+template <class A>
 void Visit(A& a, ArmSpec& s) {
   a.Field("enabled", s.enabled);
+  a.Enum("planner", s.planner, kPlannerNames);
   a.Field("urdf", s.urdf);
   a.Field("base_link", s.base_link);
   a.Field("tool_link", s.tool_link);
@@ -154,6 +183,7 @@ void Visit(A& a, ArmSpec& s) {
   a.Field("abort_on_envelope", s.abort_on_envelope);
   a.Section("gripper", s.gripper);
   a.Section("sensing", s.sensing);
+  a.Section("straight_line", s.straight_line);
 }
 
 }  // namespace zerog

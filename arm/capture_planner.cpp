@@ -6,45 +6,11 @@
 
 namespace zerog {
 
-const char* PhaseName(CapturePhase p) {
-  switch (p) {
-    case CapturePhase::kIdle:
-      return "idle";
-    case CapturePhase::kObserve:
-      return "observe";
-    case CapturePhase::kApproach:
-      return "approach";
-    case CapturePhase::kMatch:
-      return "match";
-    case CapturePhase::kCloseIn:
-      return "close_in";
-    case CapturePhase::kGrasp:
-      return "grasp";
-    case CapturePhase::kHold:
-      return "hold";
-    case CapturePhase::kDetumble:
-      return "detumble";
-    case CapturePhase::kRest:
-      return "rest";
-    case CapturePhase::kAborted:
-      return "aborted";
-  }
-  return "?";
-}
-
 namespace {
 std::string Fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
   char buf[200];
   std::snprintf(buf, sizeof buf, f, a, b, c);
   return buf;
-}
-
-// The tool frame at the grasp, in the fixture frame: tool z (approach) along −x_F, tool x
-// (along the fingers' width) along the bar axis z_F, tool y = y_F.
-Mat3 R_FT() {
-  Mat3 R;
-  R << 0, 0, -1, 0, 1, 0, 1, 0, 0;
-  return R;
 }
 
 // Moves x toward 0 by at most step (vector magnitude).
@@ -63,31 +29,9 @@ CapturePlanner::CapturePlanner(const ArmSpec& spec, const CaptureTarget& target,
       reach_m_(reach_m),
       grasp_depth_m_(spec.gripper.palm_depth_m + 0.5 * spec.gripper.finger_length_m) {}
 
-void CapturePlanner::Enter(double t, CapturePhase p, std::string note) {
-  transitions_.push_back({t, phase_, p, std::move(note)});
-  phase_ = p;
-  phase_start_s_ = t;
-}
-
-void CapturePlanner::Abort(double t, std::string reason) {
-  abort_reason_ = reason;
-  Enter(t, CapturePhase::kAborted, std::move(reason));
-}
-
-std::vector<CapturePlanner::Transition> CapturePlanner::TakeTransitions() {
-  std::vector<Transition> out;
-  out.swap(transitions_);
-  return out;
-}
-
 void CapturePlanner::GraspPose(const FixtureEstimate& f, double s, Eigen::Isometry3d& X,
                                Vec6& V) const {
-  const Vec3 x_F = f.R_WF.col(0);
-  X = Eigen::Isometry3d::Identity();
-  X.linear() = f.R_WF * R_FT();
-  X.translation() = f.p_W + x_F * (grasp_depth_m_ + s);
-  V.head<3>() = f.v_W + f.w_W.cross(X.translation() - f.p_W);
-  V.tail<3>() = f.w_W;
+  GraspPoseOf(f, grasp_depth_m_, s, X, V);
 }
 
 Vec6 CapturePlanner::Clip(Vec6 V) const {

@@ -24,82 +24,20 @@
 #include <vector>
 
 #include "arm/arm_spec.hpp"
+#include "arm/capture_law.hpp"
 #include "arm/kinematics.hpp"
 #include "arm/target_observer.hpp"
 
 namespace zerog {
 
-enum class CapturePhase {
-  kIdle,
-  kObserve,
-  kApproach,
-  kMatch,
-  kCloseIn,
-  kGrasp,
-  kHold,
-  kDetumble,
-  kRest,
-  kAborted
-};
-const char* PhaseName(CapturePhase p);
-
-// What the planner knows of the target: where the fixture sits on it, and its nominal mass
-// properties (a capture mission estimates them beforehand).
-struct CaptureTarget {
-  Eigen::Isometry3d X_CF{Eigen::Isometry3d::Identity()};  // fixture frame in the cage frame
-  double mass_kg{1.0};
-  double max_inertia_kg_m2{1e-2};
-  double fixture_radius_m{0.01};
-};
-
-struct PlannerInputs {
-  double t_s{0.0};
-  FixtureEstimate fixture;
-  Eigen::Isometry3d X_WT{Eigen::Isometry3d::Identity()};  // the tool, exact (kinematic arm)
-  bool enclosed{false};
-  double pad_force_N{0.0};  // mean normal force of the two pads on the fixture
-  bool fully_closed{false};
-  Vec3 force_on_tool_W{Vec3::Zero()};  // contact wrench of the target on the arm, at the tool
-  Vec3 torque_on_tool_W{Vec3::Zero()};
-  double cage_force_N{0.0};  // magnitude of the contact force on the target
-  double cage_torque_Nm{0.0};
-  bool in_contact{false};
-  bool envelope_ok{true};
-  std::string envelope_what;
-};
-
-struct PlannerCommand {
-  Vec6 V_WT{Vec6::Zero()};  // tool twist, world frame, [v; ω] of the tool origin
-  bool close_gripper{false};
-};
-
-class CapturePlanner {
+class CapturePlanner : public CaptureLaw {
  public:
   CapturePlanner(const ArmSpec& spec, const CaptureTarget& target, const Vec3& shoulder_W,
                  double reach_m);
 
-  PlannerCommand Tick(const PlannerInputs& in);
-
-  CapturePhase phase() const { return phase_; }
-  struct Transition {
-    double t_s;
-    CapturePhase from, to;
-    std::string note;
-  };
-  // The transitions since the last call.
-  std::vector<Transition> TakeTransitions();
-  const std::string& abort_reason() const { return abort_reason_; }
-  std::optional<double> captured_s() const { return captured_s_; }
-  std::optional<double> rest_s() const { return rest_s_; }
-  // The pose the tool tracks now (valid once observing).
-  const Eigen::Isometry3d& X_W_desired() const { return X_des_; }
-  // Tool pose error against the tracked pose at the last tick.
-  double position_err_m() const { return pos_err_; }
-  double attitude_err_deg() const { return att_err_deg_; }
+  PlannerCommand Tick(const PlannerInputs& in) override;
 
  private:
-  void Enter(double t, CapturePhase p, std::string note = {});
-  void Abort(double t, std::string reason);
   // The tool pose at distance s from the grasp pose along the fixture's outward axis, and its
   // twist if the fixture keeps its estimated twist.
   void GraspPose(const FixtureEstimate& f, double s, Eigen::Isometry3d& X, Vec6& V) const;
@@ -134,8 +72,6 @@ class CapturePlanner {
   Vec3 shoulder_W_;
   double reach_m_;
   double grasp_depth_m_;
-  CapturePhase phase_{CapturePhase::kIdle};
-  double phase_start_s_{0.0};
   double matched_since_s_{-1.0};
   // Stall detection in the approach: the best errors so far and when they were reached.
   std::optional<double> best_s_;
@@ -148,11 +84,6 @@ class CapturePlanner {
   Vec3 v_ref_{Vec3::Zero()}, w_ref_{Vec3::Zero()};           // reference motion of the held target
   Vec3 p_C_ref_{Vec3::Zero()};                               // and of its centre
   Eigen::Isometry3d X_hold_{Eigen::Isometry3d::Identity()};  // the tool's reference pose
-  std::vector<Transition> transitions_;
-  std::string abort_reason_;
-  std::optional<double> captured_s_, rest_s_;
-  Eigen::Isometry3d X_des_{Eigen::Isometry3d::Identity()};
-  double pos_err_{0.0}, att_err_deg_{0.0};
 };
 
 }  // namespace zerog

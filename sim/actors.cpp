@@ -75,7 +75,7 @@ void Actors::AfterContact(const ContactFindings& found, const Vec3& cage_force_W
 
 void Actors::Account(std::vector<ContactRecord>& events) {
   if (!arm_) return;
-  for (const CapturePlanner::Transition& tr : arm_->planner().TakeTransitions()) {
+  for (const CaptureLaw::Transition& tr : arm_->planner().TakeTransitions()) {
     PhaseEvent e{tr.t_s, PhaseEventType::kPhase, PhaseName(tr.from), PhaseName(tr.to), tr.note};
     if (tr.from == tr.to) e.type = PhaseEventType::kPlanner;
     if (tr.to == CapturePhase::kHold && tr.from == CapturePhase::kGrasp) {
@@ -90,7 +90,7 @@ CaptureSummary Actors::Capture() const {
   CaptureSummary c;
   if (!arm_) return c;
   c.arm = true;
-  const CapturePlanner& p = arm_->planner();
+  const CaptureLaw& p = arm_->planner();
   const auto captured = p.captured_s();
   c.captured = captured.has_value();
   if (captured) {

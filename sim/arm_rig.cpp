@@ -132,8 +132,9 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
   w_W_.assign(n_bodies_ + 1, Vec3::Zero());
 
   const Eigen::Isometry3d X_WS = X_WB_ * Translation(m.shoulder_B);
-  planner_ =
-      std::make_unique<CapturePlanner>(scene.arm, TargetOf(scene), X_WS.translation(), m.reach_m);
+  law_context_ = {scene.arm, TargetOf(scene), X_WS.translation(), m.reach_m,
+                  scene.arm.gripper.palm_depth_m + 0.5 * scene.arm.gripper.finger_length_m};
+  planner_ = MakeCaptureLaw(law_context_);
   UpdatePoses(0.0);
   prev_poses_ = poses_;
 }

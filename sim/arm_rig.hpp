@@ -13,7 +13,7 @@
 #include <memory>
 #include <vector>
 
-#include "arm/capture_planner.hpp"
+#include "arm/capture_law.hpp"
 #include "arm/gripper.hpp"
 #include "arm/kinematics.hpp"
 #include "arm/target_observer.hpp"
@@ -66,8 +66,13 @@ class ArmRig {
   const Eigen::Isometry3d& X_WT() const { return X_WT_; }
   const Vec6& V_WT() const { return V_WT_; }  // tool twist over the last step
   const Gripper& gripper() const { return gripper_; }
-  CapturePlanner& planner() { return *planner_; }
-  const CapturePlanner& planner() const { return *planner_; }
+  // The capture law (arm.planner of the scene, or one set with SetPlanner).
+  CaptureLaw& planner() { return *planner_; }
+  const CaptureLaw& planner() const { return *planner_; }
+  // What the scene's law was built from, for a law made elsewhere.
+  const CaptureLawContext& law_context() const { return law_context_; }
+  // Replaces the capture law (before the first step: a law's state starts at idle).
+  void SetPlanner(std::unique_ptr<CaptureLaw> law) { planner_ = std::move(law); }
   const FixtureEstimate& estimate() const { return estimate_; }
   const ArmKinematics& kinematics() const { return *kin_; }
   double min_singular_value() const { return sigma_min_; }
@@ -96,7 +101,8 @@ class ArmRig {
   RateTuning tuning_;
   Gripper gripper_;
   TargetObserver observer_;
-  std::unique_ptr<CapturePlanner> planner_;
+  CaptureLawContext law_context_;
+  std::unique_ptr<CaptureLaw> planner_;
   FixtureEstimate estimate_;
   EnclosureCheck enclosure_;
   ContactWorld* world_;

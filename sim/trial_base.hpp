@@ -56,6 +56,8 @@ class TrialBase {
   const std::vector<CageSample>& cage_log() const { return cage_log_; }
   const CageContacts& contacts() const { return contacts_; }
   const Actors& actors() const { return contacts_.actors(); }
+  // The arm of the scene (null without one), to set its capture law before the first step.
+  ArmRig* arm() { return contacts_.actors().arm(); }
   // The virtual free body the cage emulates (emulated trial, after its release), else null.
   virtual const FreeBody* virtual_body() const { return nullptr; }
 

@@ -341,6 +341,9 @@ std::vector<KeyRow> SceneKeys() {
       {"arm.urdf", "empty: the shipped space_arm7; a path is relative to the scene file"},
       {"arm.base_link", "empty: the URDF's root link"},
       {"arm.tool_link", "empty: the URDF's one leaf link"},
+      {"arm.planner",
+       "the capture law: the shipped planner or the straight-line baseline "
+       "(settings: arm.straight_line); docs/capture.md"},
   };
   return Keys<SceneSpec>(before, notes);
 }

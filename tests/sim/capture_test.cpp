@@ -100,6 +100,27 @@ TEST(Capture, StaticTargetIsCapturedInBothModes) {
   EXPECT_LT(std::abs(r.summary["fidelity"]["capture_time_diff_s"].get<double>()), 0.5);
 }
 
+// The straight-line baseline (arm.planner: straight_line), chosen from the scene, captures the
+// static target too, in both modes, and reports its phases through the same bookkeeping: the
+// capture event comes from grasp to hold. Cut at 15.5 s: it holds from 14.54 s in either mode.
+TEST(Capture, TheStraightLineBaselineCapturesTheStaticTargetInBothModes) {
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_static.yaml"),
+                                    {"arm.planner=straight_line", "duration_s=15.5"});
+  const RunResult r = RunScene(scene, RunMode::kBoth, std::nullopt);
+  for (const char* mode : {"emulated", "ideal"}) {
+    const Json& c = r.summary[mode]["capture"];
+    EXPECT_TRUE(c["captured"].get<bool>()) << mode << ": " << c.dump();
+    EXPECT_EQ(c["phase"], "hold") << mode;
+    EXPECT_TRUE(test::RanToEnd(r.summary[mode]["status"])) << mode << r.summary[mode]["status"];
+    EXPECT_LT(r.summary[mode]["contact"]["peak_force_N"].get<double>(), 20.0) << mode;
+  }
+  // It is a different law: it never matches, so it captures at another time than the shipped.
+  const RunResult shipped =
+      RunScene(LoadScene(test::ScenePath("capture_static.yaml"), {"duration_s=15.5"}),
+               RunMode::kEmulated, std::nullopt);
+  EXPECT_NE(shipped.summary["capture"]["time_s"], r.summary["emulated"]["capture"]["time_s"]);
+}
+
 // The emulated held target comes to rest as the ideal one does: below 5 mm/s and 2 °/s at the
 // end of each capture scene (the fidelity target for a held target). Measured at the scenes'
 // seed: 0.6 / 2.6 / 1.1 mm/s and 1.52 / 0.96 / 1.61 °/s (static, drift, tumble); over seeds 1–5
