@@ -15,6 +15,9 @@ option(ZEROG_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # libFuzzer targets over the scene, sweep and --set parsers (tests/fuzz/, scripts/fuzz.sh);
 # clang only. Every library is instrumented for the fuzzer, AddressSanitizer and UBSan.
 option(ZEROG_FUZZ "Build the libFuzzer targets (clang)" OFF)
+# The Python module `zerog` (python/, docs/python.md), built when pybind11 and the Python
+# headers are found; without them the rest builds as before.
+option(ZEROG_PYTHON "Build the Python module when pybind11 is found" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ZerogWarnings)
@@ -48,10 +51,34 @@ endif()
 # Bit-identical results across builds of the same source: no fused multiply-add contraction.
 add_compile_options(-ffp-contract=off)
 
+# Not in the sanitizer and fuzz builds: an instrumented module does not load into Debian's python3.
+if(ZEROG_PYTHON AND NOT ZEROG_FUZZ AND NOT ZEROG_SANITIZE)
+  # Debian's python3 unless one is named (-DPython3_EXECUTABLE=...): numpy and pytest come
+  # from Debian packages (python3-numpy, python3-pytest), which only its python3 sees.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(pybind11_FOUND)
+    # The module is a shared object that links the project's static libraries: they are
+    # compiled position-independent (the executables already are, as PIE).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "zerog: pybind11 or the Python 3 headers not found (Debian: pybind11-dev "
+                   "python3-dev); the Python module is not built")
+  endif()
+endif()
+
 add_subdirectory(core)
 add_subdirectory(robot)
 add_subdirectory(arm)
 add_subdirectory(sim)
+if(pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 if(ZEROG_BUILD_BENCH)
   add_subdirectory(bench)

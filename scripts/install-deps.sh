@@ -17,6 +17,10 @@ packages=(
   libbenchmark-dev     # kernel benchmarks (bench/)
   libopenmpi-dev openmpi-bin  # zerog batch under mpirun, across cluster nodes
   python3-matplotlib   # zerog plot (figures and report.html), headless
+  pybind11-dev         # the Python module zerog (python/): C++ bindings, header-only
+  python3-dev          # the Python module: the headers it compiles against
+  python3-numpy        # the Python module: states and timeseries as numpy arrays
+  python3-pytest       # the Python module's tests (tests/python/), run by ctest
   libosmesa6-dev libgl-dev  # zerog render: OSMesa's OpenGL 4.5 core context (llvmpipe), GL headers
   libegl-dev libegl-mesa0   # zerog render: the EGL surfaceless backend (Mesa 25.1 drops OSMesa)
   libfreetype-dev fonts-dejavu-core  # zerog render: real text in the HUD

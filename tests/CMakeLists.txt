@@ -126,3 +126,19 @@ if(ZEROG_DEBIAN_PYTHON)
            COMMAND ${ZEROG_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_test.py
                    $<TARGET_FILE:zerog> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_runs)
 endif()
+
+# The Python module (python/, tests/python/): pytest against the module in the build tree and
+# the zerog program beside it; skipped, with a message, without the module or pytest.
+if(TARGET zerog_python)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
+                  RESULT_VARIABLE zerog_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(zerog_no_pytest EQUAL 0)
+    add_test(NAME python.pytest
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ZEROG_BIN=$<TARGET_FILE:zerog>;ZEROG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  else()
+    message(STATUS "zerog: python3-pytest or python3-numpy not found; the Python tests are skipped")
+  endif()
+endif()
