@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """What driving a trial from Python costs (docs/python.md, "Cost"):
 
-  1. the same trial four ways: `zerog run` (the program, its summary's wall_time_s), zerog.run
-     (the module, one call), and zerog.Trial stepped from Python (`while t.step(): pass`);
+  1. the same trial three ways: `zerog run` (the program, its summary's wall_time_s, which
+     counts the trial and its files, not the process start), zerog.run (the module, one call)
+     and zerog.Trial stepped from Python (`while t.step(): pass`), with the run's files written
+     as the program writes them, and again without files;
   2. a capture law written in Python against the shipped C++ one: the trial's time with each,
      and the time inside the Python tick itself, per tick.
 
@@ -44,27 +46,39 @@ def main():
             with open(os.path.join(d, "summary.json")) as f:
                 return json.load(f)["wall_time_s"]
 
-    def module_run():
-        t0 = time.perf_counter()
-        zerog.run(scene)
-        return time.perf_counter() - t0
+    def module_run(with_files):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            zerog.run(scene, out=d if with_files else None)
+            return time.perf_counter() - t0
 
-    def stepped():
-        t0 = time.perf_counter()
-        t = zerog.Trial(scene)
-        while t.step():
-            pass
-        t.run()
-        return time.perf_counter() - t0
+    def stepped(with_files):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            t = zerog.Trial(scene, out=d if with_files else None)
+            while t.step():
+                pass
+            t.run()
+            return time.perf_counter() - t0
 
-    t_cli, t_run, t_step = best(cli, a.repeats), best(module_run, a.repeats), best(stepped, a.repeats)
+    t_cli = best(cli, a.repeats)
+    t_run_f, t_step_f = (best(lambda: f(True), a.repeats) for f in (module_run, stepped))
+    t_run, t_step = (best(lambda: f(False), a.repeats) for f in (module_run, stepped))
     steps = zerog.Trial(scene).run()["steps"]
     print(f"trial: {scene.name}, {a.duration} s simulated, {steps} steps (best of {a.repeats})")
-    print(f"  zerog run (program, summary wall_time_s)  {t_cli:7.3f} s")
-    print(f"  zerog.run (module)                        {t_run:7.3f} s   {t_run / t_cli:5.2f}x")
-    print(f"  zerog.Trial, step() from Python           {t_step:7.3f} s   {t_step / t_cli:5.2f}x")
-    print(f"  per step from Python: {(t_step - t_cli) / steps * 1e6:+.2f} us over the program's "
-          f"{t_cli / steps * 1e6:.2f} us")
+    print("  with the run's files written:")
+    print(f"    zerog run (program, summary wall_time_s)  {t_cli:7.3f} s")
+    print(f"    zerog.run(out=...)                        {t_run_f:7.3f} s   {t_run_f / t_cli:5.2f}x")
+    print(f"    zerog.Trial(out=...), step() from Python  {t_step_f:7.3f} s   "
+          f"{t_step_f / t_cli:5.2f}x")
+    print("  no files:")
+    print(f"    zerog.run                                 {t_run:7.3f} s")
+    print(f"    zerog.Trial, step() from Python           {t_step:7.3f} s   {t_step / t_run:5.2f}x")
+    print(f"  per step from Python: {(t_step - t_run) / steps * 1e6:+.2f} us on "
+          f"{t_run / steps * 1e6:.2f} us")
+
+    if not scene.has_arm:
+        return
 
     class Timed(zerog.examples.ApproachPlanner):
         def __init__(self):
