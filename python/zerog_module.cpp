@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <memory>
@@ -19,6 +20,8 @@
 #include <vector>
 
 #include "arm/capture_law.hpp"
+#include "robot/flight_law.hpp"
+#include "robot/mixer.hpp"
 #include "sim/arm_rig.hpp"
 #include "sim/ideal.hpp"
 #include "sim/run.hpp"
@@ -187,6 +190,91 @@ class PythonLaw : public CaptureLaw {
   CaptureLawContext context_;
 };
 
+// --- a flight law written in Python -------------------------------------------------------
+
+const char* FlightModeName(FlightMode mode) {
+  for (const auto& [name, m] : kFlightModeNames) {
+    if (m == mode) return name;
+  }
+  return "?";
+}
+
+// Called at control.rates.rate_hz with the measurements and the references; the law returns
+// the collective thrust and body torques, which the project's mixer turns into throttles (or
+// the four throttles themselves).
+class PythonFlightLaw : public FlightLaw {
+ public:
+  PythonFlightLaw(py::object law, const SceneSpec& scene, const RotorSet& rotors,
+                  double vehicle_mass_kg)
+      : law_(std::move(law)),
+        mixer_(rotors),
+        every_(StepsPerSample(scene.control.rates.rate_hz, scene.physics.dt_s,
+                              "control.rates.rate_hz")),
+        dt_s_(scene.physics.dt_s),
+        mass_kg_(vehicle_mass_kg),
+        gravity_m_s2_(scene.physics.gravity_m_s2) {}
+  ~PythonFlightLaw() override {
+    py::gil_scoped_acquire gil;
+    law_ = py::object();
+  }
+
+  const ControlOutput& output() const override { return out_; }
+  const ControlOutput& Tick(std::int64_t step, const References& ref,
+                            const Measurements& m) override {
+    if (step % every_ != 0) return out_;
+    py::gil_scoped_acquire gil;
+    py::dict o;
+    o["t_s"] = static_cast<double>(step) * dt_s_;
+    o["dt_s"] = every_ * dt_s_;
+    o["mode"] = FlightModeName(ref.mode);
+    o["p_W_m"] = Array(m.p_W);
+    o["v_W_m_s"] = Array(m.v_W);
+    o["roll_rad"] = m.attitude.roll_rad;
+    o["pitch_rad"] = m.attitude.pitch_rad;
+    o["yaw_rad"] = m.attitude.yaw_rad;
+    o["gyro_B_rad_s"] = Array(m.gyro_B);
+    o["accel_B_m_s2"] = Array(m.accel_B);
+    o["servo_rad"] = Array(Eigen::Vector2d(m.servo_rad[0], m.servo_rad[1]));
+    o["ref_p_W_m"] = Array(ref.p_W);
+    o["ref_v_W_m_s"] = Array(ref.v_W);
+    o["ref_a_W_m_s2"] = Array(ref.a_W);
+    o["ref_yaw_rad"] = ref.yaw_rad;
+    o["ref_servo_rad"] = Array(Eigen::Vector2d(ref.servo_rad[0], ref.servo_rad[1]));
+    o["mass_kg"] = mass_kg_;
+    o["gravity_m_s2"] = gravity_m_s2_;
+    const py::object r = law_.attr("tick")(o);
+    if (!py::isinstance<py::dict>(r)) {
+      throw py::type_error(
+          "a controller's tick(obs) returns a dict with thrust_N and "
+          "torque_B_Nm (3 floats), or throttle (4 floats in [0, 1])");
+    }
+    const py::dict d = r.cast<py::dict>();
+    if (d.contains("throttle")) {
+      const auto t = d["throttle"].cast<std::vector<double>>();
+      if (t.size() != 4) throw py::value_error("throttle needs 4 floats");
+      out_.mix = {};
+      for (int i = 0; i < 4; ++i) {
+        out_.mix.throttle[i] = std::clamp(t[static_cast<std::size_t>(i)], 0.0, 1.0);
+      }
+    } else {
+      out_.thrust_N = d["thrust_N"].cast<double>();
+      const auto tau = d["torque_B_Nm"].cast<std::vector<double>>();
+      if (tau.size() != 3) throw py::value_error("torque_B_Nm needs 3 floats");
+      out_.torque_B = Vec3(tau[0], tau[1], tau[2]);
+      out_.mix = mixer_.Mix(out_.thrust_N, out_.torque_B);
+    }
+    out_.throttle = out_.mix.throttle;
+    return out_;
+  }
+
+ private:
+  py::object law_;
+  Mixer mixer_;
+  int every_;
+  double dt_s_, mass_kg_, gravity_m_s2_;
+  ControlOutput out_;
+};
+
 // --- the scene and the trial --------------------------------------------------------------
 
 struct Scene {
@@ -196,7 +284,7 @@ struct Scene {
 class PyTrial {
  public:
   PyTrial(const Scene& scene, const std::string& mode, const py::object& planner,
-          const py::object& out)
+          const py::object& controller, const py::object& out)
       : mode_(ModeNamed(mode)) {
     if (mode_ == RunMode::kBoth) {
       throw py::value_error("a Trial is one trial: emulated or ideal (zerog.run does both)");
@@ -206,6 +294,12 @@ class PyTrial {
       ArmRig* arm = trial_->arm();
       if (!arm) throw py::value_error("planner= needs a scene with an arm (arm.enabled: true)");
       arm->SetPlanner(std::make_unique<PythonLaw>(planner, arm->law_context()));
+    }
+    if (!controller.is_none()) {
+      auto* t = dynamic_cast<Trial*>(trial_.get());
+      if (!t) throw py::value_error("controller= flies the drone: an emulated trial only");
+      t->SetFlightLaw(std::make_unique<PythonFlightLaw>(controller, scene.spec, t->rotors(),
+                                                        t->drone().total_mass_kg()));
     }
   }
 
@@ -373,9 +467,10 @@ PYBIND11_MODULE(_core, m) {
         "Runs every scene on `jobs` worker threads (the GIL released); their summaries, in order");
 
   py::class_<PyTrial>(m, "Trial", "One trial, stepped from Python")
-      .def(py::init<const Scene&, const std::string&, const py::object&, const py::object&>(),
+      .def(py::init<const Scene&, const std::string&, const py::object&, const py::object&,
+                    const py::object&>(),
            py::arg("scene"), py::arg("mode") = "emulated", py::arg("planner") = py::none(),
-           py::arg("out") = py::none())
+           py::arg("controller") = py::none(), py::arg("out") = py::none())
       .def("step", &PyTrial::Step, "Advances one physics step; False once the trial has ended")
       .def("run", &PyTrial::Run, "Steps to the end and finishes; the summary as a dict")
       .def("summary", &PyTrial::Summary, "The summary: as run() finished it, or as it stands")

@@ -72,9 +72,11 @@ double Trial::total_thrust_N() const {
 bool Trial::Step() {
   if (!status_.ok() || step_ >= total_steps_) return false;
   const double t = time_s();
-  ApplyScriptAndFaults(t);                                                         // 1
-  SetReferences(t);                                                                // 2
-  const ControlOutput& u = controller_->Tick(step_, refs_, sensors_->measured());  // 3
+  ApplyScriptAndFaults(t);  // 1
+  SetReferences(t);         // 2
+  const ControlOutput& u = flight_law_
+                               ? flight_law_->Tick(step_, refs_, sensors_->measured())
+                               : controller_->Tick(step_, refs_, sensors_->measured());  // 3
   const DroneState s = drone_->State();
   StepActorsAndContact(t, s);  // 4
   ApplyActuators(s, u);        // 5
@@ -171,19 +173,19 @@ void Trial::AfterStep(const DroneState& s1) {
   prev_v_W_ = s1.v_W;
   sensors_->Update(step_, s1, accel_W);
   if (!faults_.empty()) faults_.Track(time_s(), s1, refs_, emulator_.phantom_v_W(), sink);
-  metrics_.Update(time_s(), s1, controller_->output(), refs_,
+  metrics_.Update(time_s(), s1, control(), refs_,
                   {servos_[0].flags().any(), servos_[1].flags().any()},
                   script_->CageMoving(time_s()), omega_[0],
                   metrics_.sampling_thrust() ? total_thrust_N() : 0.0, sink);
   if (emulating()) {
-    emulator_.Track(time_s(), s1.p_W, s1.R_WC(), refs_, controller_->output().mix.saturated(),
+    emulator_.Track(time_s(), s1.p_W, s1.R_WC(), refs_, control().mix.saturated(),
                     scene_.metrics.from_s);
     EnvelopeEvents();
     const double from_s =
         std::max(emulator_.release_s() + scene_.fidelity.settle_s, scene_.metrics.from_s);
     fidelity_.Sample(time_s(), dt_s_, from_s, emulator_.pos_err_m(), emulator_.att_err_rad(),
                      !contacts_.episodes().empty(), emulator_.energy_injected_J(),
-                     controller_->output().mix.saturated(), sink);
+                     control().mix.saturated(), sink);
   }
 }
 
@@ -294,7 +296,7 @@ void Trial::Log(const DroneState& s) {
   if (!recorder_.active()) return;
 
   const Euler e = EulerFromRotation(s.R_WB);
-  const ControlOutput& u = controller_->output();
+  const ControlOutput& u = control();
   const Vec3 wc = s.w_cage_W();
   const bool open = refs_.mode == FlightMode::kOpenLoop;
   const double nan = std::nan("");

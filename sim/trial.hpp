@@ -26,6 +26,7 @@
 
 #include "robot/controller.hpp"
 #include "robot/drone.hpp"
+#include "robot/flight_law.hpp"
 #include "robot/ft_sensor.hpp"
 #include "robot/rotors.hpp"
 #include "robot/sensors.hpp"
@@ -57,7 +58,12 @@ class Trial : public TrialBase {
 
   bool crashed() const { return status_.outcome == Outcome::kCrashed; }
   DroneState state() const { return drone_->State(); }
-  const ControlOutput& control() const { return controller_->output(); }
+  const ControlOutput& control() const {
+    return flight_law_ ? flight_law_->output() : controller_->output();
+  }
+  // Replaces the paper's flight controller (before the first step).
+  void SetFlightLaw(std::unique_ptr<FlightLaw> law) { flight_law_ = std::move(law); }
+  const RotorSet& rotors() const { return rotors_; }
   double total_thrust_N() const;
   DroneBody& drone() { return *drone_; }
   const Measurements& measured() const { return sensors_->measured(); }
@@ -102,6 +108,7 @@ class Trial : public TrialBase {
   std::array<Servo, 2> servos_;
   std::unique_ptr<Sensors> sensors_;
   std::unique_ptr<FlightController> controller_;
+  std::unique_ptr<FlightLaw> flight_law_;  // set: flies instead of controller_
   ForceTorqueSensor ft_;
   ZeroGEmulator emulator_;
   TrialMetrics metrics_;

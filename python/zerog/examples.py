@@ -106,9 +106,10 @@ class ApproachPlanner:
 
 
 class HoverController:
-    """A flight law written in Python: the paper's cascade reduced to its proportional and
-    derivative terms (position PD to a tilt and a thrust, attitude P to a body-rate demand, rate
-    P to a torque), no servo feedforward and no integrators. Passed as
+    """A flight law written in Python: the paper's cascade without its integrators and servo
+    feedforward (position PD to a tilt and a thrust, attitude P to a body-rate demand, rate PD
+    to a torque, the D term low-passed; without it the motor lag makes the yaw rate loop
+    oscillate within 2 s). Passed as
     zerog.Trial(scene, controller=HoverController()), it is called at control.rates.rate_hz
     with the vehicle's measurements (estimates, not truth) and the script's references, and
     returns the collective thrust (N, along body z) and the body torques (N m); the project's
@@ -117,13 +118,18 @@ class HoverController:
     Gains as the shipped controller's defaults (robot/controller.hpp)."""
 
     def __init__(self, kp_xy_1_s2=1.5, kd_xy_1_s=2.2, kp_z_1_s2=3.0, kd_z_1_s=3.0,
-                 kp_att_1_s=12.0, kp_rate_Nm_s_rad=(0.146, 0.2032, 0.2644), max_tilt_deg=20.0):
+                 kp_att_1_s=12.0, kp_rate_Nm_s_rad=(0.146, 0.2032, 0.2644), kd_over_kp_s=0.1,
+                 derivative_cutoff_hz=15.0, max_tilt_deg=20.0):
         self.kp_xy, self.kd_xy = kp_xy_1_s2, kd_xy_1_s
         self.kp_z, self.kd_z = kp_z_1_s2, kd_z_1_s
         self.kp_att = kp_att_1_s
         self.kp_rate = np.asarray(kp_rate_Nm_s_rad)
+        self.kd_over_kp = kd_over_kp_s
+        self.cutoff_hz = derivative_cutoff_hz
         self.max_tilt = np.radians(max_tilt_deg)
         self.ticks = 0
+        self.prev_e_w = None
+        self.d_e_w = np.zeros(3)
 
     def tick(self, obs):
         self.ticks += 1
@@ -141,5 +147,11 @@ class HoverController:
             roll, pitch = roll * self.max_tilt / tilt, pitch * self.max_tilt / tilt
         e_yaw = (obs["ref_yaw_rad"] - obs["yaw_rad"] + np.pi) % (2 * np.pi) - np.pi
         e_att = np.array([roll - obs["roll_rad"], pitch - obs["pitch_rad"], e_yaw])
-        torque = self.kp_rate * (self.kp_att * e_att - obs["gyro_B_rad_s"])
+        e_w = self.kp_att * e_att - obs["gyro_B_rad_s"]
+        dt = obs["dt_s"]
+        if self.prev_e_w is not None:
+            k = 1.0 - np.exp(-2.0 * np.pi * self.cutoff_hz * dt)
+            self.d_e_w += k * ((e_w - self.prev_e_w) / dt - self.d_e_w)
+        self.prev_e_w = e_w
+        torque = self.kp_rate * (e_w + self.kd_over_kp * self.d_e_w)
         return {"thrust_N": thrust, "torque_B_Nm": torque}

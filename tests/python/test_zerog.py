@@ -182,3 +182,21 @@ def test_no_leak_across_many_trials():
         one()
     grown_kB = rss_kB() - before
     assert grown_kB < 8 * 1024, f"RSS grew by {grown_kB} kB over 1000 trials"
+
+
+def test_a_python_controller_hovers():
+    # hover's take-off to 1 m in 2 s, then its hold: the Python law (the paper's cascade, P and
+    # D only) flies it from the measurements. Cut at 5.5 s, before the script's first step.
+    scene = zerog.load_scene(scene_path("hover.yaml"), set=["duration_s=5.5"])
+    law = zerog.examples.HoverController()
+    trial = zerog.Trial(scene, controller=law)
+    summary = trial.run()
+    assert summary["status"] == "ok", summary["status"]
+    p = trial.state()["vehicle_p_W_m"]
+    # Within 3 cm of the set point: without an integrator the P-D altitude loop sags by the
+    # rotors' noise (a few mm, robot/controller.hpp), far inside that.
+    assert np.linalg.norm(p - np.array([0.0, 0.0, 1.0])) < 0.03, p
+    # Called at control.rates.rate_hz (1 kHz) every step of the trial.
+    assert law.ticks == 5500
+    with pytest.raises(ValueError):
+        zerog.Trial(scene, mode="ideal", controller=law)
