@@ -26,6 +26,7 @@
 #include "sim/ideal.hpp"
 #include "sim/run.hpp"
 #include "sim/scene/scene.hpp"
+#include "sim/scene/sweep.hpp"
 #include "sim/trial.hpp"
 
 namespace py = pybind11;
@@ -424,6 +425,18 @@ py::list BatchPy(const std::vector<Scene>& scenes, int jobs, const std::string& 
   return l;
 }
 
+// A sweep file's trials: (parameters, scene) pairs in trial order, and the sweep's mode.
+std::pair<std::vector<std::pair<py::dict, Scene>>, std::string> SweepPy(const std::string& path) {
+  const Sweep sweep = LoadSweep(path);
+  std::vector<std::pair<py::dict, Scene>> out;
+  for (const SweepTrial& t : sweep.trials) {
+    py::dict params;
+    for (const auto& [key, value] : t.params) params[py::str(key)] = value;
+    out.emplace_back(params, Scene{sweep.SceneOf(t)});
+  }
+  return {out, RunModeName(sweep.mode)};
+}
+
 }  // namespace
 }  // namespace zerog
 
@@ -463,6 +476,9 @@ PYBIND11_MODULE(_core, m) {
   m.def("run", &RunPy, py::arg("scene"), py::arg("out") = py::none(), py::arg("mode") = "emulated",
         "One run, as `zerog run`: the summary as a dict (summary.json's figures); with out, "
         "the run's files there too");
+  m.def("load_sweep", &SweepPy, py::arg("path"),
+        "A sweep file's trials as ([(params, scene), ...], mode): params maps each axis key to "
+        "its value's YAML text, the scene carries the trial's seed");
   m.def("batch", &BatchPy, py::arg("scenes"), py::arg("jobs") = 1, py::arg("mode") = "emulated",
         "Runs every scene on `jobs` worker threads (the GIL released); their summaries, in order");
 

@@ -23,13 +23,13 @@ from ._core import (  # noqa: F401  (the package's face)
     Scene,
     SceneError,
     Trial,
-    batch,
     load_scene,
+    load_sweep,
     rotation_error,
     run,
     scene_from_yaml,
 )
-from . import examples  # noqa: F401,E402
+from . import _core, examples  # noqa: F401,E402
 
 __all__ = [
     "PHASES",
@@ -38,11 +38,22 @@ __all__ = [
     "Trial",
     "batch",
     "load_scene",
+    "load_sweep",
     "read_run",
     "rotation_error",
     "run",
     "scene_from_yaml",
 ]
+
+
+def batch(scenes_or_sweep, jobs=1, mode=None):
+    """Runs trials on `jobs` worker threads, the GIL released while they step; their summaries,
+    in order. scenes_or_sweep: a list of scenes (run in `mode`, default emulated), or a sweep
+    file's path (its trials, in its mode unless `mode` is given)."""
+    if isinstance(scenes_or_sweep, (str, os.PathLike)):
+        trials, sweep_mode = load_sweep(os.fspath(scenes_or_sweep))
+        return _core.batch([s for _, s in trials], jobs, mode or sweep_mode)
+    return _core.batch(list(scenes_or_sweep), jobs, mode or "emulated")
 
 
 def _read_timeseries(path):

@@ -152,6 +152,17 @@ def test_batch_on_threads_gives_each_runs_summary():
         assert without_wall_time(x) == without_wall_time(zerog.run(s))
 
 
+def test_batch_of_a_sweep_file_runs_its_trials_in_its_mode():
+    path = os.path.join(SOURCE, "tests", "data", "sweep_small.yaml")
+    trials, mode = zerog.load_sweep(path)
+    summaries = zerog.batch(path, jobs=2)
+    assert len(summaries) == len(trials) > 1
+    for (params, scene), x in zip(trials, summaries):
+        assert x["mode"] == mode and x["seed"] == scene.seed and params
+    for k in (0, len(trials) - 1):  # the first and the last trial, run alone
+        assert without_wall_time(summaries[k]) == without_wall_time(zerog.run(trials[k][1], mode=mode))
+
+
 def rss_kB():
     with open("/proc/self/status") as f:
         for line in f:
