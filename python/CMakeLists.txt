@@ -2,7 +2,10 @@
 # around the extension zerog._core (zerog_module.cpp), laid out in the build tree as
 # build/python/zerog/ so that PYTHONPATH=build/python imports it, and installed by
 # `cmake --install` into ZEROG_PYTHON_INSTALL_DIR (relative to the prefix).
-set(ZEROG_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+# The default is where Debian's python3 looks under the default prefix /usr/local
+# (/usr/local/lib/python3.11/dist-packages).
+set(ZEROG_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
     "Where `cmake --install` puts the Python package, relative to the install prefix")
 
 # NO_EXTRAS: no link-time optimisation (the libraries it links are not LTO objects anyway).
