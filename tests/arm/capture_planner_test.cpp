@@ -1,8 +1,10 @@
 // The capture planner on inputs made by hand: the stall abort, and exceeded limits that print
-// the digits that show them.
+// the digits that show them; the bookkeeping every capture law shares; the law the scene names.
 #include "arm/capture_planner.hpp"
 
 #include <gtest/gtest.h>
+
+#include "arm/straight_line_planner.hpp"
 
 namespace zerog {
 namespace {
@@ -46,6 +48,42 @@ TEST(CapturePlanner, AnExceededTorqueLimitPrintsTheDigitsThatShowIt) {
   planner.Tick(in);
   ASSERT_EQ(planner.phase(), CapturePhase::kAborted);
   EXPECT_EQ(planner.abort_reason(), "excessive contact torque: 4.0004 N m (limit 4 N m)");
+}
+
+// A law that only reports phases (as a law outside C++ does): grasp to hold is the capture, rest
+// its time, an abort keeps the note as its reason and ends the bookkeeping.
+class PhasesOnly : public CaptureLaw {
+ public:
+  PlannerCommand Tick(const PlannerInputs&) override { return {}; }
+};
+
+TEST(CaptureLaw, PhaseChangesKeepTheSharedBookkeeping) {
+  PhasesOnly law;
+  law.ChangePhase(1.0, CapturePhase::kHold);  // not from grasp: no capture
+  EXPECT_FALSE(law.captured_s().has_value());
+  law.ChangePhase(2.0, CapturePhase::kGrasp);
+  law.ChangePhase(2.5, CapturePhase::kHold, "caught");
+  ASSERT_TRUE(law.captured_s().has_value());
+  EXPECT_EQ(*law.captured_s(), 2.5);
+  law.ChangePhase(3.0, CapturePhase::kRest);
+  EXPECT_EQ(law.rest_s().value_or(-1.0), 3.0);
+  law.ChangePhase(4.0, CapturePhase::kAborted, "gave up");
+  EXPECT_EQ(law.abort_reason(), "gave up");
+  law.ChangePhase(5.0, CapturePhase::kGrasp);  // nothing after an abort
+  EXPECT_EQ(law.phase(), CapturePhase::kAborted);
+  const auto tr = law.TakeTransitions();
+  ASSERT_EQ(tr.size(), 5u);
+  EXPECT_EQ(tr[2].note, "caught");
+  EXPECT_TRUE(law.TakeTransitions().empty());
+}
+
+TEST(CaptureLaw, TheSceneKeyPicksTheLaw) {
+  CaptureLawContext c;
+  EXPECT_NE(dynamic_cast<CapturePlanner*>(MakeCaptureLaw(c).get()), nullptr);
+  c.spec.planner = PlannerKind::kStraightLine;
+  EXPECT_NE(dynamic_cast<StraightLinePlanner*>(MakeCaptureLaw(c).get()), nullptr);
+  EXPECT_EQ(PhaseNamed("close_in"), CapturePhase::kCloseIn);
+  EXPECT_FALSE(PhaseNamed("nonesuch").has_value());
 }
 
 }  // namespace
