@@ -82,7 +82,7 @@ TEST(CaptureLaw, TheSceneKeyPicksTheLaw) {
   EXPECT_NE(dynamic_cast<CapturePlanner*>(MakeCaptureLaw(c).get()), nullptr);
   c.spec.planner = PlannerKind::kStraightLine;
   EXPECT_NE(dynamic_cast<StraightLinePlanner*>(MakeCaptureLaw(c).get()), nullptr);
-  EXPECT_EQ(PhaseNamed("close_in"), CapturePhase::kCloseIn);
+  EXPECT_TRUE(PhaseNamed("close_in") == CapturePhase::kCloseIn);
   EXPECT_FALSE(PhaseNamed("nonesuch").has_value());
 }
 
