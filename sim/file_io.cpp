@@ -34,22 +34,30 @@ void PrepareOutputFolder(const std::filesystem::path& dir, bool force) {
   WriteFileAtomic(marker, "zerog output folder: a new run into it replaces what it holds\n");
 }
 
-void WriteFileAtomic(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) ThrowFileError(tmp, "cannot open for writing");
+bool WriteFully(int fd, const std::string& text) {
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      errno = err;
-      ThrowFileError(tmp, "cannot write");
+      if (n == 0) errno = EIO;
+      return false;
     }
     done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+void WriteFileAtomic(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) ThrowFileError(tmp, "cannot open for writing");
+  if (!WriteFully(fd, text)) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    errno = err;
+    ThrowFileError(tmp, "cannot write");
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int err = errno;

@@ -17,6 +17,10 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& text)
 // user's files: an error naming it, unless `force` (then written into, nothing removed).
 void PrepareOutputFolder(const std::filesystem::path& dir, bool force);
 
+// Writes all of `text` to `fd`, going on after short writes and signals: false (errno set) on
+// an error.
+bool WriteFully(int fd, const std::string& text);
+
 // "path: what went wrong: strerror(errno)".
 [[noreturn]] void ThrowFileError(const std::filesystem::path& path, const std::string& what);
 

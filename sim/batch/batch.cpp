@@ -146,13 +146,8 @@ class ResultsFile {
   }
   void Append(const std::string& line) {
     std::lock_guard<std::mutex> lock(mu_);
-    const std::string text = line + "\n";
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) ThrowFileError("results.jsonl", "cannot append a trial's line");
-      done += static_cast<std::size_t>(n);
+    if (!WriteFully(fd_, line + "\n")) {
+      ThrowFileError("results.jsonl", "cannot append a trial's line");
     }
     if (::fsync(fd_) != 0) ThrowFileError("results.jsonl", "cannot make a trial's line durable");
   }
@@ -368,15 +363,6 @@ struct Child {
   bool timed_out{false};
 };
 
-void WriteAll(int fd, const std::string& s) {
-  std::size_t done = 0;
-  while (done < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + done, s.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;
-    done += static_cast<std::size_t>(n);
-  }
-}
 }  // namespace
 
 bool TrialPool::Run(const std::vector<const SweepTrial*>& trials,
@@ -400,8 +386,8 @@ bool TrialPool::Run(const std::vector<const SweepTrial*>& trials,
       } catch (const std::exception& e) {
         line = ResultLine(FailedRow(sweep_, *t, e.what()));
       }
-      WriteAll(fds[1], line);
-      ::_exit(0);  // no destructors or atexit handlers of the parent's state
+      WriteFully(fds[1], line);  // a short write is a torn line: the parent records a failure
+      ::_exit(0);                // no destructors or atexit handlers of the parent's state
     }
     ::close(fds[1]);
     running.push_back({pid, fds[0], {}, t, std::chrono::steady_clock::now(), false});
