@@ -207,5 +207,42 @@ TEST(BatchReliability, AnInterruptedBatchKeepsWhatIsFinished) {
   EXPECT_EQ(RunBatch(s, d, resume).ran, 3);
 }
 
+// A batch killed with SIGKILL takes its trial processes with it: no orphan goes on holding the
+// folder's lock (a resume would be refused as "in use") or the cores.
+TEST(BatchReliability, AKilledBatchLeavesNoOrphanTrials) {
+  const Sweep s = Cheap();
+  const fs::path d = Fresh("killed");
+  const pid_t batch = ::fork();
+  ASSERT_GE(batch, 0);
+  if (batch == 0) {
+    const TrialRunner slow = [&s](const SweepTrial& t) {
+      std::this_thread::sleep_for(std::chrono::seconds(60));
+      return ResultLine(s, t);
+    };
+    RunBatch(s, d, Quiet(2), slow);
+    ::_exit(0);
+  }
+  for (int i = 0; i < 200 && !fs::exists(d / "batch.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // its two trials started
+  ::kill(batch, SIGKILL);
+  ::waitpid(batch, nullptr, 0);
+  BatchOptions resume = Quiet(2);
+  resume.resume = true;
+  // The kernel ends the orphans at once; a few retries cover the time it takes them to exit.
+  BatchReport r;
+  bool ran = false;
+  for (int i = 0; i < 40 && !ran; ++i) {
+    try {
+      r = RunBatch(s, d, resume);
+      ran = true;
+    } catch (const std::runtime_error&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  ASSERT_TRUE(ran) << "the folder stayed locked after its batch was killed";
+  EXPECT_EQ(r.ran, 4);
+}
+
 }  // namespace
 }  // namespace zerog
