@@ -59,15 +59,22 @@ target_link_libraries(render_tests PRIVATE zerog::render GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 zerog_warnings(render_tests)
+set(zerog_render_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
+if(ZEROG_SANITIZE)
+  # LeakSanitizer's exit-time tracer crashes (signal 11, before any report) stopping Mesa's
+  # threads in the replay test under ctest: the render tests keep AddressSanitizer and UBSan,
+  # without the leak check.
+  set(zerog_render_env "ASAN_OPTIONS=detect_leaks=0")
+endif()
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
-                     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
+                     "${zerog_render_env}")
 
 # A GALLIUM_DRIVER that Mesa does not have crashed inside OSMesa: now a note and llvmpipe.
 add_test(NAME cli.render_with_a_bogus_gallium_driver
          COMMAND sh -c "rm -rf cg && GALLIUM_DRIVER=bogus $<TARGET_FILE:zerog> render ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --set duration_s=0.1 --out cg --no-video --quiet 2>&1; echo exit $?")
 set_tests_properties(cli.render_with_a_bogus_gallium_driver PROPERTIES
                      PASS_REGULAR_EXPRESSION "GALLIUM_DRIVER=bogus is not one of.*exit 0"
-                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
+                     ENVIRONMENT "${zerog_render_env}")
 
 # The command line: every shipped scene validates; bad input exits 2 with file, line and key.
 file(GLOB shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)

@@ -229,18 +229,22 @@ TEST(BatchReliability, AKilledBatchLeavesNoOrphanTrials) {
   ::waitpid(batch, nullptr, 0);
   BatchOptions resume = Quiet(2);
   resume.resume = true;
-  // The kernel ends the orphans at once; a few retries cover the time it takes them to exit.
+  // The kernel kills the orphans at once; retries for up to 10 s cover the time they take to
+  // exit (an AddressSanitizer process unmaps its shadow memory before its files are closed,
+  // which can take a second on a loaded machine); without the fix they hold it for 60 s.
   BatchReport r;
   bool ran = false;
-  for (int i = 0; i < 40 && !ran; ++i) {
+  std::string why;
+  for (int i = 0; i < 200 && !ran; ++i) {
     try {
       r = RunBatch(s, d, resume);
       ran = true;
-    } catch (const std::runtime_error&) {
+    } catch (const std::runtime_error& e) {
+      why = e.what();
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
-  ASSERT_TRUE(ran) << "the folder stayed locked after its batch was killed";
+  ASSERT_TRUE(ran) << "no resume after the batch was killed: " << why;
   EXPECT_EQ(r.ran, 4);
 }
 
