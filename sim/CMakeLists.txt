@@ -14,6 +14,7 @@ add_library(zerog_sim
   arm_rig.cpp
   batch/batch.cpp
   batch/batch_results.cpp
+  batch/trial_pool.cpp
   cage_contacts.cpp
   contact.cpp
   divergence_guard.cpp

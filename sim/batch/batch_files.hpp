@@ -2,6 +2,8 @@
 // (sim/batch/batch_results.cpp): results.jsonl read back line by line, batch.json, atomic writes.
 #pragma once
 
+#include <signal.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -40,5 +42,19 @@ Json BatchInfo(const Sweep& s);
 Json ReadJson(const std::filesystem::path& p);
 // Writes through a temporary file renamed over `p`: a reader never sees half a file.
 void WriteText(const std::filesystem::path& p, const std::string& text);
+
+// SIGINT and SIGTERM while a batch runs (sim/batch/trial_pool.cpp): in its scope they stop
+// TrialPool::Run from handing out trials instead of killing the process.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
 
 }  // namespace zerog::batch_detail

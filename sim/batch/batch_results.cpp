@@ -113,13 +113,21 @@ std::optional<bool> ResultRow::faithful() const {
   return it->get<bool>();
 }
 
-ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
+namespace {
+// A trial's row before it ran: its index, seed, parameters and the sweep's fingerprint.
+ResultRow RowOf(const Sweep& sweep, const SweepTrial& t) {
   ResultRow row;
   row.trial = t.index;
   row.seed = t.seed;
   row.params = t.ParamsJson();
   row.figures = Json::object();
   row.sweep = sweep.fingerprint;
+  return row;
+}
+}  // namespace
+
+ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
+  ResultRow row = RowOf(sweep, t);
   try {
     const RunResult r = RunScene(sweep.SceneOf(t), sweep.mode, std::nullopt);
     row.ran = r.outcome;
@@ -130,19 +138,13 @@ ResultRow RunTrialRow(const Sweep& sweep, const SweepTrial& t) {
     row.figures.erase("status");
     row.figures.erase("seed");  // the trial's own, already on the line
   } catch (const std::exception& e) {
-    row.ran = TrialStatus{Outcome::kFailed, e.what()};
-    row.status = row.ran->Text();
+    return FailedRow(sweep, t, e.what());
   }
   return row;
 }
 
 ResultRow FailedRow(const Sweep& sweep, const SweepTrial& t, const std::string& why) {
-  ResultRow row;
-  row.trial = t.index;
-  row.seed = t.seed;
-  row.params = t.ParamsJson();
-  row.figures = Json::object();
-  row.sweep = sweep.fingerprint;
+  ResultRow row = RowOf(sweep, t);
   row.ran = TrialStatus{Outcome::kFailed, why};
   row.status = row.ran->Text();
   return row;
