@@ -234,6 +234,7 @@ class PythonFlightLaw : public FlightLaw {
     o["pitch_rad"] = m.attitude.pitch_rad;
     o["yaw_rad"] = m.attitude.yaw_rad;
     o["gyro_B_rad_s"] = Array(m.gyro_B);
+    o["rate_B_rad_s"] = Array(m.rate_B);
     o["accel_B_m_s2"] = Array(m.accel_B);
     o["servo_rad"] = Array(Eigen::Vector2d(m.servo_rad[0], m.servo_rad[1]));
     o["ref_p_W_m"] = Array(ref.p_W);

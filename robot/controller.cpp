@@ -109,8 +109,8 @@ void FlightController::RateLoop(const References& ref, const Measurements& m) {
 
   // Eq. (19): PID on e_ω = ω_d − ω, derivative low-passed, integral clamped and frozen while
   // the mixer saturates (conditional integration).
-  const Vec3 e = out_.rate_ref_B - m.gyro_B;
-  const Vec3 d_input = g.derivative_on_measurement ? Vec3(-m.gyro_B) : e;
+  const Vec3 e = out_.rate_ref_B - m.rate_B;
+  const Vec3 d_input = g.derivative_on_measurement ? Vec3(-m.rate_B) : e;
   if (first_rate_tick_) prev_error_ = d_input;
   derivative_ += lp * ((d_input - prev_error_) / dt - derivative_);
   prev_error_ = d_input;

@@ -45,17 +45,23 @@ struct LoopRatesSpec {
   double rate_hz{1000.0};
 };
 struct PositionGainsSpec {
-  double kp_xy_1_s2{1.5};  // K_P of eq. (14)
-  double kd_xy_1_s{2.2};   // K_D of eq. (14)
-  double kp_z_1_s2{3.0};   // K_P of eq. (15)
-  double kd_z_1_s{3.0};    // K_D of eq. (15)
+  // The paper gives eq. (14) and (15) but not their gains. The horizontal pair puts the loop at
+  // ω = √3 = 1.7 rad/s, ζ = 0.89: what drives the cage off the free body before any contact is
+  // the attitude estimate's error below the gyro fusion's crossover (a tilt error δθ is a push
+  // of g·δθ), and the loop's stiffness is what answers it. K_P = 1.5, K_D = 2.2 left 1.4–1.9 mm
+  // RMS per axis there; these leave 0.7–1.3 (docs/fidelity_levers.md, "Position gains").
+  double kp_xy_1_s2{3.0};  // K_P of eq. (14)
+  double kd_xy_1_s{3.1};   // K_D of eq. (14)
+  double kp_z_1_s2{5.88};  // K_P of eq. (15)
+  double kd_z_1_s{4.2};    // K_D of eq. (15)
   // Not in the paper (0 = its PD): integral on the altitude error. Rotor-speed noise costs
   // mean thrust (K_T⟨Ω²⟩ > K_T⟨Ω⟩² only helps the sensed side), which a PD leaves as a few
-  // millimetres of steady sag; the integral removes it. K_I = 1 /s³ with the K_P = K_D = 3 of
-  // eq. (15) puts the altitude loop's three poles together at −1 rad/s ((s + 1)³: no
-  // overshoot of its own); 2 /s³ gave a lightly damped pair (ζ = 0.5, ω = 1 rad/s) whose
-  // 7 s swing outlasted the settling before a release. Clamped at ±max_integral_m_s2.
-  double ki_z_1_s3{1.0};
+  // millimetres of steady sag; the integral removes it. With K_P and K_D above, K_I = 2.744 /s³
+  // puts the altitude loop's three poles together at −1.4 rad/s ((s + 1.4)³: no overshoot of
+  // its own). The earlier (s + 1)³ (K_P = K_D = 3, K_I = 1) still carried the take-off's
+  // transient 1–1.5 mm into the first seconds after a release at 6 s. Clamped at
+  // ±max_integral_m_s2.
+  double ki_z_1_s3{2.744};
   double max_integral_m_s2{2.0};
   // Conditional integration: the integral holds while the reference accelerates vertically by
   // more than this (a scripted climb). Integrated through a climb, it stores the tracking lag

@@ -100,13 +100,14 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
         m_.attitude = raw_attitude_;
       }
     }
+    m_.rate_B = fusing_ ? Vec3(m_.gyro_B - fused_gyro_bias_) : m_.gyro_B;
     // The estimator advances on every IMU tick, with the held sample when the IMU is out: its
     // clock must keep the physics' for the mocap time stamps to find their states. The
     // accelerometer is rotated by the attitude estimate carried forward over its delay by the
     // gyro (constant rate over the delay).
     if (estimator_ && step > 0) {
       const Mat3 R_WB = RotationFromEuler(raw_attitude_) *
-                        RotationVector(m_.gyro_B * (attitude_delay_steps_ * dt_s_)).matrix();
+                        RotationVector(m_.rate_B * (attitude_delay_steps_ * dt_s_)).matrix();
       estimator_->Propagate(StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_));
     }
     // Servo encoders, read with the IMU.

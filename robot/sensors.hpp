@@ -41,7 +41,10 @@ struct AttitudeEstimateSpec {
   // such as PX4's EKF2 does the same to put the delayed filter's state at the present). It
   // removes the estimate's delay, and its noise above the crossover, from the attitude the
   // controller, the allocator and the position estimator use.
-  double gyro_fusion_hz{0.5};
+  // 0.25 Hz: the estimate's error (0.05°, correlated over 0.05 s) passes below the crossover,
+  // the gyro's bias walk above it; halving it from 0.5 Hz took 0.05–0.5° off the cage's
+  // attitude after contact on most capture seeds with no change before contact.
+  double gyro_fusion_hz{0.25};
 };
 struct MocapSpec {
   double rate_hz{200.0};
@@ -122,7 +125,14 @@ void Visit(A& a, SensorsSpec& s) {
 
 // What the flight controller sees.
 struct Measurements {
-  Vec3 gyro_B{Vec3::Zero()};          // rad/s
+  Vec3 gyro_B{Vec3::Zero()};  // rad/s, as the gyro reads it
+  // The gyro less the attitude fusion's estimate of its bias (the gyro itself without fusion):
+  // the rate the rate loop holds at its reference. With the raw gyro there, the loop's integral
+  // settles the fuselage turning at minus the bias, which the attitude loop's proportional gain
+  // can only stop with a standing attitude error b / K_P (0.01° for a 2e-3 rad/s bias), and
+  // that tilt error is a standing push of g·0.01° on the position loop (1–2 mm off the
+  // reference before any contact).
+  Vec3 rate_B{Vec3::Zero()};
   Vec3 accel_B{Vec3::Zero()};         // specific force, m/s²
   Euler attitude;                     // estimate
   Vec3 p_W{Vec3::Zero()};             // position estimate (or mocap position), m

@@ -147,7 +147,7 @@ class HoverController:
             roll, pitch = roll * self.max_tilt / tilt, pitch * self.max_tilt / tilt
         e_yaw = (obs["ref_yaw_rad"] - obs["yaw_rad"] + np.pi) % (2 * np.pi) - np.pi
         e_att = np.array([roll - obs["roll_rad"], pitch - obs["pitch_rad"], e_yaw])
-        e_w = self.kp_att * e_att - obs["gyro_B_rad_s"]
+        e_w = self.kp_att * e_att - obs["rate_B_rad_s"]
         dt = obs["dt_s"]
         if self.prev_e_w is not None:
             k = 1.0 - np.exp(-2.0 * np.pi * self.cutoff_hz * dt)

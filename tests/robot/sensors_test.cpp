@@ -103,6 +103,35 @@ TEST(Sensors, RateMustDivideThePhysicsRate) {
   EXPECT_THROW(StepsPerSample(120.0, 0.001, "x"), std::invalid_argument);
 }
 
+// The rate loop reads the gyro less the fusion's bias estimate. With the raw gyro there, the
+// loop's integral settles the fuselage turning at minus the bias, and the attitude loop holds it
+// still only with a standing error of b / K_P. A vehicle at rest, a 5e-3 rad/s (1σ) turn-on
+// bias, no other error: the fusion at 0.25 Hz is a critically damped pair at −π/4 rad/s, so
+// after 40 s what is left of the bias in rate_B is below e^(−31)·(1 + 31) of it, far under the
+// 1e-7 rad/s allowed; gyro_B still carries the whole bias.
+TEST(Sensors, TheRateLoopReadsTheGyroLessItsEstimatedBias) {
+  SensorsSpec spec;
+  spec.imu.gyro_noise_rad_s_rt_hz = 0.0;
+  spec.imu.gyro_bias_walk_rad_s2_rt_hz = 0.0;
+  spec.imu.gyro_bias_rad_s = 5e-3;
+  spec.attitude.noise_deg = 0.0;
+  spec.mocap.noise_m = 0.0;
+  ASSERT_GT(spec.attitude.gyro_fusion_hz, 0.0);
+  const double dt = 0.001;
+  Sensors s(spec, 7, dt, 9.81);
+  DroneState still = Truth(0.0);
+  still.R_WB = Mat3::Identity();
+  still.w_B.setZero();
+  still.w_W.setZero();
+  for (int k = 0; k <= 40000; ++k) s.Update(k, still, Vec3::Zero());
+  const Measurements& m = s.measured();
+  EXPECT_GT(m.gyro_B.cwiseAbs().maxCoeff(), 1e-3) << "the drawn bias should be visible";
+  EXPECT_LT(m.rate_B.cwiseAbs().maxCoeff(), 1e-7) << m.rate_B.transpose();
+  // The attitude the fusion reports is the truth's, not off by the integrated bias.
+  EXPECT_LT(std::abs(m.attitude.roll_rad), 1e-7);
+  EXPECT_LT(std::abs(m.attitude.pitch_rad), 1e-7);
+}
+
 // Injected faults. Truth moves at 1 m/s along x; with noise and latency off the mocap's
 // differenced velocity is exact once its 8 Hz low-pass has settled (time constant 20 ms). These
 // tests read the mocap channel itself, with the estimator off; the estimator's answer to the

@@ -125,7 +125,8 @@ TEST(Faults, APartialRotorLossIsRiddenOut) {
 }
 
 // The paper's position PD alone has no integral: the lost lift leaves a steady sag of
-// ΔF / (m k_p,z) ≈ 0.35 m, never back in the band: the trial says so.
+// ΔF / (m k_p,z), about 0.18 m with the default K_P, never back in the 0.1 m band: the trial
+// says so.
 TEST(Faults, WithoutAnAltitudeIntegralTheSameLossIsNotRecovered) {
   const Json s = RunFaultScene("fault_rotor_loss.yaml", {"control.position.ki_z_1_s3=0"});
   const std::string status = s["status"];
@@ -133,7 +134,7 @@ TEST(Faults, WithoutAnAltitudeIntegralTheSameLossIsNotRecovered) {
       status.rfind("faulted: rotor_loss rotor 2 at t = 3 s not recovered (position error ", 0), 0u)
       << status;
   EXPECT_EQ(OnlyFault(s)["outcome"], "not recovered");
-  EXPECT_GT(OnlyFault(s)["final_pos_err_m"].get<double>(), 0.2);
+  EXPECT_GT(OnlyFault(s)["final_pos_err_m"].get<double>(), 0.1);
 }
 
 // Cannot ride out: with one rotor gone the remaining three cannot balance roll, pitch and yaw
