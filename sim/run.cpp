@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "sim/file_io.hpp"
 #include "sim/ideal.hpp"
@@ -77,6 +78,14 @@ std::optional<double> If(bool ok, double v) {
   return std::nullopt;
 }
 
+// A figure for a verdict's text, to three significant digits.
+std::string ThreeDigits(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+
 // The comparison's part of the verdict: the emulated run against the ideal one, each figure
 // against its tolerance (fidelity.* of the scene). t_contact: the first contact of either run.
 std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
@@ -112,6 +121,17 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
         "velocity change off the ideal's by a fraction");
   check("delta_w_err_rel", f.delta_w_err_rel, tol.max_delta_w_err_rel, "", t_end,
         "spin-up off the ideal's by a fraction");
+  // Which limit of the vehicle it was: a contact that the cage, carried by servos of finite
+  // bandwidth, answers late. The virtual body turns as the sensed torque says at once; the
+  // cage's rate difference to it while in contact is what the servos left of that answer.
+  const std::optional<double>& lag = emulated.cage.contact_rate_lag_max_deg_s;
+  if (!out.empty() && out.back().what == "delta_w_err_rel" && lag && f.delta_w_ideal_deg_s &&
+      *lag > tol.max_delta_w_err_rel * *f.delta_w_ideal_deg_s) {
+    out.back().text += " — while in contact the cage turned up to " + ThreeDigits(*lag) +
+                       " deg/s off its virtual body (against an ideal spin-up of " +
+                       ThreeDigits(*f.delta_w_ideal_deg_s) +
+                       " deg/s): the cage servos' response is too slow for this contact";
+  }
   if (f.outcomes_agree.has_value() && !*f.outcomes_agree) {
     out.push_back({"outcomes_agree", 0.0, 1.0, "", t_end,
                    "the emulated and the ideal run end differently (captured, phase or number "

@@ -180,6 +180,11 @@ void Trial::AfterStep(const DroneState& s1) {
   if (emulating()) {
     emulator_.Track(time_s(), s1.p_W, s1.R_WC(), refs_, control().mix.saturated(),
                     scene_.metrics.from_s);
+    if (contacts_.in_contact()) {
+      const FreeBodyState& vb = emulator_.virtual_body()->state();
+      const double lag = (s1.w_cage_W() - vb.q_WC * vb.w_C).norm();
+      contact_rate_lag_max_rad_s_ = std::max(contact_rate_lag_max_rad_s_.value_or(0.0), lag);
+    }
     EnvelopeEvents();
     const double from_s =
         std::max(emulator_.release_s() + scene_.fidelity.settle_s, scene_.metrics.from_s);
@@ -466,7 +471,10 @@ TrialSummary Trial::Summary() const {
   s.feasibility = CheckFeasibility(scene_);
   s.tracking = metrics_.Tracking();
   s.thrust = metrics_.Thrust();
-  s.cage = {emulator_.cage_pos_err_rms_m(), emulator_.cage_att_err_rms_deg()};
+  s.cage = {emulator_.cage_pos_err_rms_m(), emulator_.cage_att_err_rms_deg(),
+            contact_rate_lag_max_rad_s_
+                ? std::optional<double>(RadToDeg(*contact_rate_lag_max_rad_s_))
+                : std::nullopt};
   s.contact = ContactFigures();
   s.passivity = Passivity();
   s.capture = actors().Capture();

@@ -124,6 +124,7 @@ class Trial : public TrialBase {
   std::array<double, 2> servo_torque_{};
   Vec3 applied_force_W_{Vec3::Zero()}, applied_torque_W_{Vec3::Zero()};
   Vec3 prev_v_W_{Vec3::Zero()};
+  std::optional<double> contact_rate_lag_max_rad_s_;  // cage.contact_rate_lag_max_deg_s
   Quat prev_q_log_{Quat::Identity()};
 
   // Divergence guard: what was applied this step (for the work), the energy bound.

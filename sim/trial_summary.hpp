@@ -56,12 +56,18 @@ void Visit(A& a, SummaryHead& s) {
 // release).
 struct CageTracking {
   std::optional<double> pos_err_rms_m, att_err_rms_deg;
+  // While something touches the cage: the largest difference between the cage's angular
+  // velocity and its virtual body's, and the steps it was sampled over. What the servos' and
+  // the rotors' response leaves of the body's answer to a contact (nullopt: no contact after
+  // the release).
+  std::optional<double> contact_rate_lag_max_deg_s;
 };
 
 template <class A>
 void Visit(A& a, CageTracking& s) {
   a.Field("pos_err_rms_m", s.pos_err_rms_m);
   a.Field("att_err_rms_deg", s.att_err_rms_deg);
+  a.Field("contact_rate_lag_max_deg_s", s.contact_rate_lag_max_deg_s);
 }
 
 // passivity.*: the passivity observer's books (written only after a release, with a contact).

@@ -134,7 +134,7 @@ TEST(Verdict, FreeDriftIsFaithfulAndANonEmulatingSceneHasNoVerdict) {
 
 TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
   // probe_offset alone looks faithful (its own figures are inside their tolerances); against the
-  // ideal body its spin-up is 16 % short, and the attitude it leaves drifts 2° RMS off the ideal
+  // ideal body its spin-up is 10 % short, and the attitude it leaves drifts 2° RMS off the ideal
   // body's after the strike, outside the 0.5° tolerance: a reason only the comparison can give.
   const SceneSpec scene = LoadScene(test::ScenePath("probe_offset.yaml"));
   const RunResult alone = RunScene(scene, RunMode::kEmulated);
@@ -146,6 +146,31 @@ TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
     attitude |= x["what"] == "post_contact_att_err_rms_deg";
   }
   EXPECT_TRUE(attitude) << both.summary["fidelity"]["reasons"].dump();
+}
+
+// The same strike at 1e4 N/m lasts 30 ms, shorter than the cage servos' response (about 40 ms):
+// the spin-up falls 35–45 % short of the ideal body's, and the reason says which limit of the
+// vehicle it was, from what the trial measured (the cage's rate against its virtual body's
+// while in contact), not from a fixed sentence. At the scene's own 1e3 N/m the lag stays below
+// the spin-up's tolerance and the spin-up passes.
+TEST(Verdict, ASpinUpTheServosCannotFollowNamesTheServos) {
+  const RunResult stiff =
+      RunScene(LoadScene(test::ScenePath("probe_offset.yaml"), {"contact.stiffness_N_m=1e4"}),
+               RunMode::kBoth);
+  const Json& lag = stiff.summary["emulated"]["cage"]["contact_rate_lag_max_deg_s"];
+  ASSERT_TRUE(lag.is_number()) << stiff.summary["emulated"]["cage"].dump();
+  bool named = false;
+  for (const Json& x : stiff.summary["fidelity"]["reasons"]) {
+    if (x["what"] != "delta_w_err_rel") continue;
+    EXPECT_NE(x["reason"].get<std::string>().find("servos' response"), std::string::npos)
+        << x["reason"];
+    named = true;
+  }
+  EXPECT_TRUE(named) << stiff.summary["fidelity"]["reasons"].dump();
+  const RunResult soft = RunScene(LoadScene(test::ScenePath("probe_offset.yaml")), RunMode::kBoth);
+  for (const Json& x : soft.summary["fidelity"]["reasons"]) EXPECT_NE(x["what"], "delta_w_err_rel");
+  EXPECT_LT(soft.summary["emulated"]["cage"]["contact_rate_lag_max_deg_s"].get<double>(),
+            lag.get<double>());
 }
 
 TEST(Feasibility, TargetsOutsideTheValidatedMassRangeAreFlaggedWithNumbers) {
