@@ -21,6 +21,13 @@ std::string Check::Describe() const {
   return os.str();
 }
 
+std::string FormatNumber(double value, int significant) {
+  std::ostringstream os;
+  os.precision(significant);
+  os << value;
+  return os.str();
+}
+
 std::string FormatExceeds(double value, double limit, const char* unit) {
   auto fmt = [](double v, int digits) {
     std::ostringstream os;

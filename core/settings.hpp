@@ -52,6 +52,8 @@ struct Check {
 // "value unit (limit limit unit)" with the fewest significant digits (at least 3) at which value
 // and limit print differently: never "4.00 N m (limit 4.00 N m)" for a value past its limit.
 std::string FormatExceeds(double value, double limit, const char* unit);
+// A number for a message, to `significant` digits (printf's %g).
+std::string FormatNumber(double value, int significant = 6);
 
 // A name a file may be given inside an output folder: letters, digits, '_', '-', '.', not
 // empty, not '.' or '..', at most 100 characters (no '/', so never a path out of the folder).

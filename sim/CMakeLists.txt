@@ -11,6 +11,7 @@ zerog_warnings(zerog_scene)
 
 add_library(zerog_sim
   actors.cpp
+  arm_check.cpp
   arm_rig.cpp
   batch/batch.cpp
   batch/batch_results.cpp

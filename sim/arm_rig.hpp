@@ -75,6 +75,7 @@ class ArmRig {
   void SetPlanner(std::unique_ptr<CaptureLaw> law) { planner_ = std::move(law); }
   const FixtureEstimate& estimate() const { return estimate_; }
   const ArmKinematics& kinematics() const { return *kin_; }
+  const Eigen::Isometry3d& X_WB() const { return X_WB_; }  // the arm's base in the world
   double min_singular_value() const { return sigma_min_; }
   double rate_scale() const { return rate_scale_; }
   double singular_time_s() const { return singular_time_s_; }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "sim/file_io.hpp"
 #include "sim/ideal.hpp"
@@ -78,14 +77,6 @@ std::optional<double> If(bool ok, double v) {
   return std::nullopt;
 }
 
-// A figure for a verdict's text, to three significant digits.
-std::string ThreeDigits(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
-
 // The comparison's part of the verdict: the emulated run against the ideal one, each figure
 // against its tolerance (fidelity.* of the scene). t_contact: the first contact of either run.
 std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
@@ -127,9 +118,9 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
   const std::optional<double>& lag = emulated.cage.contact_rate_lag_max_deg_s;
   if (!out.empty() && out.back().what == "delta_w_err_rel" && lag && f.delta_w_ideal_deg_s &&
       *lag > tol.max_delta_w_err_rel * *f.delta_w_ideal_deg_s) {
-    out.back().text += " — while in contact the cage turned up to " + ThreeDigits(*lag) +
+    out.back().text += " — while in contact the cage turned up to " + FormatNumber(*lag, 3) +
                        " deg/s off its virtual body (against an ideal spin-up of " +
-                       ThreeDigits(*f.delta_w_ideal_deg_s) +
+                       FormatNumber(*f.delta_w_ideal_deg_s, 3) +
                        " deg/s): the cage servos' response is too slow for this contact";
   }
   if (f.outcomes_agree.has_value() && !*f.outcomes_agree) {

@@ -31,6 +31,7 @@ zerog_test_executable(arm_tests
   arm/kinematics_test.cpp)
 
 zerog_test_executable(sim_tests
+  sim/arm_check_test.cpp
   sim/batch/batch_test.cpp
   sim/batch/reliability_test.cpp
   sim/capture_test.cpp
@@ -124,6 +125,12 @@ add_test(NAME cli.keys_markdown_is_the_docs
 add_test(NAME cli.keys_lists_scene_and_sweep_keys COMMAND zerog keys)
 set_tests_properties(cli.keys_lists_scene_and_sweep_keys PROPERTIES PASS_REGULAR_EXPRESSION
                      "physics\\.dt_s +number +0\\.001 +in \\[1e-05, 0\\.01\\] +s")
+
+# zerog arm check: 0 with a report that ends in the pose to paste; 3 when the arm cannot reach.
+add_test(NAME cli.arm_check_reports_and_exits_by_its_finding
+         COMMAND sh -c "$<TARGET_FILE:zerog> arm check ${PROJECT_SOURCE_DIR}/scenes/capture_tumble.yaml | grep -q 'arm.initial_joints_deg: \\[' && $<TARGET_FILE:zerog> arm check ${PROJECT_SOURCE_DIR}/scenes/capture_tumble.yaml --set 'arm.base_position_m=[5,0,0.35]' > /dev/null; echo exit $?")
+set_tests_properties(cli.arm_check_reports_and_exits_by_its_finding PROPERTIES
+                     PASS_REGULAR_EXPRESSION "^exit 3")
 
 # Batches from the command line: 1 and 2 jobs agree, and a batch torn mid-write resumes to the
 # same files as an uninterrupted one.

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/arm_check.hpp"
 #include "sim/batch/batch.hpp"
 #include "sim/feasibility.hpp"
 #include "sim/file_io.hpp"
@@ -213,6 +214,31 @@ int Check(const CheckOptions& o) {
   std::fprintf(stderr, "zerog: %s is valid\n", o.scene.c_str());
   PrintFeasibility(zerog::CheckFeasibility(scene), true);
   return 0;
+}
+
+// zerog arm check: the scene's arm against its target (sim/arm_check.hpp). Exit 0 when it found
+// no problem, 3 when it did (as --strict for a trial that is not ok), 2 for bad input.
+struct ArmCheckOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+};
+
+CLI::App* AddArm(CLI::App& app, ArmCheckOptions& o) {
+  auto* arm = app.add_subcommand("arm", "Questions about the scene's arm");
+  arm->require_subcommand(1);
+  auto* check = arm->add_subcommand(
+      "check",
+      "The arm's chain, limits and tool frame, its reach and manipulability along the target's "
+      "path, and an initial pose that faces the target");
+  check->add_option("scene", o.scene, "Scene file (YAML)")->required();
+  check->add_option("--set", o.sets, "Override a scene key")->take_all();
+  return arm;
+}
+
+int ArmCheckCommand(const ArmCheckOptions& o) {
+  const zerog::ArmCheck c = zerog::CheckArm(zerog::LoadScene(o.scene, o.sets));
+  std::cout << c.text;
+  return c.ok() ? 0 : 3;
 }
 
 // zerog batch: every trial of a sweep, on threads or, under mpirun, on MPI ranks.
@@ -468,6 +494,7 @@ int main(int argc, char** argv) {
   PlotOptions plot;
   RenderOptions render;
   KeysOptions keys;
+  ArmCheckOptions arm;
   AddRun(app, run);
   const CLI::App* check_cmd = AddCheck(app, check);
   const CLI::App* batch_cmd = AddBatch(app, batch);
@@ -475,6 +502,7 @@ int main(int argc, char** argv) {
   const CLI::App* plot_cmd = AddPlot(app, plot);
   const CLI::App* render_cmd = AddRender(app, render);
   const CLI::App* keys_cmd = AddKeys(app, keys);
+  const CLI::App* arm_cmd = AddArm(app, arm);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -489,6 +517,7 @@ int main(int argc, char** argv) {
     if (*merge_cmd) return Merge(merge);
     if (*check_cmd) return Check(check);
     if (*keys_cmd) return Keys(keys);
+    if (*arm_cmd) return ArmCheckCommand(arm);
     return Run(run);  // the one left
   });
 }

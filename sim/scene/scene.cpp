@@ -67,12 +67,22 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
                                std::to_string(arm.initial_joints_deg.size()) + " values, the arm " +
                                std::to_string(model.dof()) + " joints");
     }
+    // Every joint outside its limits, each with its value and limits, and where to find a pose
+    // that fits.
+    std::string outside;
     for (int i = 0; i < model.dof(); ++i) {
       const double q = DegToRad(arm.initial_joints_deg[i]);
       if (q < model.q_min_rad[i] || q > model.q_max_rad[i]) {
-        throw std::runtime_error("initial_joints_deg: joint '" + model.joint_names[i] +
-                                 "' starts outside its limits");
+        outside += std::string(outside.empty() ? "" : "; ") + "joint '" + model.joint_names[i] +
+                   "' at " + FormatNumber(arm.initial_joints_deg[i]) + " deg, limits [" +
+                   FormatNumber(RadToDeg(model.q_min_rad[i])) + ", " +
+                   FormatNumber(RadToDeg(model.q_max_rad[i])) + "] deg";
       }
+    }
+    if (!outside.empty()) {
+      throw std::runtime_error("initial_joints_deg starts outside the joint limits: " + outside +
+                               " (`zerog arm check` with a pose inside them suggests one that "
+                               "faces the target)");
     }
   } catch (const std::runtime_error& e) {
     throw SceneError(WhereDotted(root, key, source) + ": arm: '" +
