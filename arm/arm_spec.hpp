@@ -55,6 +55,19 @@ struct StraightLineSpec {
   double grasp_s{2.0};  // the fingers close the 8 cm stroke onto a 2 cm bar in 1 s
 };
 
+// Self-collision and the floor (arm.self_collision): every pair of arm bodies that no single
+// joint connects (links joined by fixed joints count as one body, the two fingers and the link
+// they ride on as adjacent, as URDF users expect), and every body beyond the first movable link
+// against the floor (z = 0), are kept `margin_m` apart; closer, the arm stops and the capture
+// aborts with the pair named. `exclude` adds pairs never checked, each "link_a:link_b" (link
+// names of the URDF, "base" for the base link, "finger0" and "finger1" for the fingers).
+struct SelfCollisionSpec {
+  bool enabled{true};
+  double margin_m{0.005};
+  bool floor{true};
+  std::vector<std::string> exclude;
+};
+
 struct ArmSpec {
   bool enabled{false};
   PlannerKind planner{PlannerKind::kShipped};
@@ -107,6 +120,7 @@ struct ArmSpec {
   GripperSpec gripper;
   ArmSensingSpec sensing;
   StraightLineSpec straight_line;
+  SelfCollisionSpec self_collision;
 };
 
 template <class A>
@@ -143,6 +157,14 @@ void Visit(A& a, StraightLineSpec& s) {
   a.Field("close_in_speed_m_s", s.close_in_speed_m_s, Check{0.0, 1.0, true, false});
   a.Field("dwell_s", s.dwell_s, Check::NonNegative());
   a.Field("grasp_s", s.grasp_s, Check::Positive());
+}
+
+template <class A>
+void Visit(A& a, SelfCollisionSpec& s) {
+  a.Field("enabled", s.enabled);
+  a.Field("margin_m", s.margin_m, Check::NonNegative());
+  a.Field("floor", s.floor);
+  a.Field("exclude", s.exclude);
 }
 
 template <class A>
@@ -189,6 +211,7 @@ void Visit(A& a, ArmSpec& s) {
   a.Section("gripper", s.gripper);
   a.Section("sensing", s.sensing);
   a.Section("straight_line", s.straight_line);
+  a.Section("self_collision", s.self_collision);
 }
 
 }  // namespace zerog

@@ -72,6 +72,10 @@ void CaptureLaw::Abort(double t, std::string reason) {
   Enter(t, CapturePhase::kAborted, std::move(reason));
 }
 
+void CaptureLaw::Stop(double t, std::string reason) {
+  if (phase_ != CapturePhase::kAborted) Abort(t, std::move(reason));
+}
+
 std::vector<CaptureLaw::Transition> CaptureLaw::TakeTransitions() {
   std::vector<Transition> out;
   out.swap(transitions_);

@@ -119,6 +119,9 @@ class CaptureLaw {
   void ChangePhase(double t_s, CapturePhase p, std::string note = {});
   // A note within the phase (a planner event).
   void Note(double t_s, std::string note);
+  // A stop the law did not choose (the arm about to hit itself or the floor): aborts with
+  // `reason` unless already aborted. The rig holds the joints still from then on.
+  void Stop(double t_s, std::string reason);
   // The tracked pose and the tool's error against it, for the log.
   void SetTracking(const Eigen::Isometry3d& X_des, double pos_err_m, double att_err_deg);
 

@@ -1,7 +1,9 @@
 #include "sim/arm_rig.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "robot/bullet_eigen.hpp"
@@ -47,6 +49,20 @@ void AddShapes(ContactWorld& world, int body, const std::vector<LinkShape>& shap
         world.AddSphere(body, s.size.x(), s.p_L);
         break;
     }
+  }
+}
+
+// Radius about the shape's own centre of a sphere holding it.
+double BoundingRadius(const LinkShape& s) {
+  switch (s.kind) {
+    case LinkShape::Kind::kBox:
+      return s.size.norm();
+    case LinkShape::Kind::kCylinder:
+      return std::hypot(s.size.x(), 0.5 * s.size.y());
+    case LinkShape::Kind::kSphere:
+      return s.size.x();
+    default:
+      return std::numeric_limits<double>::infinity();  // unknown extent: always checked
   }
 }
 
@@ -107,26 +123,26 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
   tuning_.null_space_gain_1_s = scene.arm.null_space_gain_1_s;
 
   const int segments = static_cast<int>(m.chain.getNrOfSegments());
-  AddShapes(world, kBase, m.base_shapes);
-  world.SetGroup(kBase, kGroup);
-  for (int i = 0; i < segments; ++i) {
-    AddShapes(world, kFirstLink + i, m.link_shapes[i]);
-    world.SetGroup(kFirstLink + i, kGroup);
-  }
-  // The palm rides on the tool frame (the last segment), the fingers are bodies of their own.
-  world.AddBox(kFirstLink + segments - 1, gripper_.PalmHalfExtents(), gripper_.PalmCentre_T());
-  for (int k = 0; k < 2; ++k) {
-    finger_[k] = kFirstLink + segments + k;
+  for (int k = 0; k < 2; ++k) finger_[k] = kFirstLink + segments + k;
+  // The arm's bodies in a contact world: the base, every link, the palm on the tool frame (the
+  // last segment) and the two fingers as bodies of their own.
+  const auto add_arm = [&](ContactWorld& w) {
+    AddShapes(w, kBase, m.base_shapes);
+    for (int i = 0; i < segments; ++i) AddShapes(w, kFirstLink + i, m.link_shapes[i]);
+    w.AddBox(kFirstLink + segments - 1, gripper_.PalmHalfExtents(), gripper_.PalmCentre_T());
     // Each finger's pad is two boxes at its edges along the bar: two contact points per pad,
-    // as far apart as the pad is wide, so the grip resists rotation about the closing axis as a
-    // pad of finite area does (one point per pad would leave a hinge there).
+    // as far apart as the pad is wide, so the grip resists rotation about the closing axis as
+    // a pad of finite area does (one point per pad would leave a hinge there).
     const Vec3 full = gripper_.FingerHalfExtents();
     const Vec3 half(0.25 * full.x(), full.y(), full.z());
-    for (double side : {-1.0, 1.0}) {
-      world.AddBox(finger_[k], half, Vec3(side * (full.x() - half.x()), 0, 0));
+    for (int k = 0; k < 2; ++k) {
+      for (double side : {-1.0, 1.0}) {
+        w.AddBox(finger_[k], half, Vec3(side * (full.x() - half.x()), 0, 0));
+      }
     }
-    world.SetGroup(finger_[k], kGroup);
-  }
+  };
+  add_arm(world);
+  for (int b = kBase; b < kFirstLink + segments + 2; ++b) world.SetGroup(b, kGroup);
   n_bodies_ = segments + 2;
   v_W_.assign(n_bodies_ + 1, Vec3::Zero());
   w_W_.assign(n_bodies_ + 1, Vec3::Zero());
@@ -135,8 +151,109 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
   law_context_ = {scene.arm, TargetOf(scene), X_WS.translation(), m.reach_m,
                   scene.arm.gripper.palm_depth_m + 0.5 * scene.arm.gripper.finger_length_m};
   planner_ = MakeCaptureLaw(law_context_);
+  if (scene.arm.self_collision.enabled) {
+    add_arm(self_world_);
+    SetUpSelfCollision(scene.arm.self_collision, m);
+  }
   UpdatePoses(0.0);
   prev_poses_ = poses_;
+}
+
+void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m) {
+  const int segments = static_cast<int>(m.chain.getNrOfSegments());
+  const int bodies = segments + 3;  // base, links, two fingers
+  // Rigid groups: links joined by fixed joints are one; a movable joint starts the next. Two
+  // bodies one joint apart or less are adjacent and never checked.
+  std::vector<int> group(bodies, 0);
+  std::vector<bool> shaped(bodies, false);
+  bound_radius_m_.assign(bodies, 0.0);
+  body_names_.assign(bodies, "base");
+  const auto bound = [&](int idx, const std::vector<LinkShape>& shapes) {
+    for (const LinkShape& sh : shapes) {
+      bound_radius_m_[idx] = std::max(bound_radius_m_[idx], sh.p_L.norm() + BoundingRadius(sh));
+      shaped[idx] = true;
+    }
+  };
+  bound(0, m.base_shapes);
+  for (int i = 0; i < segments; ++i) {
+    const KDL::Joint::JointType type = m.chain.getSegment(i).getJoint().getType();
+    const bool fixed = type == KDL::Joint::Fixed || type == KDL::Joint::None;
+    group[1 + i] = group[i] + (fixed ? 0 : 1);
+    body_names_[1 + i] = m.link_names[i];
+    bound(1 + i, m.link_shapes[i]);
+  }
+  const int tool = segments;  // index of the last segment's body
+  bound_radius_m_[tool] = std::max(
+      bound_radius_m_[tool], gripper_.PalmCentre_T().norm() + gripper_.PalmHalfExtents().norm());
+  shaped[tool] = true;
+  for (int k = 0; k < 2; ++k) {
+    const int idx = segments + 1 + k;
+    group[idx] = group[tool] + 1;
+    body_names_[idx] = "finger" + std::to_string(k);
+    bound_radius_m_[idx] = gripper_.FingerHalfExtents().norm() * 2.0;
+    shaped[idx] = true;
+  }
+  const auto excluded = [&](int a, int b) {
+    for (const std::string& e : spec.exclude) {
+      const auto colon = e.find(':');
+      const std::string x = e.substr(0, colon), y = e.substr(colon + 1);
+      if ((x == body_names_[a] && y == body_names_[b]) ||
+          (x == body_names_[b] && y == body_names_[a]))
+        return true;
+    }
+    return false;
+  };
+  for (int a = 0; a < bodies; ++a) {
+    for (int b = a + 1; b < bodies; ++b) {
+      if (!shaped[a] || !shaped[b] || std::abs(group[a] - group[b]) <= 1 || excluded(a, b))
+        continue;
+      self_pairs_.push_back({kBase + a, kBase + b});
+    }
+  }
+  if (spec.floor) {
+    self_world_.AddBox(kFloor, Vec3(1e3, 1e3, 0.5), Vec3(0, 0, -0.5));
+    for (int a = 0; a < bodies; ++a) {
+      if (shaped[a] && group[a] >= 2) self_pairs_.push_back({kBase + a, kFloor});
+    }
+  }
+  self_margin_m_ = spec.margin_m;
+}
+
+ArmRig::Clearance ArmRig::ClosestCheckedPair() const {
+  Clearance best;
+  best.distance_m = std::numeric_limits<double>::infinity();
+  for (const BodyPose& b : poses_) {
+    self_world_.SetBodyPose(b.body, b.X_W.translation(), Quat(b.X_W.linear()));
+  }
+  for (const auto& [a, b] : self_pairs_) {
+    const Vec3& pa = poses_[static_cast<std::size_t>(a - kBase)].X_W.translation();
+    const double ra = bound_radius_m_[static_cast<std::size_t>(a - kBase)];
+    // Bounding spheres apart by more than the margin: the pair cannot be closer.
+    if (b == kFloor) {
+      if (pa.z() - ra > self_margin_m_ && pa.z() - ra > best.distance_m) continue;
+    } else {
+      const Vec3& pb = poses_[static_cast<std::size_t>(b - kBase)].X_W.translation();
+      const double gap =
+          (pa - pb).norm() - ra - bound_radius_m_[static_cast<std::size_t>(b - kBase)];
+      if (gap > self_margin_m_ && gap > best.distance_m) continue;
+    }
+    const double d = self_world_.Distance(a, b);
+    if (d < best.distance_m) {
+      best.distance_m = d;
+      best.a = body_names_[static_cast<std::size_t>(a - kBase)];
+      best.b = b == kFloor ? "floor" : body_names_[static_cast<std::size_t>(b - kBase)];
+    }
+  }
+  return best;
+}
+
+std::vector<std::pair<std::string, std::string>> ArmRig::CheckedPairs() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [a, b] : self_pairs_) {
+    out.push_back({body_names_[static_cast<std::size_t>(a - kBase)],
+                   b == kFloor ? "floor" : body_names_[static_cast<std::size_t>(b - kBase)]});
+  }
+  return out;
 }
 
 ArmRig::~ArmRig() = default;
@@ -186,6 +303,20 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
     const RateResult r =
         ResolvedRate(kin_->JacobianAt(q_), V_B, q_, qd_, dt_ctrl, limits_, tuning_);
     qd_ = r.qd;
+    // The arm about to hit itself or the floor stops, whatever the law commands, and the
+    // capture aborts with the pair named. Checked at the pose the rates start from.
+    if (safety_stop_.empty() && !self_pairs_.empty()) {
+      const Clearance c = ClosestCheckedPair();
+      if (c.distance_m < self_margin_m_) {
+        safety_stop_ = (c.b == "floor" ? "floor contact imminent: " + c.a
+                                       : "self-collision imminent: " + c.a + " and " + c.b) +
+                       " " + FormatNumber(c.distance_m, 3) +
+                       " m apart (arm.self_collision.margin_m " + FormatNumber(self_margin_m_, 3) +
+                       " m)";
+        planner_->Stop(t, safety_stop_);
+      }
+    }
+    if (!safety_stop_.empty()) qd_.setZero();
     sigma_min_ = r.min_singular_value;
     rate_scale_ = r.scale;
     if (sigma_min_ < tuning_.singular_value_threshold) singular_time_s_ += dt_ctrl;

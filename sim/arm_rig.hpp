@@ -11,6 +11,8 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "arm/capture_law.hpp"
@@ -92,8 +94,22 @@ class ArmRig {
   // no planning, no velocities).
   void SetConfiguration(const Eigen::VectorXd& q, double opening_m);
 
+  // Self-collision and floor (arm.self_collision). The closest pair of arm bodies that are
+  // checked, at the present pose: their names and distance (m; ≤ 0 when they overlap); the
+  // floor is named "floor". Empty names: nothing is checked.
+  struct Clearance {
+    std::string a, b;
+    double distance_m{0.0};
+  };
+  Clearance ClosestCheckedPair() const;
+  // The pairs that are checked (names), for tests and `zerog arm check`.
+  std::vector<std::pair<std::string, std::string>> CheckedPairs() const;
+  // Why the arm stopped on its own (a pair closer than the margin), or empty.
+  const std::string& safety_stop() const { return safety_stop_; }
+
  private:
   void UpdatePoses(double dt_s);
+  void SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& model);
 
   std::unique_ptr<ArmKinematics> kin_;
   Eigen::Isometry3d X_WB_;
@@ -118,6 +134,16 @@ class ArmRig {
   double sigma_min_{1.0}, rate_scale_{1.0}, singular_time_s_{0.0};
   std::vector<Eigen::Isometry3d> X_BL_;
   std::vector<BodyPose> poses_, prev_poses_;
+  // Self-collision: the arm's shapes again in a world of their own (body ids as in the contact
+  // world, the floor as kFloor), the pairs checked, each body's name and bounding radius about
+  // its frame's origin (a pair whose spheres are apart by more than the margin is skipped).
+  static constexpr int kFloor = 1;
+  mutable ContactWorld self_world_;
+  std::vector<std::pair<int, int>> self_pairs_;
+  std::vector<std::string> body_names_;  // by body − kBase
+  std::vector<double> bound_radius_m_;   // by body − kBase
+  double self_margin_m_{0.0};
+  std::string safety_stop_;
   std::vector<Vec3> v_W_, w_W_;  // per body (index: body − kBase)
 };
 

@@ -1,5 +1,6 @@
 #include "sim/scene/scene.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -83,6 +84,22 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
       throw std::runtime_error("initial_joints_deg starts outside the joint limits: " + outside +
                                " (`zerog arm check` with a pose inside them suggests one that "
                                "faces the target)");
+    }
+    key = "arm.self_collision.exclude";
+    for (const std::string& pair : arm.self_collision.exclude) {
+      const auto colon = pair.find(':');
+      const auto known = [&](const std::string& name) {
+        return name == "base" || name == "finger0" || name == "finger1" ||
+               std::find(model.link_names.begin(), model.link_names.end(), name) !=
+                   model.link_names.end();
+      };
+      if (colon == std::string::npos || !known(pair.substr(0, colon)) ||
+          !known(pair.substr(colon + 1))) {
+        std::string names = "base, finger0, finger1";
+        for (const std::string& l : model.link_names) names += ", " + l;
+        throw std::runtime_error("self_collision.exclude: '" + pair +
+                                 "' is not 'link_a:link_b' of the arm's bodies (" + names + ")");
+      }
     }
   } catch (const std::runtime_error& e) {
     throw SceneError(WhereDotted(root, key, source) + ": arm: '" +
