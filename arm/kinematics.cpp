@@ -1,6 +1,5 @@
 #include "arm/kinematics.hpp"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -58,7 +57,9 @@ ArmKinematics::ArmKinematics(ArmModel model)
     : model_(std::move(model)),
       fk_(std::make_unique<KDL::ChainFkSolverPos_recursive>(model_.chain)),
       jac_(std::make_unique<KDL::ChainJntToJacSolver>(model_.chain)),
-      ik_(std::make_unique<KDL::ChainIkSolverPos_LMA>(model_.chain, 1e-12, 500, 1e-15)) {}
+      ik_(std::make_unique<KDL::ChainIkSolverPos_LMA>(model_.chain, 1e-12, 500, 1e-15)),
+      q_kdl_(std::make_unique<KDL::JntArray>(model_.chain.getNrOfJoints())),
+      J_kdl_(std::make_unique<KDL::Jacobian>(model_.chain.getNrOfJoints())) {}
 
 ArmKinematics::~ArmKinematics() = default;
 
@@ -85,6 +86,12 @@ Jacobian ArmKinematics::JacobianAt(const Eigen::VectorXd& q) const {
   KDL::Jacobian J(model_.chain.getNrOfJoints());
   jac_->JntToJac(ToJnt(q), J);
   return J.data;
+}
+
+void ArmKinematics::JacobianAt(const Eigen::VectorXd& q, Jacobian& J) const {
+  q_kdl_->data = q;  // same size: no allocation
+  jac_->JntToJac(*q_kdl_, *J_kdl_);
+  J = J_kdl_->data;
 }
 
 ArmKinematics::IkResult ArmKinematics::Inverse(const Eigen::Isometry3d& X_B_T,
@@ -125,39 +132,77 @@ ArmKinematics::IkResult ArmKinematics::Inverse(const Eigen::Isometry3d& X_B_T,
 RateResult ResolvedRate(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_prev, double dt, const RateLimits& lim,
                         const RateTuning& tune) {
-  const int n = static_cast<int>(q.size());
+  RateSolver solver(static_cast<int>(q.size()));
   RateResult r;
+  solver.Solve(J, V, q, qd_prev, dt, lim, tune, r);
+  return r;
+}
+
+RateSolver::RateSolver(int n)
+    : G_(std::min(6, n), std::min(6, n)),
+      eigen_(std::min(6, n)),
+      ldlt_(std::min(6, n)),
+      y_(std::min(6, n)),
+      qd_(n),
+      pull_(n),
+      lo_(n),
+      hi_(n),
+      target_(n) {}
+
+void RateSolver::Solve(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& qd_prev, double dt, const RateLimits& lim,
+                       const RateTuning& tune, RateResult& r) {
+  const int n = static_cast<int>(q.size());
   // Damped least squares, damping only where the smallest singular value drops below the
-  // threshold (Maciejewski–Klein style): exact pseudo-inverse elsewhere.
-  const Eigen::JacobiSVD<Jacobian> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& sigma = svd.singularValues();
-  r.min_singular_value = sigma(sigma.size() - 1);
+  // threshold (Maciejewski–Klein style): exact pseudo-inverse elsewhere. Through the normal
+  // matrix of the smaller side (J Jᵀ, 6×6, for an arm of 6 joints or more; Jᵀ J below): its
+  // smallest eigenvalue is σ_min², and with J = U Σ Vᵀ the damped pseudo-inverse
+  // V diag(σ / (σ² + λ²)) Uᵀ is Jᵀ (J Jᵀ + λ² I)⁻¹ = (Jᵀ J + λ² I)⁻¹ Jᵀ, one LDLT of the damped
+  // normal matrix. Both are 6×6 at most: a fraction of a 6×7 Jacobi SVD with U and V.
+  const bool wide = n >= 6;
+  if (wide) {
+    G_.noalias() = J * J.transpose();
+  } else {
+    G_.noalias() = J.transpose() * J;
+  }
+  eigen_.compute(G_, Eigen::EigenvaluesOnly);
+  r.min_singular_value = std::sqrt(std::max(0.0, eigen_.eigenvalues()(0)));
   const double eps = tune.singular_value_threshold;
   const double ratio = r.min_singular_value / eps;
   const double lambda2 = r.min_singular_value < eps
                              ? (1.0 - ratio * ratio) * tune.max_damping * tune.max_damping
                              : 0.0;
-  Eigen::VectorXd inv(sigma.size());
-  for (int i = 0; i < sigma.size(); ++i) {
-    const double s = sigma(i);
-    inv(i) = (s * s + lambda2) > 1e-18 ? s / (s * s + lambda2) : 0.0;
-  }
-  const Eigen::MatrixXd J_pinv = svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
-  Eigen::VectorXd qd = J_pinv * V;
-  // Redundancy: pull toward the middle of each finite range, inside the null space of J.
-  Eigen::VectorXd pull = Eigen::VectorXd::Zero(n);
+  // G + λ² I is positive definite but where J loses rank with no damping (max_damping 0):
+  // LDLT's zero pivots then drop that direction, as the SVD's zero singular values did.
+  G_.diagonal().array() += lambda2;
+  ldlt_.compute(G_);
+  Eigen::VectorXd& qd = qd_;
+  // Redundancy: pull toward the middle of each finite range, inside the null space of J:
+  // (I − J⁺ J) pull.
+  pull_.setZero();
   for (int i = 0; i < n; ++i) {
     const double range = lim.q_max[i] - lim.q_min[i];
     if (range < 100.0) {
-      pull[i] = tune.null_space_gain_1_s * (0.5 * (lim.q_max[i] + lim.q_min[i]) - q[i]);
+      pull_[i] = tune.null_space_gain_1_s * (0.5 * (lim.q_max[i] + lim.q_min[i]) - q[i]);
     }
   }
-  const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(n, n) - J_pinv * J;
-  qd += N * pull;
+  if (wide) {
+    // qd = Jᵀ G⁻¹ (V − J pull) + pull
+    task_.noalias() = V - J * pull_;
+    y_ = ldlt_.solve(task_);
+    qd = pull_;
+    qd.noalias() += J.transpose() * y_;
+  } else {
+    // qd = G⁻¹ Jᵀ V + (pull − G⁻¹ Jᵀ J pull) = G⁻¹ Jᵀ (V − J pull) + pull
+    task_.noalias() = V - J * pull_;
+    y_.noalias() = J.transpose() * task_;
+    qd = pull_;
+    qd += ldlt_.solve(y_);
+  }
 
   // Velocity and position limits (braking distance at the acceleration limit) bound each joint
   // in an interval around zero; the whole vector is scaled to fit, keeping its direction.
-  Eigen::VectorXd lo(n), hi(n);
+  Eigen::VectorXd &lo = lo_, &hi = hi_;
   for (int i = 0; i < n; ++i) {
     const double a = lim.qdd_max[i];
     const double up = std::max(0.0, lim.q_max[i] - q[i]);
@@ -171,20 +216,20 @@ RateResult ResolvedRate(const Jacobian& J, const Vec6& V, const Eigen::VectorXd&
     if (qd[i] < lo[i]) s = std::min(s, lo[i] / qd[i]);
   }
   s = std::max(0.0, s);
-  Eigen::VectorXd target = s * qd;
+  target_ = s * qd;
   // Acceleration limit: move from the previous rates toward the target along a straight line in
   // joint-rate space, as far as every joint's acceleration allows.
   double t = 1.0;
   for (int i = 0; i < n; ++i) {
-    const double change = std::abs(target[i] - qd_prev[i]);
+    const double change = std::abs(target_[i] - qd_prev[i]);
     const double allowed = lim.qdd_max[i] * dt;
     if (change > allowed) t = std::min(t, allowed / change);
   }
-  r.qd = qd_prev + t * (target - qd_prev);
+  r.qd.resize(n);
+  r.qd = qd_prev + t * (target_ - qd_prev);
   for (int i = 0; i < n; ++i)
     r.qd[i] = std::clamp(r.qd[i], std::min(lo[i], 0.0), std::max(hi[i], 0.0));
   r.scale = s * t;
-  return r;
 }
 
 }  // namespace zerog

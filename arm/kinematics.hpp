@@ -11,7 +11,9 @@
 // direction of the commanded tool twist.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <memory>
 #include <vector>
@@ -20,6 +22,8 @@
 #include "core/random.hpp"
 
 namespace KDL {
+class Jacobian;
+class JntArray;
 class ChainFkSolverPos_recursive;
 class ChainJntToJacSolver;
 class ChainIkSolverPos_LMA;
@@ -46,6 +50,8 @@ class ArmKinematics {
   void LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_B_L) const;
   // Geometric Jacobian of the tool origin, base frame: [v; ω] = J q̇.
   Jacobian JacobianAt(const Eigen::VectorXd& q) const;
+  // The same into J (resized only when its size differs): no allocation once J has its size.
+  void JacobianAt(const Eigen::VectorXd& q, Jacobian& J) const;
 
   struct IkResult {
     bool ok{false};
@@ -64,6 +70,9 @@ class ArmKinematics {
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
   std::unique_ptr<KDL::ChainJntToJacSolver> jac_;
   std::unique_ptr<KDL::ChainIkSolverPos_LMA> ik_;
+  // KDL's joint and Jacobian storage for JacobianAt, sized once.
+  std::unique_ptr<KDL::JntArray> q_kdl_;
+  std::unique_ptr<KDL::Jacobian> J_kdl_;
 };
 
 // Limits and tuning of one resolved-rate step.
@@ -85,6 +94,29 @@ struct RateResult {
 RateResult ResolvedRate(const Jacobian& J, const Vec6& V_B, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_prev, double dt_s, const RateLimits& limits,
                         const RateTuning& tuning);
+
+// ResolvedRate with its working storage kept for an arm of `dof` joints, so that a control tick
+// allocates nothing. Damped least squares through the 6×6 normal matrix (an LDLT of J Jᵀ + λ² I),
+// σ_min from its eigenvalues: no SVD.
+class RateSolver {
+ public:
+  explicit RateSolver(int dof);
+  // ResolvedRate(J, V_B, q, qd_prev, dt_s, limits, tuning) into `out` (out.qd sized once).
+  void Solve(const Jacobian& J, const Vec6& V_B, const Eigen::VectorXd& q,
+             const Eigen::VectorXd& qd_prev, double dt_s, const RateLimits& limits,
+             const RateTuning& tuning, RateResult& out);
+
+ private:
+  // At most 6×6 (the smaller side of J), on the stack.
+  using Normal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+  Normal G_;
+  Eigen::SelfAdjointEigenSolver<Normal> eigen_;
+  Eigen::LDLT<Normal> ldlt_;
+  Vec6 task_;
+  Small y_;
+  Eigen::VectorXd qd_, pull_, lo_, hi_, target_;
+};
 
 // Rotation vector taking R_from to R_to, in the frame both are expressed in:
 // R_to = exp([e]×) R_from.

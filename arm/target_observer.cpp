@@ -5,7 +5,16 @@
 namespace zerog {
 
 TargetObserver::TargetObserver(const ArmSensingSpec& spec, bool noisy, std::uint64_t seed)
-    : spec_(spec), noisy_(noisy), rng_(seed, 0xA51) {}
+    : spec_(spec), noisy_(noisy), rng_(seed, 0xA51) {
+  // One sample per 1 / rate_hz: at most latency_s · rate_hz + 1 in flight and window_s · rate_hz
+  // + 1 in the window (both at most 1e5 + 1 by the scene's checks); one more for round-off.
+  const auto samples = [&](double s) {
+    return static_cast<std::size_t>(std::ceil(s * spec_.rate_hz)) + 2;
+  };
+  pending_.reserve(samples(spec_.latency_s));
+  window_.reserve(samples(spec_.window_s));
+  r_.reserve(samples(spec_.window_s));
+}
 
 void TargetObserver::Sense(double t, const Vec3& p_W, const Mat3& R_WF) {
   // Sample instants on a fixed grid (k / rate); the small epsilon keeps the grid exact in
@@ -43,9 +52,10 @@ FixtureEstimate TargetObserver::Estimate(double t) const {
   const double n = static_cast<double>(window_.size());
   double tm = 0.0;
   Vec3 pm = Vec3::Zero(), rm = Vec3::Zero();
-  std::vector<Vec3> r;
-  r.reserve(window_.size());
-  for (const Sample& s : window_) {
+  std::vector<Vec3>& r = r_;
+  r.clear();
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    const Sample& s = window_[i];
     const Eigen::AngleAxisd aa(s.q_WF * newest.q_WF.conjugate());
     r.push_back(aa.angle() * aa.axis());
     tm += s.t_s;

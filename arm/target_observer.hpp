@@ -4,11 +4,11 @@
 // window; the residual error of that model at 5°/s over 0.4 s is below 0.01°).
 #pragma once
 
-#include <deque>
 #include <vector>
 
 #include "arm/arm_spec.hpp"
 #include "core/random.hpp"
+#include "core/ring_buffer.hpp"
 #include "core/rotation.hpp"
 
 namespace zerog {
@@ -42,8 +42,11 @@ class TargetObserver {
   bool noisy_;
   Rng rng_;
   double next_sample_s_{0.0};
-  std::deque<Sample> pending_;  // taken, not yet delivered (latency)
-  std::deque<Sample> window_;   // delivered, within window_s of the newest
+  // Both reserved for the samples they can hold (latency and window at the sampling rate), so
+  // a step allocates nothing.
+  RingBuffer<Sample> pending_;   // taken, not yet delivered (latency)
+  RingBuffer<Sample> window_;    // delivered, within window_s of the newest
+  mutable std::vector<Vec3> r_;  // Estimate's rotation vectors, one per window sample
 };
 
 }  // namespace zerog

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/arm_rig.hpp"
@@ -75,9 +76,9 @@ class Actors {
 
   // Whether the emulator is inside its envelope (the arm may abort on a violation), and which
   // limit it left; set before Step.
-  void SetEnvelope(bool ok, const std::string& what) {
+  void SetEnvelope(bool ok, std::string_view what) {
     feedback_.envelope_ok = ok;
-    feedback_.envelope_what = what;
+    feedback_.envelope_what.assign(what);  // in place: no allocation once it has the length
   }
   // Advances the probe or the arm to time t (the arm's planner on the last step's feedback)
   // and puts their poses into the contact world. X_WF: the true fixture pose.

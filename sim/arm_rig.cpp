@@ -86,6 +86,7 @@ CaptureTarget TargetOf(const SceneSpec& scene) {
 ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
     : kin_(std::make_unique<ArmKinematics>(LoadModel(scene.arm))),
       X_WB_(FromArrays(scene.arm.base_position_m, scene.arm.base_rpy_deg)),
+      rate_solver_(kin_->dof()),
       gripper_(scene.arm.gripper),
       observer_(scene.arm.sensing, scene.sensors.enabled, scene.seed),
       enclosure_(gripper_, scene.drone.fixture.length_m),
@@ -128,6 +129,8 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
     world.SetGroup(finger_[k], kGroup);
   }
   n_bodies_ = segments + 2;
+  poses_.reserve(n_bodies_ + 1);
+  prev_poses_.reserve(n_bodies_ + 1);
   v_W_.assign(n_bodies_ + 1, Vec3::Zero());
   w_W_.assign(n_bodies_ + 1, Vec3::Zero());
 
@@ -170,7 +173,8 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
   observer_.Sense(t, X_WF.translation(), X_WF.linear());
   if (ticks_++ % control_every_ == 0) {
     estimate_ = observer_.Estimate(t);
-    PlannerInputs in = fb;
+    PlannerInputs& in = inputs_;
+    in = fb;
     in.t_s = t;
     in.fixture = estimate_;
     in.X_WT = X_WT_;
@@ -183,8 +187,9 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
     V_B.head<3>() = X_WB_.linear().transpose() * V_cmd_.head<3>();
     V_B.tail<3>() = X_WB_.linear().transpose() * V_cmd_.tail<3>();
     const double dt_ctrl = control_every_ * dt;
-    const RateResult r =
-        ResolvedRate(kin_->JacobianAt(q_), V_B, q_, qd_, dt_ctrl, limits_, tuning_);
+    kin_->JacobianAt(q_, J_);
+    rate_solver_.Solve(J_, V_B, q_, qd_, dt_ctrl, limits_, tuning_, rate_);
+    const RateResult& r = rate_;
     qd_ = r.qd;
     sigma_min_ = r.min_singular_value;
     rate_scale_ = r.scale;

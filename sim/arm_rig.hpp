@@ -99,6 +99,12 @@ class ArmRig {
   Eigen::VectorXd q_, qd_;
   RateLimits limits_;
   RateTuning tuning_;
+  // The control tick's storage, sized once: the Jacobian, the solver, its result, the law's
+  // inputs (a copy per tick would allocate its strings).
+  Jacobian J_;
+  RateSolver rate_solver_;
+  RateResult rate_;
+  PlannerInputs inputs_;
   Gripper gripper_;
   TargetObserver observer_;
   CaptureLawContext law_context_;

@@ -7,6 +7,7 @@ namespace zerog {
 
 CageContacts::CageContacts(const SceneSpec& scene)
     : spec_(scene.contact), dt_s_(scene.physics.dt_s) {
+  points_.reserve(64);  // a held grasp's contact points: no allocation in the step
   world_.AddSphere(kCage, scene.drone.airframe.cage_radius_m);
   world_.SetGroup(kCage, kTargetGroup);
   const FixtureSpec& f = scene.drone.fixture;

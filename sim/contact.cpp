@@ -22,7 +22,13 @@ struct ContactWorld::Shape {
   std::unique_ptr<fcl::CollisionObject<double>> object;
 };
 
-ContactWorld::ContactWorld() = default;
+// The narrowphase's request and result, kept: a result's contact vector keeps its capacity.
+struct ContactWorld::Query {
+  fcl::CollisionRequest<double> request{4, true};
+  fcl::CollisionResult<double> result;
+};
+
+ContactWorld::ContactWorld() : query_(std::make_unique<Query>()) { contacts_.reserve(64); }
 ContactWorld::~ContactWorld() = default;
 
 int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
@@ -117,9 +123,9 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
   auto narrow = [&](const Shape* s1, const Shape* s2) {
     fcl::CollisionObject<double>* o1 = s1->object.get();
     fcl::CollisionObject<double>* o2 = s2->object.get();
-    fcl::CollisionRequest<double> request(4, true);
-    fcl::CollisionResult<double> result;
-    fcl::collide(o1, o2, request, result);
+    fcl::CollisionResult<double>& result = query_->result;
+    result.clear();
+    fcl::collide(o1, o2, query_->request, result);
     for (std::size_t i = 0; i < result.numContacts(); ++i) {
       const fcl::Contact<double>& c = result.getContact(i);
       // The normal points from c.o1 to c.o2, and the broadphase may hand the pair over in

@@ -114,12 +114,14 @@ class ContactWorld {
 
  private:
   struct Shape;
+  struct Query;
   int Add(int body, std::unique_ptr<Shape> shape);
   int GroupOf(int body) const;
   std::vector<int> group_;  // by body id; -1: the body's own
   std::vector<std::unique_ptr<Shape>> shapes_;
   std::vector<std::vector<Shape*>> by_body_;  // shapes of each body id
-  std::vector<ContactPoint> contacts_;
+  std::vector<ContactPoint> contacts_;        // reserved: no allocation while a capture is held
+  std::unique_ptr<Query> query_;
 };
 
 // The force on body b at one contact (equal and opposite on a), from the relative velocity of
@@ -148,6 +150,7 @@ Vec3 ImplicitDampingVelocity(const ContactSpec& spec, const ContactPoint& c, con
 // contact lasts. A contact is known by its pair of bodies and its rank among that pair's points.
 class FrictionAnchors {
  public:
+  FrictionAnchors() { anchors_.reserve(64); }  // a held grasp's points: no allocation
   // The force on body b at contact c (rank `rank` of its pair), for bodies at poses X_a, X_b
   // whose material points at the contact move with v_a, v_b. Creates, keeps or slides the
   // anchor; a contact without normal force lets go of it. `rank` tells apart the points of one

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "core/number_text.hpp"
 #include "sim/file_io.hpp"
 
 namespace zerog {
@@ -43,6 +44,8 @@ RunWriter::~RunWriter() {
 void RunWriter::WriteSceneEcho(const std::string& yaml) { WriteText(dir_ / "scene.yaml", yaml); }
 
 void RunWriter::WriteHeader(const std::vector<std::string>& columns) {
+  // A row's longest text: no allocation while the run writes its rows.
+  line_.reserve(columns.size() * (kNumberTextMax + 1));
   for (std::size_t i = 0; i < columns.size(); ++i) {
     std::fputs(columns[i].c_str(), csv_);
     std::fputc(i + 1 < columns.size() ? ',' : '\n', csv_);
@@ -50,11 +53,10 @@ void RunWriter::WriteHeader(const std::vector<std::string>& columns) {
 }
 
 void RunWriter::WriteRow(const double* values, std::size_t n) {
+  // Each value in the shortest text that reads back as the same double (core/number_text.hpp).
   line_.clear();
-  char buf[32];
   for (std::size_t i = 0; i < n; ++i) {
-    const int len = std::snprintf(buf, sizeof(buf), "%.10g", values[i]);
-    line_.append(buf, static_cast<std::size_t>(len));
+    AppendNumberText(line_, values[i]);
     line_.push_back(i + 1 < n ? ',' : '\n');
   }
   // Checked as it goes (a full disk stops the run at once, not at its end).
@@ -64,8 +66,14 @@ void RunWriter::WriteRow(const double* values, std::size_t n) {
 }
 
 void RunWriter::WriteContact(double t, const double p[3], const double f[3]) {
-  std::fprintf(contacts_, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, p[0], p[1], p[2], f[0],
-               f[1], f[2]);
+  const double v[7] = {t, p[0], p[1], p[2], f[0], f[1], f[2]};
+  char line[7 * (kNumberTextMax + 1)];
+  char* end = line;
+  for (int i = 0; i < 7; ++i) {
+    end = NumberText(end, v[i]);
+    *end++ = i + 1 < 7 ? ',' : '\n';
+  }
+  std::fwrite(line, 1, static_cast<std::size_t>(end - line), contacts_);
 }
 
 void RunWriter::WriteEvent(const Json& event) {

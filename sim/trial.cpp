@@ -116,7 +116,8 @@ void Trial::StepActorsAndContact(double t, const DroneState& s) {
   const Quat q_WC(s.R_WC());
   Actors& actors = contacts_.actors();
   const EnvelopeViolation* active = emulator_.active_violation();
-  actors.SetEnvelope(active == nullptr, active ? active->what : std::string());
+  actors.SetEnvelope(active == nullptr,
+                     active ? std::string_view(active->what) : std::string_view());
   actors.Step(t, dt_s_, contacts_.X_WF(s.p_W, q_WC));
   contacts_.Compute(s.p_W, q_WC, s.v_W, s.w_cage_W(),
                     [this, &s] { return drone_->CageMobility(s); });

@@ -50,6 +50,7 @@ TrialBase::TrialBase(const SceneSpec& scene, RunMode mode,
       writer_(MakeWriter(scene, out_dir)),
       recorder_(writer_.get()),
       contacts_(scene) {
+  cage_log_.reserve(static_cast<std::size_t>(total_steps_ / log_every_) + 2);
   wall_start_ = std::chrono::steady_clock::now();
 }
 

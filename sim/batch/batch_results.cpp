@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/number_text.hpp"
 #include "sim/batch/batch.hpp"
 #include "sim/batch/batch_files.hpp"
 #include "sim/outcome.hpp"
@@ -195,11 +196,7 @@ void FinalizeBatch(const fs::path& dir) {
   auto cell = [](const Json& v) -> std::string {
     if (v.is_null()) return "";
     if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-    if (v.is_number_float()) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
-      return buf;
-    }
+    if (v.is_number_float()) return NumberText(v.get<double>());
     if (v.is_number()) return v.dump();
     std::string s = v.is_string() ? v.get<std::string>() : v.dump();
     std::string q = "\"";

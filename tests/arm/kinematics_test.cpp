@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 
 namespace zerog {
@@ -208,6 +209,76 @@ TEST(ResolvedRate, BrakesBeforeAJointLimit) {
   tune.null_space_gain_1_s = 0.0;
   const RateResult r = ResolvedRate(J, V, q, Eigen::VectorXd::Zero(7), 0.004, Limits(), tune);
   EXPECT_LE(q[0] + r.qd[0] * 0.004, m.q_max_rad[0] + 1e-12);
+}
+
+// The solve through an LDLT of the damped normal matrix against the damped pseudo-inverse of a
+// full SVD, V diag(σ / (σ² + λ²)) Uᵀ, with the same damping law and the same null-space pull,
+// on random joints and near-singular ones: the elbow straightened to within 1e-2 … 0 rad (the
+// boom pitches aligned) and the wrist aligned (wrist yaw at 0) on top. Limits far away, so the
+// rates are the unlimited solve.
+// Tolerances: both are backward stable, so each result carries an error of about the condition
+// number of its damped matrix times the unit round-off. With damping rising as σ_min falls below
+// the threshold ε, σ² + λ² ≥ min(ε², λ_max²) = 0.0025 at the defaults (and 4e-4 for the lighter
+// damping tried below), and ‖J‖² ≤ 4 for this arm's reach, so κ ≤ 1e4 and the rates agree to
+// about 1e4 · 2.2e-16 ≈ 2e-12 relative: 1e-10 leaves a margin of 50. σ_min² is an eigenvalue of
+// J Jᵀ, exact to ε_mach ‖J‖² ≈ 1e-15 in absolute terms (σ_min itself to √1e-15 ≈ 3e-8 at an
+// exact singularity, where the damping depends only on σ_min², through (σ_min/ε)²).
+TEST(ResolvedRate, LdltSolveMatchesTheSvdSolveNearAndAwayFromSingularities) {
+  Rng rng(4242);
+  RateLimits lim = Limits();
+  lim.q_min = Eigen::VectorXd::Constant(7, -1e3);  // beyond the 100 rad "finite range": no pull
+  lim.q_max = Eigen::VectorXd::Constant(7, 1e3);
+  lim.qd_max = Eigen::VectorXd::Constant(7, 1e9);
+  lim.qdd_max = Eigen::VectorXd::Constant(7, 1e12);
+  RateLimits pulled = Limits();  // the arm's ranges: the null-space pull acts
+  pulled.qd_max = lim.qd_max;
+  pulled.qdd_max = lim.qdd_max;
+  int near_singular = 0;
+  double worst_rate = 0.0, worst_sigma2 = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    Eigen::VectorXd q = RandomJoints(rng);
+    if (k % 4 != 0) q[3] = std::pow(10.0, -2.0 * (k % 4)) * (k % 8 < 4 ? 1 : -1);  // elbow
+    if (k % 8 == 5) q[3] = 0.0;
+    if (k % 16 >= 8) q[5] = 0.0;  // wrist yaw: roll axes aligned
+    const Jacobian J = Arm().JacobianAt(q);
+    Vec6 V;
+    for (int i = 0; i < 6; ++i) V[i] = rng.Uniform() - 0.5;
+    for (const RateLimits* l : {&lim, &pulled}) {
+      for (double max_damping : {0.05, 0.02}) {
+        RateTuning tune;
+        tune.max_damping = max_damping;
+        const RateResult r = ResolvedRate(J, V, q, Eigen::VectorXd::Zero(7), 1e-3, *l, tune);
+        // The reference: the SVD's damped pseudo-inverse, the same damping law.
+        const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+        const Eigen::VectorXd sigma = svd.singularValues();
+        const double s_min = sigma(sigma.size() - 1);
+        const double eps = tune.singular_value_threshold;
+        const double lambda2 =
+            s_min < eps ? (1.0 - (s_min / eps) * (s_min / eps)) * max_damping * max_damping : 0.0;
+        Eigen::VectorXd inv(sigma.size());
+        for (int i = 0; i < sigma.size(); ++i) inv[i] = sigma[i] / (sigma[i] * sigma[i] + lambda2);
+        const Eigen::MatrixXd Jp = svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+        Eigen::VectorXd pull = Eigen::VectorXd::Zero(7);
+        for (int i = 0; i < 7; ++i) {
+          if (l->q_max[i] - l->q_min[i] < 100.0) {
+            pull[i] = tune.null_space_gain_1_s * (0.5 * (l->q_max[i] + l->q_min[i]) - q[i]);
+          }
+        }
+        const Eigen::VectorXd want = Jp * V + (Eigen::MatrixXd::Identity(7, 7) - Jp * J) * pull;
+        const double err = (r.qd - want).norm() / std::max(1.0, want.norm());
+        const double err_s2 = std::abs(r.min_singular_value * r.min_singular_value - s_min * s_min);
+        worst_rate = std::max(worst_rate, err);
+        worst_sigma2 = std::max(worst_sigma2, err_s2);
+        EXPECT_LT(err, 1e-10) << "k " << k << ", sigma_min " << s_min;
+        EXPECT_LT(err_s2, 1e-14 * std::max(1.0, sigma(0) * sigma(0))) << "k " << k;
+        EXPECT_DOUBLE_EQ(r.scale, 1.0);
+        near_singular += (l == &lim && max_damping == 0.05 && s_min < eps) ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(near_singular, 100) << "the damped branch must be exercised";
+  RecordProperty("worst_relative_rate_error", std::to_string(worst_rate));
+  RecordProperty("worst_sigma_min_squared_error", std::to_string(worst_sigma2));
 }
 
 }  // namespace

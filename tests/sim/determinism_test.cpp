@@ -29,7 +29,7 @@ std::string Read(const std::filesystem::path& p) {
   return s.str();
 }
 
-constexpr std::uint64_t kGolden = 13610132885097225161ULL;
+constexpr std::uint64_t kGolden = 11344258076858550399ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden";
@@ -46,7 +46,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
 
 // The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
 // same figures again when that trial runs inside a two-job batch.
-constexpr std::uint64_t kGoldenCapture = 9353871621555752098ULL;
+constexpr std::uint64_t kGoldenCapture = 6946116912583930853ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";

@@ -10,9 +10,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
 
+#include "core/number_text.hpp"
 #include "sim/run.hpp"
+#include "sim/run_writer.hpp"
 #include "test_util.hpp"
 
 namespace zerog {
@@ -87,6 +96,67 @@ TEST(OutputFolder, AtomicWritesLeaveTheOldFileOrTheNew) {
   EXPECT_EQ(line, "new");
   EXPECT_FALSE(fs::exists(d / "a.json.tmp"));
   EXPECT_THROW(WriteFileAtomic(d / "no_such_folder" / "b.json", "x"), std::runtime_error);
+}
+
+// The numbers of timeseries.csv and contacts.csv read back as the doubles written, bit for bit
+// (strtod, as the plots' numpy and the replay read them), in the shortest form that does: no
+// longer than %.17g, and as short as %.10g wherever that already round-trips. Random bit
+// patterns cover every exponent, subnormals included; the specials read back as themselves.
+TEST(OutputNumbers, TimeseriesAndContactsRoundTripExactlyInTheShortestForm) {
+  const fs::path d = Fresh("numbers");
+  std::mt19937_64 bits(17);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> values = {
+      0.0,  -0.0, 0.1,   1.0 / 3.0,   1e-300, 5e-324, 1.7976931348623157e308,
+      -2.5, 1e22, 0.001, 123456789.0, inf,    -inf,   std::nan("")};
+  while (values.size() < 7000) {
+    const double v = std::bit_cast<double>(bits());
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  constexpr std::size_t kColumns = 7;  // contacts.csv's seven
+  {
+    RunWriter w(d);
+    std::vector<std::string> names;
+    for (std::size_t c = 0; c < kColumns; ++c) names.push_back("c" + std::to_string(c));
+    w.WriteHeader(names);
+    for (std::size_t i = 0; i + kColumns <= values.size(); i += kColumns) {
+      w.WriteRow(&values[i], kColumns);
+      w.WriteContact(values[i], &values[i + 1], &values[i + 4]);
+    }
+    w.WriteSummary(Json::object());
+  }
+  for (const char* file : {"timeseries.csv", "contacts.csv"}) {
+    std::ifstream in(d / file);
+    std::string line;
+    std::getline(in, line);  // header
+    std::size_t i = 0;
+    while (std::getline(in, line)) {
+      std::stringstream cells(line);
+      std::string cell;
+      while (std::getline(cells, cell, ',')) {
+        ASSERT_LT(i, values.size());
+        const double want = values[i++];
+        const double got = std::strtod(cell.c_str(), nullptr);
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(got)) << file << ": " << cell;
+          continue;
+        }
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want))
+            << file << ": " << cell << " for " << want;
+        char g17[40], g10[40];
+        std::snprintf(g17, sizeof g17, "%.17g", want);
+        std::snprintf(g10, sizeof g10, "%.10g", want);
+        EXPECT_LE(cell.size(), std::strlen(g17)) << cell;
+        if (std::strtod(g10, nullptr) == want) {
+          EXPECT_LE(cell.size(), std::strlen(g10)) << cell;
+        }
+      }
+    }
+    EXPECT_EQ(i, values.size() / kColumns * kColumns) << file;
+  }
+  EXPECT_EQ(NumberText(0.1), "0.1");
+  EXPECT_EQ(NumberText(-2.5e-7), "-2.5e-07");
+  fs::remove_all(d);
 }
 
 }  // namespace
