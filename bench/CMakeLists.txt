@@ -24,3 +24,18 @@ add_executable(zerog_batch_bench batch_bench.cpp)
 target_link_libraries(zerog_batch_bench PRIVATE zerog::sim)
 target_compile_definitions(zerog_batch_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zerog_warnings(zerog_batch_bench)
+
+# The MuJoCo yardstick, only where MuJoCo is installed (Debian 12: libmujoco-dev); never needed
+# to build or test: zerog's capture trial and MuJoCo stepping a model of the same scene, same
+# steps, same process. Found by header and library: the Debian package's CMake config names an
+# include folder (libqhull_r) the package does not install.
+find_path(ZEROG_MUJOCO_INCLUDE mujoco/mujoco.h)
+find_library(ZEROG_MUJOCO_LIBRARY mujoco)
+if(ZEROG_MUJOCO_INCLUDE AND ZEROG_MUJOCO_LIBRARY)
+  add_executable(zerog_mujoco_bench mujoco_bench.cpp)
+  target_include_directories(zerog_mujoco_bench SYSTEM PRIVATE ${ZEROG_MUJOCO_INCLUDE})
+  target_link_libraries(zerog_mujoco_bench PRIVATE zerog::sim ${ZEROG_MUJOCO_LIBRARY})
+  target_compile_definitions(zerog_mujoco_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  zerog_warnings(zerog_mujoco_bench)
+  message(STATUS "zerog: MuJoCo found (${ZEROG_MUJOCO_LIBRARY}); building zerog_mujoco_bench")
+endif()
