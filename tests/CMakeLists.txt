@@ -46,13 +46,16 @@ zerog_test_executable(sim_tests
 
 # No heap allocation inside a trial's step: its own executable, because it replaces malloc and
 # its kin to count them. Exported symbols name the allocating frames.
-add_executable(allocation_tests sim/allocation_test.cpp)
-target_link_libraries(allocation_tests PRIVATE zerog::sim GTest::gtest_main ${CMAKE_DL_LIBS})
-target_compile_definitions(allocation_tests PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-set_target_properties(allocation_tests PROPERTIES ENABLE_EXPORTS ON)
-zerog_warnings(allocation_tests)
-gtest_discover_tests(allocation_tests DISCOVERY_TIMEOUT 60)
+# Not in the sanitizer builds: AddressSanitizer owns malloc there.
+if(NOT ZEROG_SANITIZE AND NOT ZEROG_FUZZ)
+  add_executable(allocation_tests sim/allocation_test.cpp)
+  target_link_libraries(allocation_tests PRIVATE zerog::sim GTest::gtest_main ${CMAKE_DL_LIBS})
+  target_compile_definitions(allocation_tests PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(allocation_tests PROPERTIES ENABLE_EXPORTS ON)
+  zerog_warnings(allocation_tests)
+  gtest_discover_tests(allocation_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 # Sweep files and the generated key reference (docs/scene_keys.md): the parsers alone.
 add_executable(spec_tests sim/scene/keys_test.cpp sim/scene/sweep_test.cpp)
