@@ -8,6 +8,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "core/number_text.hpp"
+
 namespace zerog {
 namespace {
 
@@ -277,8 +279,8 @@ TEST(ResolvedRate, LdltSolveMatchesTheSvdSolveNearAndAwayFromSingularities) {
     }
   }
   EXPECT_GT(near_singular, 100) << "the damped branch must be exercised";
-  RecordProperty("worst_relative_rate_error", std::to_string(worst_rate));
-  RecordProperty("worst_sigma_min_squared_error", std::to_string(worst_sigma2));
+  RecordProperty("worst_relative_rate_error", NumberText(worst_rate));
+  RecordProperty("worst_sigma_min_squared_error", NumberText(worst_sigma2));
 }
 
 }  // namespace
