@@ -98,10 +98,11 @@ TEST(OutputFolder, AtomicWritesLeaveTheOldFileOrTheNew) {
   EXPECT_THROW(WriteFileAtomic(d / "no_such_folder" / "b.json", "x"), std::runtime_error);
 }
 
-// The numbers of timeseries.csv and contacts.csv read back as the doubles written, bit for bit
-// (strtod, as the plots' numpy and the replay read them), in the shortest form that does: no
-// longer than %.17g, and as short as %.10g wherever that already round-trips. Random bit
-// patterns cover every exponent, subnormals included; the specials read back as themselves.
+// The numbers of timeseries.csv and contacts.csv (and of the JSON files) read back as the doubles
+// written, bit for bit (strtod, as the plots' numpy and the replay read them), in the shortest
+// form that does: no longer than %.17g, and as short as %.10g wherever that already round-trips.
+// Random bit patterns cover every exponent, subnormals included; the specials read back as
+// themselves.
 TEST(OutputNumbers, TimeseriesAndContactsRoundTripExactlyInTheShortestForm) {
   const fs::path d = Fresh("numbers");
   std::mt19937_64 bits(17);
@@ -156,6 +157,20 @@ TEST(OutputNumbers, TimeseriesAndContactsRoundTripExactlyInTheShortestForm) {
   }
   EXPECT_EQ(NumberText(0.1), "0.1");
   EXPECT_EQ(NumberText(-2.5e-7), "-2.5e-07");
+  // summary.json and events.jsonl: nlohmann's dump already writes a double's shortest
+  // round-trip text; the finite values read back bit for bit (NaN and infinities are null).
+  Json finite = Json::array();
+  for (double v : values) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  const Json back = Json::parse(finite.dump(2));
+  ASSERT_EQ(back.size(), finite.size());
+  for (std::size_t k = 0; k < back.size(); ++k) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(back[k].get<double>()),
+              std::bit_cast<std::uint64_t>(finite[k].get<double>()))
+        << finite[k].dump();
+  }
+  EXPECT_EQ(Json(0.1).dump(), "0.1");
   fs::remove_all(d);
 }
 
