@@ -102,6 +102,7 @@ CaptureTarget TargetOf(const SceneSpec& scene) {
 ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
     : kin_(std::make_unique<ArmKinematics>(LoadModel(scene.arm))),
       X_WB_(FromArrays(scene.arm.base_position_m, scene.arm.base_rpy_deg)),
+      rate_solver_(kin_->dof()),
       gripper_(scene.arm.gripper),
       observer_(scene.arm.sensing, scene.sensors.enabled, scene.seed),
       enclosure_(gripper_, scene.drone.fixture.length_m),
@@ -144,6 +145,8 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
   add_arm(world);
   for (int b = kBase; b < kFirstLink + segments + 2; ++b) world.SetGroup(b, kGroup);
   n_bodies_ = segments + 2;
+  poses_.reserve(n_bodies_ + 1);
+  prev_poses_.reserve(n_bodies_ + 1);
   v_W_.assign(n_bodies_ + 1, Vec3::Zero());
   w_W_.assign(n_bodies_ + 1, Vec3::Zero());
 
@@ -219,32 +222,43 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
   self_margin_m_ = spec.margin_m;
 }
 
-ArmRig::Clearance ArmRig::ClosestCheckedPair() const {
-  Clearance best;
-  best.distance_m = std::numeric_limits<double>::infinity();
+std::pair<int, double> ArmRig::ClosestPair() const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
   for (const BodyPose& b : poses_) {
     self_world_.SetBodyPose(b.body, b.X_W.translation(), Quat(b.X_W.linear()));
   }
-  for (const auto& [a, b] : self_pairs_) {
+  for (std::size_t k = 0; k < self_pairs_.size(); ++k) {
+    const auto [a, b] = self_pairs_[k];
     const Vec3& pa = poses_[static_cast<std::size_t>(a - kBase)].X_W.translation();
     const double ra = bound_radius_m_[static_cast<std::size_t>(a - kBase)];
     // Bounding spheres apart by more than the margin: the pair cannot be closer.
+    double gap = 0.0;
     if (b == kFloor) {
-      if (pa.z() - ra > self_margin_m_ && pa.z() - ra > best.distance_m) continue;
+      gap = pa.z() - ra;
     } else {
       const Vec3& pb = poses_[static_cast<std::size_t>(b - kBase)].X_W.translation();
-      const double gap =
-          (pa - pb).norm() - ra - bound_radius_m_[static_cast<std::size_t>(b - kBase)];
-      if (gap > self_margin_m_ && gap > best.distance_m) continue;
+      gap = (pa - pb).norm() - ra - bound_radius_m_[static_cast<std::size_t>(b - kBase)];
     }
+    if (gap > self_margin_m_ && gap > best_d) continue;
     const double d = self_world_.Distance(a, b);
-    if (d < best.distance_m) {
-      best.distance_m = d;
-      best.a = body_names_[static_cast<std::size_t>(a - kBase)];
-      best.b = b == kFloor ? "floor" : body_names_[static_cast<std::size_t>(b - kBase)];
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(k);
     }
   }
-  return best;
+  return {best, best_d};
+}
+
+ArmRig::Clearance ArmRig::ClosestCheckedPair() const {
+  const auto [k, d] = ClosestPair();
+  Clearance c;
+  c.distance_m = d;
+  if (k < 0) return c;
+  const auto [a, b] = self_pairs_[static_cast<std::size_t>(k)];
+  c.a = body_names_[static_cast<std::size_t>(a - kBase)];
+  c.b = b == kFloor ? "floor" : body_names_[static_cast<std::size_t>(b - kBase)];
+  return c;
 }
 
 std::vector<std::pair<std::string, std::string>> ArmRig::CheckedPairs() const {
@@ -287,7 +301,8 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
   observer_.Sense(t, X_WF.translation(), X_WF.linear());
   if (ticks_++ % control_every_ == 0) {
     estimate_ = observer_.Estimate(t);
-    PlannerInputs in = fb;
+    PlannerInputs& in = inputs_;
+    in = fb;
     in.t_s = t;
     in.fixture = estimate_;
     in.X_WT = X_WT_;
@@ -300,21 +315,20 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
     V_B.head<3>() = X_WB_.linear().transpose() * V_cmd_.head<3>();
     V_B.tail<3>() = X_WB_.linear().transpose() * V_cmd_.tail<3>();
     const double dt_ctrl = control_every_ * dt;
-    const RateResult r =
-        ResolvedRate(kin_->JacobianAt(q_), V_B, q_, qd_, dt_ctrl, limits_, tuning_);
+    kin_->JacobianAt(q_, J_);
+    rate_solver_.Solve(J_, V_B, q_, qd_, dt_ctrl, limits_, tuning_, rate_);
+    const RateResult& r = rate_;
     qd_ = r.qd;
     // The arm about to hit itself or the floor stops, whatever the law commands, and the
     // capture aborts with the pair named. Checked at the pose the rates start from.
-    if (safety_stop_.empty() && !self_pairs_.empty()) {
+    if (safety_stop_.empty() && !self_pairs_.empty() && ClosestPair().second < self_margin_m_) {
       const Clearance c = ClosestCheckedPair();
-      if (c.distance_m < self_margin_m_) {
-        safety_stop_ = (c.b == "floor" ? "floor contact imminent: " + c.a
-                                       : "self-collision imminent: " + c.a + " and " + c.b) +
-                       " " + FormatNumber(c.distance_m, 3) +
-                       " m apart (arm.self_collision.margin_m " + FormatNumber(self_margin_m_, 3) +
-                       " m)";
-        planner_->Stop(t, safety_stop_);
-      }
+      safety_stop_ = (c.b == "floor" ? "floor contact imminent: " + c.a
+                                     : "self-collision imminent: " + c.a + " and " + c.b) +
+                     " " + FormatNumber(c.distance_m, 3) +
+                     " m apart (arm.self_collision.margin_m " + FormatNumber(self_margin_m_, 3) +
+                     " m)";
+      planner_->Stop(t, safety_stop_);
     }
     if (!safety_stop_.empty()) qd_.setZero();
     sigma_min_ = r.min_singular_value;

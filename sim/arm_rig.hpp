@@ -110,12 +110,21 @@ class ArmRig {
  private:
   void UpdatePoses(double dt_s);
   void SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& model);
+  // The closest checked pair (index into self_pairs_, −1 for none) and its distance, without
+  // building names (the step allocates nothing).
+  std::pair<int, double> ClosestPair() const;
 
   std::unique_ptr<ArmKinematics> kin_;
   Eigen::Isometry3d X_WB_;
   Eigen::VectorXd q_, qd_;
   RateLimits limits_;
   RateTuning tuning_;
+  // The control tick's storage, sized once: the Jacobian, the solver, its result, the law's
+  // inputs (a copy per tick would allocate its strings).
+  Jacobian J_;
+  RateSolver rate_solver_;
+  RateResult rate_;
+  PlannerInputs inputs_;
   Gripper gripper_;
   TargetObserver observer_;
   CaptureLawContext law_context_;
