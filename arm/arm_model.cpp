@@ -1,9 +1,11 @@
 #include "arm/arm_model.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -22,10 +24,76 @@ KDL::Frame ToKdl(const urdf::Pose& p) {
                     KDL::Vector(p.position.x, p.position.y, p.position.z));
 }
 
-std::vector<LinkShape> Shapes(const urdf::Link& link, const std::string& where) {
+// The line of every <link> and <joint> element by name, for messages (urdfdom keeps none).
+struct ElementLines {
+  std::map<std::string, int> link, joint;
+};
+
+ElementLines LinesOf(const std::string& xml) {
+  ElementLines lines;
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return lines;
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (e->ValueStr() == "link") lines.link.emplace(name, e->Row());
+    if (e->ValueStr() == "joint") lines.joint.emplace(name, e->Row());
+  }
+  return lines;
+}
+
+// Problems found while reading the links and joints: all of them are reported together.
+class Problems {
+ public:
+  Problems(const std::string& where, const std::string& xml)
+      : where_(where), lines_(LinesOf(xml)) {}
+  void Link(const std::string& name, const std::string& why) {
+    Add(lines_.link, name, "link '" + name + "' " + why);
+  }
+  void Joint(const std::string& name, const std::string& why) {
+    Add(lines_.joint, name, "joint '" + name + "' " + why);
+  }
+  void ThrowIfAny() const {
+    if (items_.empty()) return;
+    if (items_.size() == 1) throw std::runtime_error(items_.front());
+    std::string text = std::to_string(items_.size()) + " problems:";
+    for (const std::string& i : items_) text += "\n  " + i;
+    throw std::runtime_error(text);
+  }
+
+ private:
+  void Add(const std::map<std::string, int>& lines, const std::string& name,
+           const std::string& what) {
+    std::string item = where_;
+    if (const auto it = lines.find(name); it != lines.end()) {
+      item += ':';
+      item += std::to_string(it->second);
+    }
+    item += ": ";
+    item += what;
+    items_.push_back(std::move(item));
+  }
+  std::string where_;
+  ElementLines lines_;
+  std::vector<std::string> items_;
+};
+
+std::string Joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+std::vector<LinkShape> Shapes(const urdf::Link& link, const ResourcePaths& paths,
+                              Problems& problems) {
   std::vector<LinkShape> out;
+  int element = 0;
   for (const auto& c : link.collision_array) {
+    ++element;
     if (!c || !c->geometry) continue;
+    const std::string which = "collision " + std::to_string(element) + ": ";
     LinkShape s;
     s.p_L = Vec3(c->origin.position.x, c->origin.position.y, c->origin.position.z);
     double x, y, z, w;
@@ -50,13 +118,33 @@ std::vector<LinkShape> Shapes(const urdf::Link& link, const std::string& where) 
         s.size = Vec3(sp.radius, 0.0, 0.0);
         break;
       }
+      case urdf::Geometry::MESH: {
+        const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
+        s.kind = LinkShape::Kind::kMesh;
+        s.size = Vec3(m.scale.x, m.scale.y, m.scale.z);
+        std::vector<std::string> tried;
+        const auto file = ResolveResource(m.filename, paths, &tried);
+        if (!file) {
+          problems.Link(link.name,
+                        which + "mesh '" + m.filename + "' not found; looked in " + Joined(tried));
+          continue;
+        }
+        try {
+          s.mesh = LoadMeshGeometry(*file, s.size);
+        } catch (const std::runtime_error& e) {
+          problems.Link(link.name, which + e.what());
+          continue;
+        }
+        out.push_back(s);
+        continue;
+      }
       default:
-        Fail(where, "link '" + link.name +
-                        "': collision geometry must be a box, cylinder or sphere (meshes have no "
-                        "reliable penetration depth)");
+        problems.Link(link.name, which + "geometry must be a box, cylinder, sphere or mesh");
+        continue;
     }
     if ((s.size.array() < 0.0).any() || !s.size.allFinite()) {
-      Fail(where, "link '" + link.name + "': collision geometry with a negative size");
+      problems.Link(link.name, which + "geometry with a negative size");
+      continue;
     }
     out.push_back(s);
   }
@@ -66,14 +154,19 @@ std::vector<LinkShape> Shapes(const urdf::Link& link, const std::string& where) 
 }  // namespace
 
 ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std::string& base,
-                     const std::string& tool) {
+                     const std::string& tool, const ResourcePaths& paths) {
   // urdfdom logs parse errors to stderr; they come back as our message instead. Set once: the
   // level is a global, and batches load arms from several threads.
   static std::once_flag quiet;
   std::call_once(quiet,
                  [] { console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE); });
+  // An expanded URDF may keep the xmlns:xacro declaration; xacro elements mean it was not expanded.
+  if (xml.find("<xacro:") != std::string::npos) {
+    Fail(where, "uses xacro macros: expand it first (xacro FILE > arm.urdf) and name the .urdf");
+  }
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) Fail(where, "not a valid URDF document");
+  Problems problems(where, xml);
   ArmModel arm;
   arm.name = model->getName();
 
@@ -100,7 +193,7 @@ ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std
     path.push_back(l);
   }
   if (path.empty()) Fail(where, "the tool link is the base link");
-  arm.base_shapes = Shapes(*root, where);
+  arm.base_shapes = Shapes(*root, paths, problems);
 
   std::vector<double> lo, hi, vel;
   KDL::Frame X_B = KDL::Frame::Identity();  // of the current segment at q = 0
@@ -115,17 +208,16 @@ ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std
     switch (j.type) {
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS: {
-        if (axis.Norm() < 1e-9) Fail(where, "joint '" + j.name + "' has a zero axis");
+        if (axis.Norm() < 1e-9) problems.Joint(j.name, "has a zero axis");
         joint = KDL::Joint(j.name, F.p, F.M * axis, KDL::Joint::RotAxis);
         const bool limited = j.type == urdf::Joint::REVOLUTE && j.limits;
         lo.push_back(limited ? j.limits->lower : -1e9);
         hi.push_back(limited ? j.limits->upper : 1e9);
         const double v = j.limits ? j.limits->velocity : 0.0;
-        if (!(v > 0.0)) {
-          Fail(where, "joint '" + j.name + "' needs a positive <limit velocity=...>");
-        }
+        if (!(v > 0.0)) problems.Joint(j.name, "needs a positive <limit velocity=...>");
         if (!(lo.back() < hi.back())) {
-          Fail(where, "joint '" + j.name + "' has an empty range (lower >= upper)");
+          problems.Joint(j.name, "has an empty range (lower " + std::to_string(lo.back()) +
+                                     " rad >= upper " + std::to_string(hi.back()) + " rad)");
         }
         vel.push_back(v);
         arm.joint_names.push_back(j.name);
@@ -142,13 +234,15 @@ ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std
         if (!first_joint) reach += F.p.Norm();
         break;
       default:
-        Fail(where, "joint '" + j.name + "': only revolute, continuous and fixed joints");
+        problems.Joint(j.name, "is neither revolute, continuous nor fixed (the only joints moved)");
+        joint = KDL::Joint(j.name, KDL::Joint::Fixed);
     }
     arm.chain.addSegment(KDL::Segment(link.name, joint, F));
     X_B = X_B * F;
     arm.link_names.push_back(link.name);
-    arm.link_shapes.push_back(Shapes(link, where));
+    arm.link_shapes.push_back(Shapes(link, paths, problems));
   }
+  problems.ThrowIfAny();
   if (arm.joint_names.empty()) Fail(where, "the chain has no movable joint");
   const int n = arm.dof();
   arm.q_min_rad = Eigen::Map<Eigen::VectorXd>(lo.data(), n);

@@ -3,24 +3,30 @@
 //
 // Frames: B the arm base (the base link's frame), L_i the frame of chain segment i (the child
 // link of its joint), T the tool frame (the chain's last segment). Only revolute, continuous and
-// fixed joints are accepted; collision geometry must be boxes, cylinders or spheres (convex
-// primitives, docs/design.md §6).
+// fixed joints are accepted; collision geometry is boxes, cylinders, spheres (convex primitives,
+// docs/design.md §6) or meshes, each mesh standing in by its convex hull (arm/mesh_geometry.hpp,
+// docs/arms.md). Mesh files are found through `ResourcePaths` (arm/resource_path.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <kdl/chain.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "arm/mesh_geometry.hpp"
+#include "arm/resource_path.hpp"
 #include "core/rotation.hpp"
 
 namespace zerog {
 
 struct LinkShape {
-  enum class Kind { kBox, kCylinder, kSphere };
+  enum class Kind { kBox, kCylinder, kSphere, kMesh };
   Kind kind{Kind::kSphere};
-  Vec3 size{Vec3::Zero()};  // box: half extents; cylinder: (radius, length, 0); sphere: (r, 0, 0)
-  Vec3 p_L{Vec3::Zero()};   // pose of the shape in its link frame (cylinder axis: shape z)
+  // box: half extents; cylinder: (radius, length, 0); sphere: (r, 0, 0); mesh: its scale
+  Vec3 size{Vec3::Zero()};
+  std::shared_ptr<const MeshGeometry> mesh;  // kMesh: the mesh and its hull, scaled
+  Vec3 p_L{Vec3::Zero()};  // pose of the shape in its link frame (cylinder axis: shape z)
   Quat q_L{Quat::Identity()};
 };
 
@@ -40,9 +46,12 @@ struct ArmModel {
 };
 
 // Parses URDF text. `where` names the source in messages. Empty link names choose the root link
-// and the single leaf below it. Throws std::runtime_error with a message naming `where`.
+// and the single leaf below it; mesh files are resolved through `paths`. Throws
+// std::runtime_error with a message naming `where`; the problems of links and joints (geometry,
+// mesh files, limits) are all listed, each as "where:LINE: link 'NAME' ...".
 ArmModel LoadArmUrdf(const std::string& xml, const std::string& where,
-                     const std::string& base_link = "", const std::string& tool_link = "");
+                     const std::string& base_link = "", const std::string& tool_link = "",
+                     const ResourcePaths& paths = {});
 // The shipped space_arm7 (arm/models/space_arm7.urdf, compiled into the program).
 const std::string& ShippedArmUrdf();
 

@@ -62,6 +62,10 @@ struct ArmSpec {
   // path, relative to the scene file. The chain runs from base_link to tool_link (empty: the
   // root link and the one leaf).
   std::string urdf;
+  // Folders that package://NAME/... mesh URIs are looked for in (as FOLDER/NAME, or FOLDER itself
+  // when it is named NAME), before those of the environment variable ROS_PACKAGE_PATH; relative
+  // to the scene file. Relative mesh paths are from the URDF's folder (docs/arms.md).
+  std::vector<std::string> package_path;
   std::string base_link;
   std::string tool_link;
   std::array<double, 3> base_position_m{1.25, 0.0, 0.35};  // world
@@ -150,6 +154,7 @@ void Visit(A& a, ArmSpec& s) {
   a.Field("enabled", s.enabled);
   a.Enum("planner", s.planner, kPlannerNames);
   a.Field("urdf", s.urdf);
+  a.Field("package_path", s.package_path);
   a.Field("base_link", s.base_link);
   a.Field("tool_link", s.tool_link);
   a.Field("base_position_m", s.base_position_m);

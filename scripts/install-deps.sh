@@ -11,6 +11,8 @@ packages=(
   libyaml-cpp-dev      # scene files, with line numbers for error messages
   libcli11-dev         # command line
   liburdfdom-dev       # arm descriptions in URDF (the ROS-standard robot format)
+  libtinyxml-dev       # urdfdom's XML parser: lines of URDF elements in error messages
+  libassimp-dev        # URDF mesh files (STL, OBJ, COLLADA) of arm links
   liborocos-kdl-dev    # arm kinematics: forward kinematics, Jacobians, inverse kinematics
   nlohmann-json3-dev   # summary.json, events.jsonl
   libgtest-dev         # test suite

@@ -17,7 +17,8 @@ ArmModel LoadModel(const ArmSpec& spec) {
   std::ifstream in(spec.urdf);
   std::stringstream text;
   text << in.rdbuf();
-  return LoadArmUrdf(text.str(), spec.urdf, spec.base_link, spec.tool_link);
+  return LoadArmUrdf(text.str(), spec.urdf, spec.base_link, spec.tool_link,
+                     MakeResourcePaths(spec.urdf, spec.package_path));
 }
 
 Eigen::Isometry3d Translation(const Vec3& p) {
@@ -45,6 +46,10 @@ void AddShapes(ContactWorld& world, int body, const std::vector<LinkShape>& shap
         break;
       case LinkShape::Kind::kSphere:
         world.AddSphere(body, s.size.x(), s.p_L);
+        break;
+      case LinkShape::Kind::kMesh:
+        world.AddConvex(body, s.mesh->hull.vertices_M, s.mesh->hull.face_count, s.mesh->hull.faces,
+                        s.p_L, s.q_L);
         break;
     }
   }

@@ -2,6 +2,7 @@
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
@@ -20,6 +21,8 @@ struct ContactWorld::Shape {
   int index;
   Eigen::Isometry3d X_body_shape;
   std::unique_ptr<fcl::CollisionObject<double>> object;
+  std::shared_ptr<const std::vector<Vec3>> vertices;  // a convex shape's, for Shapes()
+  std::shared_ptr<const std::vector<int>> faces;
 };
 
 ContactWorld::ContactWorld() = default;
@@ -68,6 +71,18 @@ int ContactWorld::AddCylinder(int body, double r, double length, const Vec3& p, 
   return Add(body, std::move(s));
 }
 
+int ContactWorld::AddConvex(int body, std::shared_ptr<const std::vector<Vec3>> vertices,
+                            int face_count, std::shared_ptr<const std::vector<int>> faces,
+                            const Vec3& p, const Quat& q) {
+  auto s = std::make_unique<Shape>();
+  s->X_body_shape = Isometry(p, q);
+  s->vertices = std::move(vertices);
+  s->faces = std::move(faces);
+  s->object = std::make_unique<fcl::CollisionObject<double>>(
+      std::make_shared<fcl::Convex<double>>(s->vertices, face_count, s->faces));
+  return Add(body, std::move(s));
+}
+
 std::vector<ContactWorld::ShapeInfo> ContactWorld::Shapes() const {
   std::vector<ShapeInfo> out;
   for (const auto& s : shapes_) {
@@ -84,6 +99,10 @@ std::vector<ContactWorld::ShapeInfo> ContactWorld::Shapes() const {
     } else if (const auto* y = dynamic_cast<const fcl::Cylinder<double>*>(g)) {
       info.kind = ShapeInfo::Kind::kCylinder;
       info.size = Vec3(y->radius, y->lz, 0);
+    } else if (s->vertices) {
+      info.kind = ShapeInfo::Kind::kConvex;
+      info.vertices = s->vertices;
+      info.faces = s->faces;
     }
     out.push_back(info);
   }

@@ -1,13 +1,14 @@
 // Contact pipeline (docs/design.md §6): FCL answers the geometric queries, a compliant law turns
 // each contact into forces.
 //
-// Geometry is convex primitives only (spheres, boxes, capsules, cylinders): FCL's mesh–mesh
-// penetration depth is not meaningful. Broadphase: every pair of shapes of different bodies and
-// groups, in shape-index order, whose world AABBs overlap goes to the narrowphase (libccd
-// GJK/EPA, or FCL's closed forms for sphere pairs), which gives point, normal and depth. A scene
-// has a few dozen shapes, and only target–other pairs survive the groups: a pair loop over
-// cached boxes costs less than refitting and rebalancing FCL's dynamic AABB tree every step (a
-// third of a capture trial's time went there), and its order is fixed by construction.
+// Geometry is convex only (spheres, boxes, capsules, cylinders, and convex polytopes: the hulls
+// of arm meshes): FCL's mesh–mesh penetration depth is not meaningful. Broadphase: every pair of
+// shapes of different bodies and groups, in shape-index order, whose world AABBs overlap goes to
+// the narrowphase (libccd GJK/EPA, or FCL's closed forms for sphere pairs), which gives point,
+// normal and depth. A scene has a few dozen shapes, and only target–other pairs survive the groups:
+// a pair loop over cached boxes costs less than refitting and rebalancing FCL's dynamic AABB tree
+// every step (a third of a capture trial's time went there), and its order is fixed by
+// construction.
 //
 // Contact law, per contact, with penetration δ ≥ 0 and its rate δ̇:
 //   F_n = max(0, k δ + c s(δ) δ̇),  s(δ) = min(1, δ / δ_ramp)
@@ -86,6 +87,12 @@ class ContactWorld {
   // Cylinder and capsule axes are the shape's z axis.
   int AddCylinder(int body, double radius_m, double length_m, const Vec3& p_body = Vec3::Zero(),
                   const Quat& q_body = Quat::Identity());
+  // A convex polytope (a mesh's hull, arm/mesh_geometry.hpp): vertices in the shape's frame and
+  // faces in FCL's encoding (per face its vertex count, then its indices, counter-clockwise seen
+  // from outside). The arrays are shared, not copied: a cached hull serves every trial.
+  int AddConvex(int body, std::shared_ptr<const std::vector<Vec3>> vertices, int face_count,
+                std::shared_ptr<const std::vector<int>> faces, const Vec3& p_body = Vec3::Zero(),
+                const Quat& q_body = Quat::Identity());
   // Bodies of the same group never touch each other (the links of one arm; a cage and the
   // fixture bolted to it). By default every body is its own group.
   void SetGroup(int body, int group);
@@ -96,13 +103,16 @@ class ContactWorld {
   // All contacts between shapes of different bodies.
   const std::vector<ContactPoint>& Collide();
   // What a shape is, for drawing it: kind, size (sphere: (r, 0, 0); box: half extents; capsule
-  // and cylinder: (r, length, 0), axis along the shape's z) and its pose in its body's frame.
+  // and cylinder: (r, length, 0), axis along the shape's z; convex: zero, with its vertices and
+  // faces as AddConvex took them) and its pose in its body's frame.
   struct ShapeInfo {
-    enum class Kind { kSphere, kBox, kCapsule, kCylinder };
+    enum class Kind { kSphere, kBox, kCapsule, kCylinder, kConvex };
     int body;
     Kind kind;
     Vec3 size;
     Eigen::Isometry3d X_body_shape;
+    std::shared_ptr<const std::vector<Vec3>> vertices{};
+    std::shared_ptr<const std::vector<int>> faces{};
   };
   std::vector<ShapeInfo> Shapes() const;
   int shape_count() const { return static_cast<int>(shapes_.size()); }

@@ -28,7 +28,10 @@ zerog_test_executable(core_tests
 
 zerog_test_executable(arm_tests
   arm/capture_planner_test.cpp
-  arm/kinematics_test.cpp)
+  arm/kinematics_test.cpp
+  arm/arm_model_test.cpp
+  arm/mesh_geometry_test.cpp
+  arm/resource_path_test.cpp)
 
 zerog_test_executable(sim_tests
   sim/batch/batch_test.cpp

@@ -40,6 +40,8 @@ Mesh ShapeMesh(const ContactWorld::ShapeInfo& s) {
       return Cylinder(s.size.x(), s.size.y());
     case K::kCapsule:
       return Capsule(s.size.x(), s.size.y());
+    case K::kConvex:
+      return Polytope(*s.vertices, *s.faces);
     case K::kSphere:
       break;
   }

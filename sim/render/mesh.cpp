@@ -56,6 +56,28 @@ void Mesh::Append(const Mesh& o, const Eigen::Isometry3d& X) {
   for (std::uint32_t idx : o.indices) indices.push_back(base + idx);
 }
 
+Mesh Triangles(const std::vector<Eigen::Vector3d>& p, const std::vector<std::array<int, 3>>& t) {
+  Mesh m;
+  for (const auto& tri : t) {
+    const Eigen::Vector3d n = (p[tri[1]] - p[tri[0]]).cross(p[tri[2]] - p[tri[0]]);
+    if (!(n.norm() > 0.0)) continue;  // a sliver: nothing to see, no normal
+    const std::uint32_t base = static_cast<std::uint32_t>(m.vertex_count());
+    for (int k = 0; k < 3; ++k) Vertex(m, p[tri[k]], n.normalized());
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2});
+  }
+  return m;
+}
+
+Mesh Polytope(const std::vector<Eigen::Vector3d>& v, const std::vector<int>& faces) {
+  std::vector<std::array<int, 3>> t;
+  for (std::size_t i = 0; i < faces.size(); i += faces[i] + 1) {
+    for (int k = 1; k + 1 < faces[i]; ++k) {
+      t.push_back({faces[i + 1], faces[i + 1 + k], faces[i + 2 + k]});
+    }
+  }
+  return Triangles(v, t);
+}
+
 Mesh Box(const Eigen::Vector3d& h) {
   Mesh m;
   for (int axis = 0; axis < 3; ++axis) {

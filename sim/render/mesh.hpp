@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,13 @@ Mesh Torus(double radius_m, double tube_radius_m, int segments = 96, int sides =
 Mesh Cone(double radius_m, double height_m, int slices = 24);
 // An arrow along +z from the origin: shaft and head, total length 1 (scaled when drawn).
 Mesh Arrow(double shaft_radius, double head_radius, double head_length);
+// Flat-shaded triangles from a list of positions and triangles (counter-clockwise from outside):
+// a mesh read from a file, or a convex hull's faces after fanning.
+Mesh Triangles(const std::vector<Eigen::Vector3d>& positions_m,
+               const std::vector<std::array<int, 3>>& triangles);
+// A convex polytope in FCL's face encoding (per face its vertex count, then its indices,
+// counter-clockwise seen from outside), each face flat.
+Mesh Polytope(const std::vector<Eigen::Vector3d>& vertices_m, const std::vector<int>& faces);
 // A spherical lattice: `meridians` great circles through the z axis and `parallels` circles of
 // latitude, each a thin torus of tube radius `wire_m`.
 Mesh Lattice(double radius_m, double wire_m, int meridians, int parallels);

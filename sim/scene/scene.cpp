@@ -51,6 +51,11 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
       throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
                        "' is not a URDF file (it ends in .urdf or .xml)");
     }
+    for (std::string& d : arm.package_path) {
+      std::filesystem::path dir(d);
+      if (!d.empty() && dir.is_relative()) dir = std::filesystem::absolute(scene_dir / dir);
+      if (!d.empty()) d = dir.lexically_normal().string();
+    }
     std::string why;
     if (!ReadTextFile(arm.urdf, &xml, &why)) {
       throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
@@ -59,8 +64,9 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
   }
   const char* key = "arm.urdf";  // what an error is about: the description, then the joints
   try {
-    const ArmModel model =
-        LoadArmUrdf(xml, arm.urdf.empty() ? "space_arm7" : arm.urdf, arm.base_link, arm.tool_link);
+    const ArmModel model = LoadArmUrdf(
+        xml, arm.urdf.empty() ? "space_arm7" : arm.urdf, arm.base_link, arm.tool_link,
+        arm.urdf.empty() ? ResourcePaths{} : MakeResourcePaths(arm.urdf, arm.package_path));
     key = "arm.initial_joints_deg";
     if (static_cast<int>(arm.initial_joints_deg.size()) != model.dof()) {
       throw std::runtime_error("initial_joints_deg has " +

@@ -289,6 +289,11 @@ class YamlWriter {
     for (double x : v) out_ << Num(x);
     out_ << YAML::EndSeq;
   }
+  void Field(const char* key, const std::vector<std::string>& v, Check = {}) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& x : v) out_ << YAML::DoubleQuoted << x;
+    out_ << YAML::EndSeq;
+  }
   template <class T>
   void Field(const char* key, const std::optional<T>& v, Check c = {}) {
     if (v) {

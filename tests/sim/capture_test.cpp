@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "meshed_arm.hpp"
 #include "sim/arm_rig.hpp"
 #include "sim/cage_contacts.hpp"
 #include "sim/ideal.hpp"
@@ -98,6 +99,23 @@ TEST(Capture, StaticTargetIsCapturedInBothModes) {
   EXPECT_TRUE(r.summary["fidelity"]["outcomes_agree"].get<bool>());
   // Both captures close within a few planner ticks of each other.
   EXPECT_LT(std::abs(r.summary["fidelity"]["capture_time_diff_s"].get<double>()), 0.5);
+}
+
+// The same capture with the arm's cylinders as mesh files (package:// and relative paths): the
+// links stand in by their hulls and the capture goes as with the primitives, in both modes.
+TEST(Capture, AMeshedArmCapturesTheStaticTargetInBothModes) {
+  test::ScratchDir dir("capture_meshed");
+  const test::MeshedArmFiles arm = test::WriteMeshedArm(dir.path());
+  const SceneSpec scene = LoadScene(
+      test::ScenePath("capture_static.yaml"),
+      {"arm.urdf=" + arm.urdf.string(), "arm.package_path=[" + arm.package_root.string() + "]"});
+  const RunResult r = RunScene(scene, RunMode::kBoth, std::nullopt);
+  for (const char* mode : {"emulated", "ideal"}) {
+    const Json& c = r.summary[mode]["capture"];
+    EXPECT_TRUE(c["captured"].get<bool>()) << mode << ": " << c.dump();
+    EXPECT_TRUE(test::RanToEnd(r.summary[mode]["status"])) << mode << r.summary[mode]["status"];
+  }
+  EXPECT_TRUE(r.summary["fidelity"]["outcomes_agree"].get<bool>());
 }
 
 // The straight-line baseline (arm.planner: straight_line), chosen from the scene, captures the

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
+#include "arm/mesh_geometry.hpp"
 #include "core/mobility.hpp"
+#include "mesh_files.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"
 
@@ -53,6 +56,79 @@ TEST(Contact, SphereOnBox) {
   // GJK/EPA through libccd: converged to well under a millimetre.
   EXPECT_NEAR(c[0].depth_m, 0.05, 1e-4);
   EXPECT_GT(c[0].normal_W.z(), 0.999);
+}
+
+// A link's mesh stands in by its convex hull (arm/mesh_geometry.hpp): a cylinder of N = 64 flat
+// sides, read from an STL file, against the cylinder primitive it approximates, each pressed by
+// the same probes. The polygon's vertices lie on the circle, its flats inside it by at most the
+// sagitta s = r (1 − cos(π/N)) = 60 µm: a depth may differ by s (plus GJK/EPA's convergence,
+// well under a micrometre at these sizes, and the hull's rounding, 1e-6 of the extent), and a
+// normal on the curved side by the angle between the flat's normal and the radius through the
+// contact, at most π/N. On the flat caps, both are the same plane: only EPA's convergence.
+// Measured: depth differences 60.2 µm mid-side (the sagitta itself), 37.8 µm a quarter side off a
+// vertex, 0.5 µm on a vertex, 1.5 nm on the cap; normals 0.024 rad off-side (π/N = 0.049).
+TEST(Contact, MeshedCylinderHullMatchesTheCylinderPrimitive) {
+  constexpr double r = 0.05, l = 0.20;
+  constexpr int n = 64;
+  const double sagitta = r * (1.0 - std::cos(std::numbers::pi / n));
+  const double depth_tol = sagitta + 1e-6 + 1e-6 * l;
+  const double normal_tol = std::numbers::pi / n;
+  test::ScratchDir dir("contact_hull");
+  test::WriteStl(dir.path() / "cylinder.stl", test::CylinderMesh(r, l, n));
+  const auto g = LoadMeshGeometry(dir.path() / "cylinder.stl", Vec3::Ones());
+
+  // The cylinder lies along a tilted axis, off the origin, so no result leans on the frame.
+  const Vec3 p_W(0.3, -0.2, 1.0);
+  const Quat q_W(Eigen::AngleAxisd(0.4, Vec3(1, 2, 0.5).normalized()));
+  struct Probe {
+    const char* what;
+    bool sphere;
+    Vec3 p_C;     // probe centre in the cylinder's frame C
+    double size;  // sphere radius, or cube half side
+  };
+  const double d = 0.005;                           // 5 mm into the primitive
+  const double kSide = 2.0 * std::numbers::pi / n;  // the angle a polygon side spans
+  // A 3 cm sphere's centre beside the curved side, at angle a about the axis and height z.
+  auto side = [&](double a, double z) {
+    return Vec3((r + 0.03 - d) * std::cos(a), (r + 0.03 - d) * std::sin(a), z);
+  };
+  const Probe probes[] = {
+      // Mid-way between two polygon vertices: where the flat is deepest inside (depths differ by
+      // the sagitta; the flat's normal is the radius there).
+      {"sphere mid-side", true, side(3.5 * kSide, 0.0), 0.03},
+      // A quarter of a side from a vertex: both the depth and the normal differ.
+      {"sphere off-side", true, side(3.25 * kSide, -0.03), 0.03},
+      // On a vertex direction: the flats meet the circle there.
+      {"sphere on a vertex", true, side(0.0, 0.02), 0.03},
+      {"box on the cap", false, Vec3(0.01, -0.02, 0.5 * l + 0.02 - d), 0.02},
+  };
+  for (const Probe& pr : probes) {
+    SCOPED_TRACE(pr.what);
+    ContactPoint c[2];
+    for (int hull = 0; hull < 2; ++hull) {
+      ContactWorld w;
+      if (hull) {
+        w.AddConvex(0, g->hull.vertices_M, g->hull.face_count, g->hull.faces);
+      } else {
+        w.AddCylinder(0, r, l);
+      }
+      if (pr.sphere) {
+        w.AddSphere(1, pr.size);
+      } else {
+        w.AddBox(1, Vec3::Constant(pr.size));
+      }
+      w.SetBodyPose(0, p_W, q_W);
+      w.SetBodyPose(1, p_W + q_W * pr.p_C, q_W);
+      const auto& contacts = w.Collide();
+      ASSERT_EQ(contacts.size(), 1u);
+      c[hull] = contacts[0];
+    }
+    EXPECT_GT(c[0].depth_m, 0.9 * d);
+    EXPECT_NEAR(c[1].depth_m, c[0].depth_m, depth_tol);
+    const double angle = std::acos(std::min(1.0, c[0].normal_W.dot(c[1].normal_W)));
+    EXPECT_LE(angle, pr.sphere ? normal_tol : 1e-3)
+        << c[0].normal_W.transpose() << " vs " << c[1].normal_W.transpose();
+  }
 }
 
 TEST(ContactLaw, SpringDampingAndFriction) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <optional>
 
+#include "meshed_arm.hpp"
 #include "sim/run.hpp"
 #include "test_util.hpp"
 
@@ -197,6 +198,45 @@ TEST(Scene, PathsFromASceneAreConfined) {
       ErrorOf("", {"drone.fixture.enabled=true", "arm.enabled=true", "arm.urdf=panda.urdf.xacro"})
           .find("is a xacro macro file: expand it first"),
       std::string::npos);
+}
+
+// An arm of mesh links: arm.package_path is from the scene's folder, the URDF's own meshes from
+// the URDF's; a missing mesh is blamed on arm.urdf's line, with every link that lacks one.
+TEST(Scene, AMeshedArmLoadsThroughItsPackagePathAndNamesEveryMissingMesh) {
+  test::ScratchDir dir("scene_meshed");
+  const test::MeshedArmFiles arm = test::WriteMeshedArm(dir.path());
+  const std::filesystem::path scene = dir.path() / "scene.yaml";
+  test::WriteText(scene,
+                  "drone:\n  fixture:\n    enabled: true\narm:\n  enabled: true\n"
+                  "  package_path: [src]\n  urdf: robot/meshed_arm7.urdf\n");
+  const SceneSpec s = LoadScene(scene.string());
+  ASSERT_EQ(s.arm.package_path.size(), 1u);
+  EXPECT_EQ(s.arm.package_path[0], arm.package_root.string());
+  EXPECT_EQ(s.arm.urdf, arm.urdf.string());
+
+  std::filesystem::remove(arm.package_root / "meshed_arm7/meshes/cylinder0.stl");
+  std::filesystem::remove(arm.urdf.parent_path() / "meshes/cylinder3.obj");
+  try {
+    LoadScene(scene.string());
+    FAIL();
+  } catch (const SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(scene.string() + ":7: arm: '" + arm.urdf.string() + "': 2 problems:", 0),
+              0u)
+        << what;
+    EXPECT_NE(what.find(arm.urdf.string() +
+                        ":16: link 'base_link' collision 1: mesh "
+                        "'package://meshed_arm7/meshes/cylinder0.stl' not found; "
+                        "looked in " +
+                        (arm.package_root / "meshed_arm7/meshes/cylinder0.stl").string() +
+                        " (arm.package_path)"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(
+        what.find("link 'upper_boom_link' collision 1: mesh 'meshes/cylinder3.obj' not found"),
+        std::string::npos)
+        << what;
+  }
 }
 
 // Every real-valued key has a ceiling from its unit, past anything a lab reaches: the values
