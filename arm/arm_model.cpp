@@ -86,14 +86,20 @@ std::string Joined(const std::vector<std::string>& items) {
   return out;
 }
 
-std::vector<LinkShape> Shapes(const urdf::Link& link, const ResourcePaths& paths,
-                              Problems& problems) {
+// The shapes of a link's <collision> elements (visual false) or <visual> elements (visual true:
+// meshes are read for drawing only, without a hull).
+template <class Element>
+std::vector<LinkShape> Shapes(const urdf::Link& link,
+                              const std::vector<std::shared_ptr<Element>>& elements, bool visual,
+                              const ResourcePaths& paths, Problems& problems) {
   std::vector<LinkShape> out;
   int element = 0;
-  for (const auto& c : link.collision_array) {
+  for (const auto& c : elements) {
     ++element;
     if (!c || !c->geometry) continue;
-    const std::string which = "collision " + std::to_string(element) + ": ";
+    std::string which = visual ? "visual " : "collision ";
+    which += std::to_string(element);
+    which += ": ";
     LinkShape s;
     s.p_L = Vec3(c->origin.position.x, c->origin.position.y, c->origin.position.z);
     double x, y, z, w;
@@ -130,7 +136,7 @@ std::vector<LinkShape> Shapes(const urdf::Link& link, const ResourcePaths& paths
           continue;
         }
         try {
-          s.mesh = LoadMeshGeometry(*file, s.size);
+          s.mesh = LoadMeshGeometry(*file, s.size, !visual);
         } catch (const std::runtime_error& e) {
           problems.Link(link.name, which + e.what());
           continue;
@@ -193,7 +199,8 @@ ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std
     path.push_back(l);
   }
   if (path.empty()) Fail(where, "the tool link is the base link");
-  arm.base_shapes = Shapes(*root, paths, problems);
+  arm.base_shapes = Shapes(*root, root->collision_array, false, paths, problems);
+  arm.base_visuals = Shapes(*root, root->visual_array, true, paths, problems);
 
   std::vector<double> lo, hi, vel;
   KDL::Frame X_B = KDL::Frame::Identity();  // of the current segment at q = 0
@@ -240,7 +247,8 @@ ArmModel LoadArmUrdf(const std::string& xml, const std::string& where, const std
     arm.chain.addSegment(KDL::Segment(link.name, joint, F));
     X_B = X_B * F;
     arm.link_names.push_back(link.name);
-    arm.link_shapes.push_back(Shapes(link, paths, problems));
+    arm.link_shapes.push_back(Shapes(link, link.collision_array, false, paths, problems));
+    arm.link_visuals.push_back(Shapes(link, link.visual_array, true, paths, problems));
   }
   problems.ThrowIfAny();
   if (arm.joint_names.empty()) Fail(where, "the chain has no movable joint");

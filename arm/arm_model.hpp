@@ -36,7 +36,11 @@ struct ArmModel {
   std::vector<std::string> link_names;              // per segment
   std::vector<std::vector<LinkShape>> link_shapes;  // per segment
   std::vector<LinkShape> base_shapes;               // of the base link itself (fixed in the world)
-  std::vector<std::string> joint_names;             // movable joints, in chain order
+  // What the links look like (<visual>), for drawing: meshes without hulls, and primitives. Empty
+  // for a link without visual elements: it is drawn by its collision shapes.
+  std::vector<std::vector<LinkShape>> link_visuals;  // per segment
+  std::vector<LinkShape> base_visuals;
+  std::vector<std::string> joint_names;  // movable joints, in chain order
   Eigen::VectorXd q_min_rad, q_max_rad, qd_max_rad_s;
   // Sum of the segment lengths after the first movable joint: no tool position farther than this
   // from `shoulder_B` is reachable.

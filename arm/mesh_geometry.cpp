@@ -202,15 +202,15 @@ TriangleMesh HullTriangles(const ConvexHull& hull) {
 }
 
 std::shared_ptr<const MeshGeometry> LoadMeshGeometry(const std::filesystem::path& file,
-                                                     const Vec3& scale) {
+                                                     const Vec3& scale, bool with_hull) {
   static std::mutex mutex;
-  static std::map<std::tuple<std::string, double, double, double>,
+  static std::map<std::tuple<std::string, double, double, double, bool>,
                   std::shared_ptr<const MeshGeometry>>
       cache;
   std::error_code ec;
   const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
   const std::string name = ec ? file.string() : canonical.string();
-  const auto key = std::make_tuple(name, scale.x(), scale.y(), scale.z());
+  const auto key = std::make_tuple(name, scale.x(), scale.y(), scale.z(), with_hull);
   {
     const std::lock_guard<std::mutex> lock(mutex);
     if (auto it = cache.find(key); it != cache.end()) return it->second;
@@ -236,6 +236,10 @@ std::shared_ptr<const MeshGeometry> LoadMeshGeometry(const std::filesystem::path
   for (Vec3& v : g->mesh.vertices_M) v = v.cwiseProduct(scale);
   g->closed = IsClosed(g->mesh);
   g->mesh_volume_m3 = MeshVolume(g->mesh);
+  if (!with_hull) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return cache.emplace(key, std::move(g)).first->second;
+  }
   try {
     g->hull = ComputeConvexHull(g->mesh.vertices_M);
   } catch (const std::runtime_error& e) {

@@ -50,8 +50,10 @@ struct MeshGeometry {
 // Reads `file` with assimp, scales it, builds and checks its hull. Cached per (file, scale) for
 // the life of the process: every trial of a batch reads a mesh once. Throws std::runtime_error
 // with a message that names the file.
+// For drawing only (with_hull false), the mesh is read and scaled without a hull or its check:
+// visual meshes are often open and far finer than collision ones.
 std::shared_ptr<const MeshGeometry> LoadMeshGeometry(const std::filesystem::path& file,
-                                                     const Vec3& scale);
+                                                     const Vec3& scale, bool with_hull = true);
 
 // The pieces, for tests: the hull of a point set (Bullet's btConvexHullComputer), a mesh's
 // closedness and volume. ComputeConvexHull throws std::runtime_error for a flat or empty set.

@@ -10,6 +10,8 @@ zerog_warnings(zerog_kernels_bench)
 add_executable(zerog_trial_bench trial_bench.cpp)
 target_link_libraries(zerog_trial_bench PRIVATE zerog::sim)
 target_compile_definitions(zerog_trial_bench PRIVATE ZEROG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The meshed arm's generated files (tests/meshed_arm.hpp), shared with the tests.
+target_include_directories(zerog_trial_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 zerog_warnings(zerog_trial_bench)
 
 # Rendering: whole frames of a capture against clear + readback on the same GL context.

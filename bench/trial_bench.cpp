@@ -3,12 +3,16 @@
 // written) and then steps a bare Bullet world holding the same drone multibody, with constant
 // rotor forces, for the same number of steps. Reports steps per second of each and the ratio.
 // Each measurement is the best of three runs (the least disturbed by the other core).
+// `capture_static_meshed` is capture_static with the arm's cylinders as 32-sided mesh files
+// (tests/meshed_arm.hpp), each link a convex hull in the contact world: the cost of a meshed arm
+// against the primitive one.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "meshed_arm.hpp"
 #include "robot/drone.hpp"
 #include "sim/scene/scene.hpp"
 #include "sim/trial.hpp"
@@ -58,19 +62,31 @@ int main(int argc, char** argv) {
     }
   }
   if (names.empty()) {
-    names = {"hover",        "cage_rotation",  "free_drift",
-             "probe_impact", "capture_static", "capture_tumble"};
+    names = {"hover",          "cage_rotation",  "free_drift",           "probe_impact",
+             "capture_static", "capture_tumble", "capture_static_meshed"};
   }
-  std::printf("%-16s %10s %14s %14s %8s %10s\n", "scene", "steps", "trial steps/s",
+  std::printf("%-22s %10s %14s %14s %8s %10s\n", "scene", "steps", "trial steps/s",
               "bullet steps/s", "ratio", "x realtime");
   for (const std::string& name : names) {
-    const zerog::SceneSpec scene =
-        zerog::LoadScene(std::string(ZEROG_SOURCE_DIR) + "/scenes/" + name + ".yaml");
+    const std::string meshed = "_meshed";
+    const bool is_meshed = name.size() > meshed.size() &&
+                           name.compare(name.size() - meshed.size(), meshed.size(), meshed) == 0;
+    const std::string file = std::string(ZEROG_SOURCE_DIR) + "/scenes/" +
+                             (is_meshed ? name.substr(0, name.size() - meshed.size()) : name) +
+                             ".yaml";
+    zerog::test::ScratchDir dir("trial_bench");
+    std::vector<std::string> sets;
+    if (is_meshed) {
+      const zerog::test::MeshedArmFiles arm = zerog::test::WriteMeshedArm(dir.path());
+      sets = {"arm.urdf=" + arm.urdf.string(),
+              "arm.package_path=[" + arm.package_root.string() + "]"};
+    }
+    const zerog::SceneSpec scene = zerog::LoadScene(file, sets);
     std::int64_t steps = 0;
     double trial = 1e300, bare = 1e300;
     for (int r = 0; r < reps; ++r) trial = std::min(trial, TrialSeconds(scene, &steps));
     for (int r = 0; r < reps; ++r) bare = std::min(bare, BareBulletSeconds(scene, steps));
-    std::printf("%-16s %10lld %14.0f %14.0f %8.2f %10.0f\n", name.c_str(),
+    std::printf("%-22s %10lld %14.0f %14.0f %8.2f %10.0f\n", name.c_str(),
                 static_cast<long long>(steps), steps / trial, steps / bare, trial / bare,
                 scene.duration_s / trial);
   }

@@ -97,6 +97,33 @@ inline void WriteObj(const std::filesystem::path& file, const TestMesh& m) {
   }
 }
 
+// COLLADA 1.4.1 with the mesh's coordinates divided by `unit_m` (the file's <unit meter=...>)
+// and the given <up_axis>.
+inline void WriteDae(const std::filesystem::path& file, const TestMesh& m, double unit_m,
+                     const std::string& up_axis) {
+  std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file);
+  out.precision(17);
+  out << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+      << "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+      << "<asset><unit name=\"u\" meter=\"" << unit_m << "\"/><up_axis>" << up_axis
+      << "</up_axis></asset>\n<library_geometries><geometry id=\"g\"><mesh>\n"
+      << "<source id=\"p\"><float_array id=\"pa\" count=\"" << 3 * m.vertices.size() << "\">";
+  for (const Vec3& v : m.vertices)
+    out << v.x() / unit_m << " " << v.y() / unit_m << " " << v.z() / unit_m << " ";
+  out << "</float_array><technique_common><accessor source=\"#pa\" count=\"" << m.vertices.size()
+      << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+      << "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+      << "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+      << "<triangles count=\"" << m.triangles.size()
+      << "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>";
+  for (const auto& t : m.triangles) out << t[0] << " " << t[1] << " " << t[2] << " ";
+  out << "</p></triangles>\n</mesh></geometry></library_geometries>\n"
+      << "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><instance_geometry "
+         "url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
+      << "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+}
+
 inline void WriteText(const std::filesystem::path& file, const std::string& text) {
   std::filesystem::create_directories(file.parent_path());
   std::ofstream(file) << text;

@@ -1,6 +1,8 @@
 // The shipped space_arm7 with its cylinders written as mesh files, as a lab's URDF would name
-// them: the odd links' meshes in a package (package://meshed_arm7/meshes/...), the even links'
-// beside the URDF (meshes/...), both 32-sided cylinders of the primitive's radius and length.
+// them: the even-numbered cylinders' meshes in a package (package://meshed_arm7/meshes/...), the
+// odd ones' beside the URDF (meshes/...), all `segments`-sided cylinders of the primitive's
+// radius and length. As collision geometry (the primitives replaced), or as visual geometry
+// beside the primitives, scaled by `visual_scale` across the axis (so a picture tells them apart).
 #pragma once
 
 #include <filesystem>
@@ -17,17 +19,22 @@ struct MeshedArmFiles {
   std::filesystem::path package_root;  // <root>/src, holding meshed_arm7/meshes/
 };
 
-inline MeshedArmFiles WriteMeshedArm(const std::filesystem::path& root, int segments = 32) {
+enum class MeshedAs { kCollision, kVisual };
+
+inline MeshedArmFiles WriteMeshedArm(const std::filesystem::path& root, int segments = 32,
+                                     MeshedAs as = MeshedAs::kCollision,
+                                     double visual_scale = 1.0) {
   MeshedArmFiles f{root / "robot/meshed_arm7.urdf", root / "src"};
-  std::string xml = ShippedArmUrdf();
-  const std::regex cylinder(R"re(<cylinder radius="([0-9.]+)" length="([0-9.]+)"/>)re");
+  const std::string xml = ShippedArmUrdf();
+  const std::regex element(
+      R"re(<collision>((?:\s*<origin[^>]*/>)?\s*)<geometry>(<cylinder radius="([0-9.]+)" length="([0-9.]+)"/>)</geometry>(\s*)</collision>)re");
   std::string out;
-  int k = 0;
-  auto begin = std::sregex_iterator(xml.begin(), xml.end(), cylinder);
   std::size_t last = 0;
-  for (auto it = begin; it != std::sregex_iterator(); ++it, ++k) {
+  int k = 0;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), element);
+       it != std::sregex_iterator(); ++it, ++k) {
     const std::smatch& m = *it;
-    const TestMesh mesh = CylinderMesh(std::stod(m[1]), std::stod(m[2]), segments);
+    const TestMesh mesh = CylinderMesh(std::stod(m[3]), std::stod(m[4]), segments);
     const std::string name = "cylinder" + std::to_string(k);
     std::string uri;
     if (k % 2 == 0) {
@@ -37,8 +44,18 @@ inline MeshedArmFiles WriteMeshedArm(const std::filesystem::path& root, int segm
       WriteObj(f.urdf.parent_path() / "meshes" / (name + ".obj"), mesh);
       uri = "meshes/" + name + ".obj";
     }
+    const std::string s = std::to_string(visual_scale);
+    const std::string mesh_xml =
+        "<mesh filename=\"" + uri + "\"" +
+        (as == MeshedAs::kVisual ? " scale=\"" + s + " " + s + " 1\"" : std::string()) + "/>";
     out += xml.substr(last, m.position(0) - last);
-    out += "<mesh filename=\"" + uri + "\"/>";
+    if (as == MeshedAs::kCollision) {
+      out += "<collision>" + m[1].str() + "<geometry>" + mesh_xml + "</geometry>" + m[5].str() +
+             "</collision>";
+    } else {
+      out += m[0].str() + "\n    <visual>" + m[1].str() + "<geometry>" + mesh_xml + "</geometry>" +
+             m[5].str() + "</visual>";
+    }
     last = m.position(0) + m.length(0);
   }
   out += xml.substr(last);

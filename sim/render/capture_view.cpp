@@ -48,6 +48,21 @@ Mesh ShapeMesh(const ContactWorld::ShapeInfo& s) {
   return Sphere(s.size.x());
 }
 
+// A link's visual element (arm/arm_model.hpp): a mesh as read, or a primitive.
+Mesh VisualMesh(const LinkShape& s) {
+  switch (s.kind) {
+    case LinkShape::Kind::kBox:
+      return Box(s.size);
+    case LinkShape::Kind::kCylinder:
+      return Cylinder(s.size.x(), s.size.y());
+    case LinkShape::Kind::kMesh:
+      return Triangles(s.mesh->mesh.vertices_M, s.mesh->mesh.triangles);
+    case LinkShape::Kind::kSphere:
+      break;
+  }
+  return Sphere(s.size.x());
+}
+
 Eigen::Vector3d V(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 // Half extents of the uniform box with the target's mass and principal moments (cage axes):
@@ -91,7 +106,36 @@ CaptureView::CaptureView(const SceneSpec& scene, Renderer& renderer)
   unit_box_ = r_.AddMesh(Box(Vec3::Constant(0.5)));
 
   const ArmRig* arm = geometry_.arm();
+  // Arm links with <visual> elements are drawn by them, the others by their collision shapes.
+  // Per arm body from ArmRig::kBase: how many of its first shapes (the URDF's collision shapes,
+  // added before the palm) are not drawn.
+  std::vector<std::size_t> skip;
+  if (arm) {
+    const ArmModel& m = arm->kinematics().model();
+    skip.push_back(m.base_visuals.empty() ? 0 : m.base_shapes.size());
+    for (std::size_t i = 0; i < m.link_visuals.size(); ++i) {
+      skip.push_back(m.link_visuals[i].empty() ? 0 : m.link_shapes[i].size());
+    }
+    auto add = [&](const std::vector<LinkShape>& visuals, int body) {
+      for (const LinkShape& v : visuals) {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() = v.q_L.toRotationMatrix();
+        X.translation() = v.p_L;
+        parts_.push_back(
+            {r_.AddMesh(VisualMesh(v)), body, X, body == ArmRig::kBase ? kBase : kLink});
+      }
+    };
+    add(m.base_visuals, ArmRig::kBase);
+    for (std::size_t i = 0; i < m.link_visuals.size(); ++i) {
+      add(m.link_visuals[i], ArmRig::kFirstLink + static_cast<int>(i));
+    }
+  }
   for (const ContactWorld::ShapeInfo& s : geometry_.world().Shapes()) {
+    const int k = s.body - ArmRig::kBase;
+    if (arm && k >= 0 && k < static_cast<int>(skip.size()) && skip[k] > 0) {
+      --skip[k];
+      continue;  // drawn by its visual elements, above
+    }
     if (s.body == CageContacts::kCage) continue;  // drawn as the lattice
     Rgba c = kLink;
     if (s.body == CageContacts::kFixture) c = kFixture;

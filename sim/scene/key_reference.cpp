@@ -366,6 +366,9 @@ std::vector<KeyRow> SceneKeys() {
   const std::map<std::string, std::string> notes = {
       {"name", "empty: the scene file's name without .yaml"},
       {"arm.urdf", "empty: the shipped space_arm7; a path is relative to the scene file"},
+      {"arm.package_path",
+       "folders for package://NAME/... mesh URIs (FOLDER/NAME, or FOLDER named NAME), relative to "
+       "the scene file, searched before ROS_PACKAGE_PATH; docs/arms.md"},
       {"arm.base_link", "empty: the URDF's root link"},
       {"arm.tool_link", "empty: the URDF's one leaf link"},
       {"arm.planner",

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
-#include "mesh_files.hpp"
+#include "meshed_arm.hpp"
 
 namespace zerog {
 namespace {
@@ -74,6 +76,33 @@ TEST(ArmModel, MeshLinksLoadThroughPackageAndRelativePaths) {
   EXPECT_NEAR(z_max, 0.1, 1e-6 * 0.2);  // the hull's rounding (arm/mesh_geometry.cpp)
   EXPECT_EQ(m.link_shapes[1][0].kind, LinkShape::Kind::kSphere);
   EXPECT_EQ(m.dof(), 2);
+}
+
+// <visual> meshes are read for drawing (no hull), beside the collision shapes they leave alone.
+TEST(ArmModel, VisualMeshesAreReadForDrawing) {
+  test::ScratchDir dir("arm_visuals");
+  const test::MeshedArmFiles f = test::WriteMeshedArm(dir.path(), 16, test::MeshedAs::kVisual, 1.5);
+  std::string xml;
+  {
+    std::ifstream in(f.urdf);
+    xml.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const ArmModel m = LoadArmUrdf(xml, f.urdf.string(), "", "",
+                                 MakeResourcePaths(f.urdf, {f.package_root.string()}, nullptr));
+  ASSERT_EQ(m.base_visuals.size(), 1u);
+  EXPECT_EQ(m.base_shapes[0].kind, LinkShape::Kind::kCylinder);
+  const LinkShape& v = m.base_visuals[0];
+  EXPECT_EQ(v.kind, LinkShape::Kind::kMesh);
+  EXPECT_EQ(v.mesh->hull.vertices_M, nullptr);  // drawing only
+  EXPECT_EQ(v.p_L, m.base_shapes[0].p_L);
+  double r_max = 0.0;  // the base cylinder's 0.08 m radius, scaled by 1.5
+  for (const Vec3& p : v.mesh->mesh.vertices_M) r_max = std::max(r_max, p.head<2>().norm());
+  EXPECT_NEAR(r_max, 0.12, 1e-6);  // float coordinates (assimp)
+  ASSERT_EQ(m.link_visuals.size(), m.link_shapes.size());
+  int with_visuals = 0;
+  for (const auto& l : m.link_visuals) with_visuals += !l.empty();
+  EXPECT_EQ(with_visuals,
+            7);  // the seven links after the base with a cylinder; the flange has none
 }
 
 TEST(ArmModel, EveryOffendingLinkIsListedWithItsLine) {

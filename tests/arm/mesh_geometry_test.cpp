@@ -45,6 +45,24 @@ TEST(MeshGeometry, StlAndObjCylindersGiveTheSameCheckedHull) {
   }
 }
 
+// COLLADA as URDF tools show it: in the file's <unit>, and with its coordinates as written
+// whatever its <up_axis> (rviz and Gazebo do not turn a Z_UP file to y-up).
+TEST(MeshGeometry, ColladaIsReadInItsUnitAsWritten) {
+  test::ScratchDir dir("mesh_dae");
+  for (const char* up : {"Z_UP", "Y_UP"}) {
+    SCOPED_TRACE(up);
+    const std::string name = std::string("c_") + up + ".dae";
+    test::WriteDae(dir.path() / name, test::CylinderMesh(kR, kL, kN), 0.01, up);
+    const auto g = LoadMeshGeometry(dir.path() / name, Vec3::Ones());
+    EXPECT_TRUE(g->closed);
+    EXPECT_NEAR(g->hull.volume_m3, PrismVolume(kR, kL, kN), kHullRelative * g->hull.volume_m3);
+    Vec3 hi = Vec3::Constant(-1.0);
+    for (const Vec3& v : *g->hull.vertices_M) hi = hi.cwiseMax(v);
+    EXPECT_NEAR(hi.z(), 0.5 * kL, kHullRelative * kL);  // the axis stays along z
+    EXPECT_NEAR(hi.x(), kR, kHullRelative * kL);
+  }
+}
+
 TEST(MeshGeometry, ScaleAppliesPerAxisAndIsCachedPerFileAndScale) {
   test::ScratchDir dir("mesh_scale");
   test::WriteStl(dir.path() / "c.stl", test::CylinderMesh(kR, kL, kN));

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "meshed_arm.hpp"
 #include "sim/render/capture_view.hpp"
 #include "sim/render/frame_io.hpp"
 #include "sim/render/frame_source.hpp"
@@ -173,6 +174,28 @@ TEST(Render, APictureChangesWithWhatItShows) {
   later.q_WC = later.q_WC * Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
   const Difference d = Compare(Draw(h.scene, h.frame, "follow", Context()),
                                Draw(h.scene, later, "follow", Context()));
+  EXPECT_GT(d.share_over_32, 0.005);
+}
+
+// An arm is drawn by its <visual> elements where a link has them, by its collision shapes (hulls
+// included) where not. The held frame drawn with the arm's cylinders as collision meshes looks
+// like the primitives' picture (the same solids, 32 flat sides against 24 smooth ones); drawn
+// with visual meshes 1.5 times as wide, it does not (the links are wider on screen).
+TEST(Render, AnArmIsDrawnByItsVisualMeshesOrItsCollisionHulls) {
+  const Held& h = HeldFrame();
+  test::ScratchDir dir("render_meshed");
+  const test::MeshedArmFiles hulls = test::WriteMeshedArm(dir.path() / "hulls");
+  const test::MeshedArmFiles visuals =
+      test::WriteMeshedArm(dir.path() / "visuals", 32, test::MeshedAs::kVisual, 1.5);
+  auto with = [&](const test::MeshedArmFiles& f) {
+    return LoadScene(
+        test::ScenePath("capture_static.yaml"),
+        {"arm.urdf=" + f.urdf.string(), "arm.package_path=[" + f.package_root.string() + "]"});
+  };
+  const auto primitive = Draw(h.scene, h.frame, "gripper", Context());
+  // Measured: hulls 0.18 mean, no pixel over 32; visuals 3.7 mean, 5 % of the pixels over 32.
+  ExpectLooksLike(Draw(with(hulls), h.frame, "gripper", Context()), primitive, "hulls");
+  const Difference d = Compare(primitive, Draw(with(visuals), h.frame, "gripper", Context()));
   EXPECT_GT(d.share_over_32, 0.005);
 }
 
