@@ -39,12 +39,17 @@ bool IsRegularFile(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
-// Tries one candidate: the file when it exists, else it joins the list.
+// Tries one candidate: the file when it exists, else it joins the list (once: a folder named both
+// in arm.package_path and in ROS_PACKAGE_PATH is listed where it came first).
 std::optional<fs::path> Try(const fs::path& p, const std::string& origin,
                             std::vector<std::string>* tried) {
   const fs::path n = p.lexically_normal();
   if (IsRegularFile(n)) return n;
-  tried->push_back(n.string() + " (" + origin + ")");
+  const std::string prefix = n.string() + " (";
+  for (const std::string& t : *tried) {
+    if (t.rfind(prefix, 0) == 0) return std::nullopt;
+  }
+  tried->push_back(prefix + origin + ")");
   return std::nullopt;
 }
 

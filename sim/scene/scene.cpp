@@ -1,5 +1,6 @@
 #include "sim/scene/scene.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -73,13 +74,20 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
                                std::to_string(arm.initial_joints_deg.size()) + " values, the arm " +
                                std::to_string(model.dof()) + " joints");
     }
+    // Every joint outside its range, each with its value and its limits (degrees, as the key).
+    std::string outside;
     for (int i = 0; i < model.dof(); ++i) {
       const double q = DegToRad(arm.initial_joints_deg[i]);
       if (q < model.q_min_rad[i] || q > model.q_max_rad[i]) {
-        throw std::runtime_error("initial_joints_deg: joint '" + model.joint_names[i] +
-                                 "' starts outside its limits");
+        char text[200];
+        std::snprintf(text, sizeof text, "%sjoint '%s' starts at %g deg, outside [%g, %g] deg",
+                      outside.empty() ? "" : "; ", model.joint_names[i].c_str(),
+                      arm.initial_joints_deg[i], RadToDeg(model.q_min_rad[i]),
+                      RadToDeg(model.q_max_rad[i]));
+        outside += text;
       }
     }
+    if (!outside.empty()) throw std::runtime_error("initial_joints_deg: " + outside);
   } catch (const std::runtime_error& e) {
     throw SceneError(WhereDotted(root, key, source) + ": arm: '" +
                      (arm.urdf.empty() ? std::string("space_arm7") : arm.urdf) + "': " + e.what());

@@ -61,6 +61,13 @@ TEST(ResourcePath, AMissingFileListsEveryPlaceLooked) {
   EXPECT_EQ(tried[1], (b / "pkg/m/x.stl").string() + " (ROS_PACKAGE_PATH)");
   EXPECT_EQ(tried[2], (b / "m/x.stl").string() + " (ROS_PACKAGE_PATH)");
 
+  // A folder in both lists is looked in once.
+  const std::string both = a.string();
+  EXPECT_FALSE(ResolveResource("package://pkg/m/x.stl",
+                               MakeResourcePaths("u", {a.string()}, both.c_str()), &tried));
+  ASSERT_EQ(tried.size(), 1u) << Joined(tried);
+  EXPECT_EQ(tried[0], (a / "pkg/m/x.stl").string() + " (arm.package_path)");
+
   EXPECT_FALSE(ResolveResource("m/x.stl", paths, &tried));
   ASSERT_EQ(tried.size(), 1u);
   EXPECT_EQ(tried[0], (dir.path() / "m/x.stl").string() + " (the URDF's folder)");

@@ -239,6 +239,17 @@ TEST(Scene, AMeshedArmLoadsThroughItsPackagePathAndNamesEveryMissingMesh) {
   }
 }
 
+// Initial joints outside their limits: every one of them, with its value and its limits.
+TEST(Scene, InitialJointsOutsideTheirLimitsAreAllNamedWithValuesAndLimits) {
+  const std::string e = ErrorOf(
+      "drone:\n  fixture:\n    enabled: true\narm:\n  enabled: true\n"
+      "  initial_joints_deg: [300, -45, -58, 135.5, -92.5, -43.5, -280]\n");
+  EXPECT_EQ(e,
+            "s.yaml:6: arm: 'space_arm7': initial_joints_deg: joint 'shoulder_roll' starts at 300 "
+            "deg, outside [-269.978, 269.978] deg; joint 'wrist_roll' starts at -280 deg, outside "
+            "[-269.978, 269.978] deg");
+}
+
 // Every real-valued key has a ceiling from its unit, past anything a lab reaches: the values
 // that passed validation and then aborted the process inside FCL (1e308) are refused by name.
 TEST(Scene, EveryNumberIsBoundedByWhatIsPhysical) {
