@@ -72,6 +72,8 @@ std::string Geom(const zerog::ContactWorld::ShapeInfo& s, const char* cls) {
     case K::kCylinder:
       o << " type=\"cylinder\" size=\"" << s.size.x() << ' ' << 0.5 * s.size.y() << "\"";
       break;
+    case K::kConvex:  // the yardstick's model is the shipped arm: primitives only
+      throw std::runtime_error("the MuJoCo yardstick models primitive shapes only");
   }
   o << "/>\n";
   return o.str();

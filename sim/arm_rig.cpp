@@ -19,7 +19,8 @@ ArmModel LoadModel(const ArmSpec& spec) {
   std::ifstream in(spec.urdf);
   std::stringstream text;
   text << in.rdbuf();
-  return LoadArmUrdf(text.str(), spec.urdf, spec.base_link, spec.tool_link);
+  return LoadArmUrdf(text.str(), spec.urdf, spec.base_link, spec.tool_link,
+                     MakeResourcePaths(spec.urdf, spec.package_path));
 }
 
 Eigen::Isometry3d Translation(const Vec3& p) {
@@ -48,6 +49,10 @@ void AddShapes(ContactWorld& world, int body, const std::vector<LinkShape>& shap
       case LinkShape::Kind::kSphere:
         world.AddSphere(body, s.size.x(), s.p_L);
         break;
+      case LinkShape::Kind::kMesh:
+        world.AddConvex(body, s.mesh->hull.vertices_M, s.mesh->hull.face_count, s.mesh->hull.faces,
+                        s.p_L, s.q_L);
+        break;
     }
   }
 }
@@ -61,9 +66,13 @@ double BoundingRadius(const LinkShape& s) {
       return std::hypot(s.size.x(), 0.5 * s.size.y());
     case LinkShape::Kind::kSphere:
       return s.size.x();
-    default:
-      return std::numeric_limits<double>::infinity();  // unknown extent: always checked
+    case LinkShape::Kind::kMesh: {
+      double r = 0.0;
+      for (const Vec3& v : *s.mesh->hull.vertices_M) r = std::max(r, v.norm());
+      return r;
+    }
   }
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace

@@ -291,7 +291,7 @@ class YamlWriter {
   }
   void Field(const char* key, const std::vector<std::string>& v, Check = {}) {
     out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const std::string& x : v) out_ << x;
+    for (const std::string& x : v) out_ << YAML::DoubleQuoted << x;
     out_ << YAML::EndSeq;
   }
   template <class T>
