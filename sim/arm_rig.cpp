@@ -223,7 +223,13 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
     }
   }
   if (spec.floor) {
-    self_world_.AddBox(kFloor, Vec3(1e3, 1e3, 0.5), Vec3(0, 0, -0.5));
+    // The floor as a slab under the arm's whole reach, not a huge box: GJK on boxes a thousand
+    // times larger than the links reports overlaps that are not there.
+    const double half = m.reach_m + 1.0;
+    self_world_.AddBox(kFloor, Vec3(half, half, 0.5),
+                       Vec3(X_WB_.translation().x(), X_WB_.translation().y(), -0.5));
+    // A shape takes its offset in the body only once the body is placed.
+    self_world_.SetBodyPose(kFloor, Vec3::Zero(), Quat::Identity());
     for (int a = 0; a < bodies; ++a) {
       if (shaped[a] && group[a] >= 2) self_pairs_.push_back({kBase + a, kFloor});
     }

@@ -46,6 +46,17 @@ TEST(SelfCollision, AdjacentBodiesAreNeverCheckedAndOthersAre) {
   EXPECT_EQ(excluded.CheckedPairs().size() + 1, pairs.size());
 }
 
+// The shipped ready pose is clear of itself and of the floor, by what the geometry says: its
+// lowest links hang 0.35–0.5 m above the floor (the base stands at 0.35 m), so the closest
+// checked pair is well beyond the margin. (A floor slab left at the world origin instead of
+// below z = 0 put its top at 0.5 m and stopped this pose at once.)
+TEST(SelfCollision, TheReadyPoseIsClearOfItselfAndTheFloor) {
+  ContactWorld world;
+  const ArmRig rig(LoadScene(test::ScenePath("capture_static.yaml")), world);
+  const ArmRig::Clearance c = rig.ClosestCheckedPair();
+  EXPECT_GT(c.distance_m, 0.05) << c.a << " / " << c.b;
+}
+
 // At random joint vectors within the limits the closest checked pair is never an adjacent one
 // (the check cannot name what it does not check), and its distance agrees with FCL's for that
 // pair in the contact world's own terms: ≤ 0 means overlap.
