@@ -6,7 +6,6 @@
 #pragma once
 
 #include <filesystem>
-#include <regex>
 #include <string>
 
 #include "arm/arm_model.hpp"
@@ -26,15 +25,27 @@ inline MeshedArmFiles WriteMeshedArm(const std::filesystem::path& root, int segm
                                      double visual_scale = 1.0) {
   MeshedArmFiles f{root / "robot/meshed_arm7.urdf", root / "src"};
   const std::string xml = ShippedArmUrdf();
-  const std::regex element(
-      R"re(<collision>((?:\s*<origin[^>]*/>)?\s*)<geometry>(<cylinder radius="([0-9.]+)" length="([0-9.]+)"/>)</geometry>(\s*)</collision>)re");
+  // Each <collision> element whose geometry is a cylinder: its origin (kept), the cylinder's
+  // radius and length. (A plain scan, not std::regex: GCC 12 warns falsely inside <regex> in
+  // the sanitizer build.)
   std::string out;
   std::size_t last = 0;
   int k = 0;
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), element);
-       it != std::sregex_iterator(); ++it, ++k) {
-    const std::smatch& m = *it;
-    const TestMesh mesh = CylinderMesh(std::stod(m[3]), std::stod(m[4]), segments);
+  const std::string open = "<collision>", close = "</collision>";
+  for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
+    const std::size_t end = xml.find(close, at);
+    const std::size_t g0 = xml.find("<geometry>", at), g1 = xml.find("</geometry>", at);
+    const std::size_t cyl = xml.find("<cylinder radius=\"", at);
+    if (end == std::string::npos || g0 > end || g1 > end || cyl > g1) continue;
+    const std::size_t r0 = cyl + std::string("<cylinder radius=\"").size();
+    const std::size_t l0 = xml.find("length=\"", r0) + std::string("length=\"").size();
+    const double radius = std::stod(xml.substr(r0, xml.find('"', r0) - r0));
+    const double length = std::stod(xml.substr(l0, xml.find('"', l0) - l0));
+    const std::string before_geometry = xml.substr(at + open.size(), g0 - at - open.size());
+    const std::size_t g1_end = g1 + std::string("</geometry>").size();
+    const std::string after_geometry = xml.substr(g1_end, end - g1_end);
+    const std::size_t block_end = end + close.size();
+    const TestMesh mesh = CylinderMesh(radius, length, segments);
     const std::string name = "cylinder" + std::to_string(k);
     std::string uri;
     if (k % 2 == 0) {
@@ -48,15 +59,16 @@ inline MeshedArmFiles WriteMeshedArm(const std::filesystem::path& root, int segm
     const std::string mesh_xml =
         "<mesh filename=\"" + uri + "\"" +
         (as == MeshedAs::kVisual ? " scale=\"" + s + " " + s + " 1\"" : std::string()) + "/>";
-    out += xml.substr(last, m.position(0) - last);
+    out += xml.substr(last, at - last);
     if (as == MeshedAs::kCollision) {
-      out += "<collision>" + m[1].str() + "<geometry>" + mesh_xml + "</geometry>" + m[5].str() +
-             "</collision>";
+      out +=
+          open + before_geometry + "<geometry>" + mesh_xml + "</geometry>" + after_geometry + close;
     } else {
-      out += m[0].str() + "\n    <visual>" + m[1].str() + "<geometry>" + mesh_xml + "</geometry>" +
-             m[5].str() + "</visual>";
+      out += xml.substr(at, block_end - at) + "\n    <visual>" + before_geometry + "<geometry>" +
+             mesh_xml + "</geometry>" + after_geometry + "</visual>";
     }
-    last = m.position(0) + m.length(0);
+    last = block_end;
+    ++k;
   }
   out += xml.substr(last);
   WriteText(f.urdf, out);
