@@ -251,7 +251,10 @@ TEST(ResolvedRate, LdltSolveMatchesTheSvdSolveNearAndAwayFromSingularities) {
         tune.max_damping = max_damping;
         const RateResult r = ResolvedRate(J, V, q, Eigen::VectorXd::Zero(7), 1e-3, *l, tune);
         // The reference: the SVD's damped pseudo-inverse, the same damping law.
-        const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+        // JacobiSVD of the Jacobian type, not of MatrixXd: KDL instantiates JacobiSVD<MatrixXd> in
+        // its library, and a second instantiation here, built with the sanitizer's flags, is the
+        // one KDL's solver then allocates with and frees without (AddressSanitizer: bad-free).
+        const Eigen::JacobiSVD<Jacobian> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
         const Eigen::VectorXd sigma = svd.singularValues();
         const double s_min = sigma(sigma.size() - 1);
         const double eps = tune.singular_value_threshold;
