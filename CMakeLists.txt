@@ -36,6 +36,14 @@ if(ZEROG_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()
 
+# Eigen turns its plain-malloc path off under AddressSanitizer and pads every block by hand; KDL,
+# built without the sanitizer, frees with plain free() what it allocates through the program's own
+# copy of Eigen's aligned_malloc (the program's definition takes the library's place), and
+# AddressSanitizer reports a bad free. glibc's and AddressSanitizer's malloc both align to 16
+# bytes on x86-64, which is all Eigen needs here, so the instrumented builds keep the plain path.
+if(ZEROG_SANITIZE OR ZEROG_FUZZ)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 if(ZEROG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
