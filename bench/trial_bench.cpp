@@ -62,8 +62,9 @@ int main(int argc, char** argv) {
     }
   }
   if (names.empty()) {
-    names = {"hover",          "cage_rotation",  "free_drift",           "probe_impact",
-             "capture_static", "capture_tumble", "capture_static_meshed"};
+    names = {
+        "hover",          "cage_rotation",         "free_drift",   "probe_impact", "capture_static",
+        "capture_tumble", "capture_static_meshed", "capture_panda"};
   }
   std::printf("%-22s %10s %14s %14s %8s %10s\n", "scene", "steps", "trial steps/s",
               "bullet steps/s", "ratio", "x realtime");

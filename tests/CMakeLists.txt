@@ -31,6 +31,7 @@ zerog_test_executable(arm_tests
   arm/kinematics_test.cpp
   arm/arm_model_test.cpp
   arm/mesh_geometry_test.cpp
+  arm/panda_model_test.cpp
   arm/resource_path_test.cpp)
 
 zerog_test_executable(sim_tests
@@ -95,6 +96,15 @@ set_tests_properties(cli.render_with_a_bogus_gallium_driver PROPERTIES
                      ENVIRONMENT "${zerog_render_env}")
 
 # The command line: every shipped scene validates; bad input exits 2 with file, line and key.
+# The shipped panda arm is written by a script from its DH table: the script, run again, writes
+# the shipped files byte for byte (edit the script, not its output).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME arm.panda_files_are_the_scripts_output
+           COMMAND sh -c "rm -rf panda_regen && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/make_panda_arm.py panda_regen && diff -r panda_regen ${PROJECT_SOURCE_DIR}/arm/models/panda && echo same")
+  set_tests_properties(arm.panda_files_are_the_scripts_output PROPERTIES PASS_REGULAR_EXPRESSION "same")
+endif()
+
 file(GLOB shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
 foreach(scene ${shipped_scenes})
   get_filename_component(stem ${scene} NAME_WE)

@@ -19,25 +19,27 @@ std::string JointsSet(const std::vector<double>& q_deg) {
   return s + "]";
 }
 
-// The shipped static capture: the target's path is inside the reach and solvable at every
-// sample, and the pose it suggests is one the arm captures from, emulated and ideal alike: the
-// suggestion is judged by a trial, not by the check's own arithmetic.
+// The shipped static captures, with either shipped arm: the target's path is inside the reach
+// and solvable at every sample, and the pose it suggests is one the arm captures from, emulated
+// and ideal alike: the suggestion is judged by a trial, not by the check's own arithmetic.
 TEST(ArmCheck, TheSuggestedPoseFacesTheTargetAndCapturesIt) {
-  const SceneSpec scene = LoadScene(test::ScenePath("capture_static.yaml"));
-  const ArmCheck c = CheckArm(scene);
-  EXPECT_TRUE(c.ok()) << c.text;
-  ASSERT_FALSE(c.path.empty());
-  for (const ArmPathSample& p : c.path) {
-    EXPECT_TRUE(p.in_reach && p.ik_ok) << "t = " << p.t_s << "\n" << c.text;
-    EXPECT_GT(p.manipulability, 0.0);
+  for (const char* file : {"capture_static.yaml", "capture_panda.yaml"}) {
+    SCOPED_TRACE(file);
+    const SceneSpec scene = LoadScene(test::ScenePath(file));
+    const ArmCheck c = CheckArm(scene);
+    EXPECT_TRUE(c.ok()) << c.text;
+    ASSERT_FALSE(c.path.empty());
+    for (const ArmPathSample& p : c.path) {
+      EXPECT_TRUE(p.in_reach && p.ik_ok) << "t = " << p.t_s << "\n" << c.text;
+      EXPECT_GT(p.manipulability, 0.0);
+    }
+    ASSERT_EQ(c.suggested_joints_deg.size(), 7u) << c.text;
+    EXPECT_NE(c.text.find("arm.initial_joints_deg: ["), std::string::npos);
+    const RunResult r = RunScene(
+        LoadScene(test::ScenePath(file), {JointsSet(c.suggested_joints_deg)}), RunMode::kBoth);
+    EXPECT_TRUE(r.summary["emulated"]["capture"]["captured"].get<bool>()) << r.status;
+    EXPECT_TRUE(r.summary["ideal"]["capture"]["captured"].get<bool>()) << r.status;
   }
-  ASSERT_EQ(c.suggested_joints_deg.size(), 7u) << c.text;
-  EXPECT_NE(c.text.find("arm.initial_joints_deg: ["), std::string::npos);
-  const RunResult r = RunScene(
-      LoadScene(test::ScenePath("capture_static.yaml"), {JointsSet(c.suggested_joints_deg)}),
-      RunMode::kBoth);
-  EXPECT_TRUE(r.summary["emulated"]["capture"]["captured"].get<bool>()) << r.status;
-  EXPECT_TRUE(r.summary["ideal"]["capture"]["captured"].get<bool>()) << r.status;
 }
 
 // An arm 5 m from a target it cannot reach (1.46 m from its shoulder): every sample out of

@@ -118,6 +118,22 @@ TEST(Capture, AMeshedArmCapturesTheStaticTargetInBothModes) {
   EXPECT_TRUE(r.summary["fidelity"]["outcomes_agree"].get<bool>());
 }
 
+// The second shipped arm (capture_panda: the Panda's kinematics, meshed links standing in by
+// their hulls, on a pedestal) captures the static target from the pose `zerog arm check`
+// suggested, in both modes, as space_arm7 does in capture_static.
+TEST(Capture, ThePandaCapturesTheStaticTargetInBothModes) {
+  const RunResult r =
+      RunScene(LoadScene(test::ScenePath("capture_panda.yaml")), RunMode::kBoth, std::nullopt);
+  for (const char* mode : {"emulated", "ideal"}) {
+    const Json& c = r.summary[mode]["capture"];
+    EXPECT_TRUE(c["captured"].get<bool>()) << mode << ": " << c.dump();
+    EXPECT_TRUE(test::RanToEnd(r.summary[mode]["status"])) << mode << r.summary[mode]["status"];
+    EXPECT_EQ(r.summary[mode]["contact"]["rebounds"], 0) << mode;
+    EXPECT_LT(c["final_speed_m_s"].get<double>(), 0.01) << mode;
+  }
+  EXPECT_TRUE(r.summary["fidelity"]["outcomes_agree"].get<bool>());
+}
+
 // The straight-line baseline (arm.planner: straight_line), chosen from the scene, captures the
 // static target too, in both modes, and reports its phases through the same bookkeeping: the
 // capture event comes from grasp to hold. Cut at 15.5 s: it holds from 14.54 s in either mode.

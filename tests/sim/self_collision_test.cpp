@@ -57,6 +57,20 @@ TEST(SelfCollision, TheReadyPoseIsClearOfItselfAndTheFloor) {
   EXPECT_GT(c.distance_m, 0.05) << c.a << " / " << c.b;
 }
 
+// The same for the shipped panda (capture_panda): its initial pose is clear by more than the
+// margin, and the pairs it checks include the wrist's two-apart links (panda_link5 and
+// panda_link7 sit 0.088 m apart, axis to axis, around joint 6) but not the adjacent ones.
+TEST(SelfCollision, ThePandaStartsClearAndChecksItsWrist) {
+  ContactWorld world;
+  const ArmRig rig(LoadScene(test::ScenePath("capture_panda.yaml")), world);
+  const ArmRig::Clearance c = rig.ClosestCheckedPair();
+  EXPECT_GT(c.distance_m, 0.005) << c.a << " / " << c.b;
+  const auto pairs = rig.CheckedPairs();
+  EXPECT_TRUE(Has(pairs, "panda_link5", "panda_link7"));
+  EXPECT_FALSE(Has(pairs, "panda_link6", "panda_link7"));
+  EXPECT_FALSE(Has(pairs, "panda_link0", "panda_link1"));
+}
+
 // At random joint vectors within the limits the closest checked pair is never an adjacent one
 // (the check cannot name what it does not check), and its distance agrees with FCL's for that
 // pair in the contact world's own terms: ≤ 0 means overlap.
