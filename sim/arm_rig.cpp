@@ -178,32 +178,53 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
   // bodies one joint apart or less are adjacent and never checked.
   std::vector<int> group(bodies, 0);
   std::vector<bool> shaped(bodies, false);
-  bound_radius_m_.assign(bodies, 0.0);
   body_names_.assign(bodies, "base");
-  const auto bound = [&](int idx, const std::vector<LinkShape>& shapes) {
+  // Each body's bounding sphere, about the middle of its shapes (not its frame's origin, which
+  // sits on a joint axis, often at one end of the link): balls (centre, radius) in the body
+  // frame, a mesh by its hull's vertices.
+  std::vector<std::vector<std::pair<Vec3, double>>> balls(bodies);
+  const auto add = [&](int idx, const std::vector<LinkShape>& shapes) {
     for (const LinkShape& sh : shapes) {
-      bound_radius_m_[idx] = std::max(bound_radius_m_[idx], sh.p_L.norm() + BoundingRadius(sh));
       shaped[idx] = true;
+      if (sh.kind == LinkShape::Kind::kMesh) {
+        for (const Vec3& v : *sh.mesh->hull.vertices_M)
+          balls[idx].push_back({sh.p_L + sh.q_L * v, 0.0});
+      } else {
+        balls[idx].push_back({sh.p_L, BoundingRadius(sh)});
+      }
     }
   };
-  bound(0, m.base_shapes);
+  add(0, m.base_shapes);
   for (int i = 0; i < segments; ++i) {
     const KDL::Joint::JointType type = m.chain.getSegment(i).getJoint().getType();
     const bool fixed = type == KDL::Joint::Fixed || type == KDL::Joint::None;
     group[1 + i] = group[i] + (fixed ? 0 : 1);
     body_names_[1 + i] = m.link_names[i];
-    bound(1 + i, m.link_shapes[i]);
+    add(1 + i, m.link_shapes[i]);
   }
   const int tool = segments;  // index of the last segment's body
-  bound_radius_m_[tool] = std::max(
-      bound_radius_m_[tool], gripper_.PalmCentre_T().norm() + gripper_.PalmHalfExtents().norm());
+  balls[tool].push_back({gripper_.PalmCentre_T(), gripper_.PalmHalfExtents().norm()});
   shaped[tool] = true;
   for (int k = 0; k < 2; ++k) {
     const int idx = segments + 1 + k;
     group[idx] = group[tool] + 1;
     body_names_[idx] = "finger" + std::to_string(k);
-    bound_radius_m_[idx] = gripper_.FingerHalfExtents().norm() * 2.0;
+    balls[idx].push_back({Vec3::Zero(), gripper_.FingerHalfExtents().norm() * 2.0});
     shaped[idx] = true;
+  }
+  bound_centre_L_.assign(bodies, Vec3::Zero());
+  bound_radius_m_.assign(bodies, 0.0);
+  for (int idx = 0; idx < bodies; ++idx) {
+    if (balls[idx].empty()) continue;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& [c, r] : balls[idx]) {
+      lo = lo.cwiseMin(c - Vec3::Constant(r));
+      hi = hi.cwiseMax(c + Vec3::Constant(r));
+    }
+    bound_centre_L_[idx] = 0.5 * (lo + hi);
+    for (const auto& [c, r] : balls[idx]) {
+      bound_radius_m_[idx] = std::max(bound_radius_m_[idx], (c - bound_centre_L_[idx]).norm() + r);
+    }
   }
   const auto excluded = [&](int a, int b) {
     for (const std::string& e : spec.exclude) {
@@ -237,32 +258,52 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
   self_margin_m_ = spec.margin_m;
 }
 
-std::pair<int, double> ArmRig::ClosestPair() const {
-  int best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
+void ArmRig::PlaceSelfWorld() const {
   for (const BodyPose& b : poses_) {
     self_world_.SetBodyPose(b.body, b.X_W.translation(), Quat(b.X_W.linear()));
   }
+}
+
+double ArmRig::BoundingGap(std::size_t k) const {
+  const auto centre = [&](int body) {
+    const std::size_t i = static_cast<std::size_t>(body - kBase);
+    return Vec3(poses_[i].X_W * bound_centre_L_[i]);
+  };
+  const auto [a, b] = self_pairs_[k];
+  const double ra = bound_radius_m_[static_cast<std::size_t>(a - kBase)];
+  if (b == kFloor) return centre(a).z() - ra;
+  return (centre(a) - centre(b)).norm() - ra - bound_radius_m_[static_cast<std::size_t>(b - kBase)];
+}
+
+std::pair<int, double> ArmRig::ClosestPair() const {
+  PlaceSelfWorld();
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < self_pairs_.size(); ++k) {
-    const auto [a, b] = self_pairs_[k];
-    const Vec3& pa = poses_[static_cast<std::size_t>(a - kBase)].X_W.translation();
-    const double ra = bound_radius_m_[static_cast<std::size_t>(a - kBase)];
-    // Bounding spheres apart by more than the margin: the pair cannot be closer.
-    double gap = 0.0;
-    if (b == kFloor) {
-      gap = pa.z() - ra;
-    } else {
-      const Vec3& pb = poses_[static_cast<std::size_t>(b - kBase)].X_W.translation();
-      gap = (pa - pb).norm() - ra - bound_radius_m_[static_cast<std::size_t>(b - kBase)];
-    }
+    // Bounding spheres apart by more than the margin and the best so far: the pair cannot be
+    // closer.
+    const double gap = BoundingGap(k);
     if (gap > self_margin_m_ && gap > best_d) continue;
-    const double d = self_world_.Distance(a, b);
+    const double d = self_world_.Distance(self_pairs_[k].first, self_pairs_[k].second);
     if (d < best_d) {
       best_d = d;
       best = static_cast<int>(k);
     }
   }
   return {best, best_d};
+}
+
+bool ArmRig::AnyPairWithinMargin() const {
+  PlaceSelfWorld();
+  for (std::size_t k = 0; k < self_pairs_.size(); ++k) {
+    // Only pairs whose bounding spheres come within the margin need the exact distance; the
+    // closest pair itself is only wanted to name it, once, at a stop.
+    if (BoundingGap(k) > self_margin_m_) continue;
+    if (self_world_.Distance(self_pairs_[k].first, self_pairs_[k].second) < self_margin_m_) {
+      return true;
+    }
+  }
+  return false;
 }
 
 ArmRig::Clearance ArmRig::ClosestCheckedPair() const {
@@ -336,7 +377,7 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
     qd_ = r.qd;
     // The arm about to hit itself or the floor stops, whatever the law commands, and the
     // capture aborts with the pair named. Checked at the pose the rates start from.
-    if (safety_stop_.empty() && !self_pairs_.empty() && ClosestPair().second < self_margin_m_) {
+    if (safety_stop_.empty() && !self_pairs_.empty() && AnyPairWithinMargin()) {
       const Clearance c = ClosestCheckedPair();
       safety_stop_ = (c.b == "floor" ? "floor contact imminent: " + c.a
                                      : "self-collision imminent: " + c.a + " and " + c.b) +

@@ -113,6 +113,10 @@ class ArmRig {
   // The closest checked pair (index into self_pairs_, −1 for none) and its distance, without
   // building names (the step allocates nothing).
   std::pair<int, double> ClosestPair() const;
+  // Whether any checked pair is closer than the margin (stops at the first): the step's check.
+  bool AnyPairWithinMargin() const;
+  void PlaceSelfWorld() const;
+  double BoundingGap(std::size_t pair) const;  // of the pair's bounding spheres (floor: height)
 
   std::unique_ptr<ArmKinematics> kin_;
   Eigen::Isometry3d X_WB_;
@@ -150,7 +154,8 @@ class ArmRig {
   mutable ContactWorld self_world_;
   std::vector<std::pair<int, int>> self_pairs_;
   std::vector<std::string> body_names_;  // by body − kBase
-  std::vector<double> bound_radius_m_;   // by body − kBase
+  std::vector<double> bound_radius_m_;   // by body − kBase: a sphere holding its shapes
+  std::vector<Vec3> bound_centre_L_;     // its centre, body frame
   double self_margin_m_{0.0};
   std::string safety_stop_;
   std::vector<Vec3> v_W_, w_W_;  // per body (index: body − kBase)
