@@ -106,11 +106,12 @@ CaptureView::CaptureView(const SceneSpec& scene, Renderer& renderer)
   unit_box_ = r_.AddMesh(Box(Vec3::Constant(0.5)));
 
   const ArmRig* arm = geometry_.arm();
-  // Arm links with <visual> elements are drawn by them, the others by their collision shapes.
-  // Per arm body from ArmRig::kBase: how many of its first shapes (the URDF's collision shapes,
-  // added before the palm) are not drawn.
+  // Arm links with <visual> elements are drawn by them, the others by their collision shapes;
+  // render.arm_collision_shapes draws every link by its collision shapes (hulls as the contact
+  // world holds them). Per arm body from ArmRig::kBase: how many of its first shapes (the URDF's
+  // collision shapes, added before the palm) are not drawn.
   std::vector<std::size_t> skip;
-  if (arm) {
+  if (arm && !scene.render.arm_collision_shapes) {
     const ArmModel& m = arm->kinematics().model();
     skip.push_back(m.base_visuals.empty() ? 0 : m.base_shapes.size());
     for (std::size_t i = 0; i < m.link_visuals.size(); ++i) {

@@ -370,6 +370,9 @@ std::vector<KeyRow> SceneKeys() {
        "folders for package://NAME/... mesh URIs (FOLDER/NAME, or FOLDER named NAME), relative to "
        "the scene file, searched before ROS_PACKAGE_PATH; docs/arms.md"},
       {"arm.base_link", "empty: the URDF's root link"},
+      {"render.arm_collision_shapes",
+       "true: every arm link drawn by its collision shapes (primitives, the hulls of meshes) "
+       "instead of its <visual> elements; docs/arms.md"},
       {"arm.tool_link", "empty: the URDF's one leaf link"},
       {"arm.planner",
        "the capture law: the shipped planner or the straight-line baseline "

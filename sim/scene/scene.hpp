@@ -57,6 +57,7 @@ struct RenderSpec {
   bool trails{true};    // paths of the cage and of the tool over the last trail_s
   bool hud{true};       // time, capture phase, contact force, speeds
   bool shadows{true};
+  bool arm_collision_shapes{false};  // the arm as the contact world sees it, not its visuals
   double trail_s{4.0};
   double force_scale_m_N{0.02};  // arrow length per newton
 };
@@ -147,6 +148,7 @@ void Visit(A& a, RenderSpec& s) {
   a.Field("trails", s.trails);
   a.Field("hud", s.hud);
   a.Field("shadows", s.shadows);
+  a.Field("arm_collision_shapes", s.arm_collision_shapes);
   a.Field("trail_s", s.trail_s, Check::NonNegative());
   a.Field("force_scale_m_N", s.force_scale_m_N, Check::Positive());
 }

@@ -197,6 +197,11 @@ TEST(Render, AnArmIsDrawnByItsVisualMeshesOrItsCollisionHulls) {
   ExpectLooksLike(Draw(with(hulls), h.frame, "gripper", Context()), primitive, "hulls");
   const Difference d = Compare(primitive, Draw(with(visuals), h.frame, "gripper", Context()));
   EXPECT_GT(d.share_over_32, 0.005);
+  // On request (render.arm_collision_shapes) the wide visuals give way to the collision shapes
+  // they dress, the primitives themselves: the primitive arm's picture, byte for byte.
+  SceneSpec collision = with(visuals);
+  collision.render.arm_collision_shapes = true;
+  EXPECT_TRUE(Draw(collision, h.frame, "gripper", Context()) == primitive);
 }
 
 TEST(Render, BothBackendsDrawTheSameFrame) {
