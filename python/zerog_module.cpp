@@ -390,7 +390,7 @@ py::object RunPy(const Scene& scene, const py::object& out, const std::string& m
   Json summary;
   {
     py::gil_scoped_release release;
-    summary = RunScene(scene.spec, m, dir).summary;
+    summary = RunScene(scene.spec, m, dir, std::thread::hardware_concurrency() > 1).summary;
   }
   return ToPython(summary);
 }

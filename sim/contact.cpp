@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace zerog {
@@ -293,6 +294,19 @@ Vec3 ImplicitDampingVelocity(const ContactSpec& k, const ContactPoint& c, const 
   const Mat3 nn = n * n.transpose();
   const Mat3 D = c_n * nn + k.damping_Ns_m * (Mat3::Identity() - nn);
   return (Mat3::Identity() + dt_s * P_a * D).partialPivLu().solve(v_rel);
+}
+
+void WarmUpContactQueries() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    ContactWorld w;
+    w.AddSphere(0, 0.1);
+    w.AddBox(1, Vec3(0.1, 0.1, 0.1), Vec3(0.15, 0, 0));
+    w.AddCylinder(2, 0.05, 0.1, Vec3(0, 0.15, 0));
+    w.AddCapsule(3, 0.05, 0.1, Vec3(0, -0.15, 0));
+    w.Collide();
+    for (int b = 1; b < 4; ++b) w.Distance(0, b);
+  });
 }
 
 }  // namespace zerog

@@ -182,4 +182,8 @@ class FrictionAnchors {
   std::vector<Anchor> anchors_;
 };
 
+// FCL builds function-local tables on its first queries of each shape pair: one query of each
+// kind, once per process (later calls return at once), before threads or forked workers query.
+void WarmUpContactQueries();
+
 }  // namespace zerog

@@ -1,9 +1,13 @@
 #include "sim/run.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
+#include <thread>
 
+#include "sim/contact.hpp"
 #include "sim/file_io.hpp"
 #include "sim/ideal.hpp"
 #include "sim/summary_archive.hpp"
@@ -236,7 +240,7 @@ std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::pa
 }  // namespace
 
 RunResult RunScene(const SceneSpec& scene, RunMode mode,
-                   const std::optional<std::filesystem::path>& out_dir) {
+                   const std::optional<std::filesystem::path>& out_dir, bool concurrent) {
   RunResult r;
   if (mode != RunMode::kBoth) {
     const std::unique_ptr<TrialBase> trial = MakeTrial(scene, mode, out_dir);
@@ -248,10 +252,33 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     return r;
   }
 
+  const auto start = std::chrono::steady_clock::now();
   Trial trial(scene, Sub(out_dir, "emulated"));
-  trial.Run();
   IdealTrial ideal(scene, Sub(out_dir, "ideal"));
-  ideal.Run();
+  if (concurrent) {
+    WarmUpContactQueries();  // FCL's tables, built once before two threads query
+    std::exception_ptr ideal_error;
+    std::thread reference([&] {
+      try {
+        ideal.Run();
+      } catch (...) {
+        ideal_error = std::current_exception();
+      }
+    });
+    try {
+      trial.Run();
+    } catch (...) {
+      reference.join();
+      throw;
+    }
+    reference.join();
+    if (ideal_error) std::rethrow_exception(ideal_error);
+  } else {
+    trial.Run();
+    ideal.Run();
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Before contact: from metrics.from_s (after the release) to the first contact of either run.
   const double from = std::max(scene.metrics.from_s, ideal.release_s());
@@ -282,10 +309,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     outcome = {Outcome::kUnfaithful, verdict.Summary()};
   }
   const std::string status = outcome.Text();
-  j.head = {status,         RunMode::kBoth,
-            scene.name,     scene.seed,
-            trial.time_s(), trial.summary().head.wall_time_s + ideal.summary().head.wall_time_s,
-            trial.steps()};
+  j.head = {status, RunMode::kBoth, scene.name, scene.seed, trial.time_s(), wall_s, trial.steps()};
   j.success = outcome.ok() && (!scene.arm.enabled || f.captured_emulated == true);
   j.faults = trial.summary().faults;  // faults act on the emulated trial only
   j.emulated = trial.summary();

@@ -24,7 +24,12 @@ struct RunResult {
   std::string status;   // outcome.Text(), as in summary.json
 };
 
+// `both` runs the ideal reference on a second thread while the emulated trial runs on the
+// calling one when `concurrent` is true (the two are independent until they are compared, and
+// each writes only its own folder): the same outputs, byte for byte, in the wall time of the
+// longer of the two. A batch, whose workers already fill the cores, leaves it false.
 RunResult RunScene(const SceneSpec& scene, RunMode mode,
-                   const std::optional<std::filesystem::path>& out_dir = std::nullopt);
+                   const std::optional<std::filesystem::path>& out_dir = std::nullopt,
+                   bool concurrent = false);
 
 }  // namespace zerog

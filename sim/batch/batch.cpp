@@ -183,17 +183,6 @@ class Progress {
   std::mutex mu_;
 };
 
-// FCL builds function-local static tables on first use: one query before the threads start.
-void WarmUp() {
-  ContactWorld w;
-  w.AddSphere(0, 0.1);
-  w.AddBox(1, Vec3(0.1, 0.1, 0.1), Vec3(0.15, 0, 0));
-  w.AddCylinder(2, 0.05, 0.1, Vec3(0, 0.15, 0));
-  w.AddCapsule(3, 0.05, 0.1, Vec3(0, -0.15, 0));
-  w.Collide();
-  for (int b = 1; b < 4; ++b) w.Distance(0, b);
-}
-
 }  // namespace
 
 namespace {
@@ -320,7 +309,7 @@ BatchReport RunBatch(const Sweep& sweep, const fs::path& dir, const BatchOptions
   InterruptScope interrupts;
   Plan plan = Prepare(sweep, dir, opt);
   BatchReport rep = plan.rep;
-  WarmUp();  // in the parent, so each child starts with FCL's tables built
+  WarmUpContactQueries();  // in the parent, so each child starts with FCL's tables built
   ResultsFile file(dir / "results.jsonl");
   Progress progress(static_cast<std::int64_t>(plan.pending.size()), opt.progress);
   std::int64_t finished = 0, failed = 0;
@@ -373,7 +362,7 @@ BatchReport RunBatchMpi(const Sweep& sweep, const fs::path& dir, const BatchOpti
     if (rank == 0) throw std::runtime_error(error);
     return {};
   }
-  WarmUp();
+  WarmUpContactQueries();
   if (rank != 0) {
     TrialPool pool(sweep, 1, opt.trial_timeout_s, nullptr);
     MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sim/arm_check.hpp"
@@ -180,7 +181,9 @@ int Run(const RunOptions& o) {
   }
   PrintFeasibility(zerog::CheckFeasibility(scene), false);
   zerog::PrepareOutputFolder(o.out, o.force);
-  const zerog::RunResult r = zerog::RunScene(scene, mode, std::filesystem::path(o.out));
+  // --mode both: the ideal reference on the second core, where there is one.
+  const zerog::RunResult r = zerog::RunScene(scene, mode, std::filesystem::path(o.out),
+                                             std::thread::hardware_concurrency() > 1);
   PrintHeadline(r.summary, o.out);
   if (r.diverged) {
     std::fprintf(stderr, "zerog: %s\n", r.status.c_str());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -76,6 +77,33 @@ TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
             single.summary["capture"]["final_speed_m_s"]);
   EXPECT_EQ(row["figures"]["contact.impulse_Ns"], single.summary["contact"]["impulse_Ns"]);
   EXPECT_TRUE(test::RanToEnd(alone.status)) << alone.status;
+  std::filesystem::remove_all(dir);
+}
+
+// `--mode both` with the ideal reference on a second thread writes what it writes on one thread:
+// every file of both trials byte for byte, and the same summary but for its wall time.
+TEST(Determinism, BothModesOnTwoThreadsWriteWhatOneThreadWrites) {
+  const auto dir = std::filesystem::temp_directory_path() / "zerog_both_threads";
+  std::filesystem::remove_all(dir);
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_tumble.yaml"), {"duration_s=14"});
+  const RunResult one = RunScene(scene, RunMode::kBoth, dir / "one", false);
+  const RunResult two = RunScene(scene, RunMode::kBoth, dir / "two", true);
+  int files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir / "one")) {
+    if (!e.is_regular_file() || e.path().filename() == "summary.json") continue;
+    const auto rel = std::filesystem::relative(e.path(), dir / "one");
+    EXPECT_EQ(Read(e.path()), Read(dir / "two" / rel)) << rel;
+    ++files;
+  }
+  EXPECT_GE(files, 6);  // each trial's time series, events and summary at least
+  Json a = one.summary, b = two.summary;
+  for (Json* j : {&a, &b}) {
+    j->erase("wall_time_s");
+    (*j)["emulated"].erase("wall_time_s");
+    (*j)["ideal"].erase("wall_time_s");
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(one.status, two.status);
   std::filesystem::remove_all(dir);
 }
 
