@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/settings.hpp"
@@ -67,6 +69,14 @@ struct SelfCollisionSpec {
   bool floor{true};
   std::vector<std::string> exclude;
 };
+
+// The two names of an `exclude` entry "a:b" (split at the first colon), or nullopt when it has
+// none or either side is empty.
+inline std::optional<std::pair<std::string, std::string>> ExcludedPair(const std::string& entry) {
+  const auto colon = entry.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == entry.size()) return std::nullopt;
+  return std::make_pair(entry.substr(0, colon), entry.substr(colon + 1));
+}
 
 struct ArmSpec {
   bool enabled{false};

@@ -228,8 +228,9 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
   }
   const auto excluded = [&](int a, int b) {
     for (const std::string& e : spec.exclude) {
-      const auto colon = e.find(':');
-      const std::string x = e.substr(0, colon), y = e.substr(colon + 1);
+      const auto names = ExcludedPair(e);  // the scene checked every entry
+      if (!names) continue;
+      const auto& [x, y] = *names;
       if ((x == body_names_[a] && y == body_names_[b]) ||
           (x == body_names_[b] && y == body_names_[a]))
         return true;

@@ -94,14 +94,13 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
     }
     key = "arm.self_collision.exclude";
     for (const std::string& pair : arm.self_collision.exclude) {
-      const auto colon = pair.find(':');
+      const auto split = ExcludedPair(pair);
       const auto known = [&](const std::string& name) {
         return name == "base" || name == "finger0" || name == "finger1" ||
                std::find(model.link_names.begin(), model.link_names.end(), name) !=
                    model.link_names.end();
       };
-      if (colon == std::string::npos || !known(pair.substr(0, colon)) ||
-          !known(pair.substr(colon + 1))) {
+      if (!split || !known(split->first) || !known(split->second)) {
         std::string names = "base, finger0, finger1";
         for (const std::string& l : model.link_names) names += ", " + l;
         throw std::runtime_error("self_collision.exclude: '" + pair +
