@@ -191,6 +191,27 @@ YAML::Node ParseText(const std::string& yaml, const std::string& name) {
 SceneSpec LoadSceneText(const std::string& yaml, const std::string& name,
                         const std::vector<std::string>& overrides, int depth);
 
+// A base scene's file paths are relative to the base's own folder, not to the folder of the
+// scene that extends it: they are made absolute before the two merge (the line of each stays
+// the base's, for messages).
+void AnchorPaths(YAML::Node root, const std::filesystem::path& dir) {
+  if (!root.IsMap() || !root["arm"] || !root["arm"].IsMap()) return;
+  YAML::Node arm = root["arm"];
+  const auto anchored = [&](const std::string& p) {
+    const std::filesystem::path path(p);
+    return p.empty() || path.is_absolute()
+               ? p
+               : std::filesystem::absolute(dir / path).lexically_normal().string();
+  };
+  if (arm["urdf"] && arm["urdf"].IsScalar()) arm["urdf"] = anchored(arm["urdf"].Scalar());
+  if (arm["package_path"] && arm["package_path"].IsSequence()) {
+    for (std::size_t i = 0; i < arm["package_path"].size(); ++i) {
+      YAML::Node entry = arm["package_path"][i];
+      if (entry.IsScalar()) arm["package_path"][i] = anchored(entry.Scalar());
+    }
+  }
+}
+
 // `extends: base.yaml` (relative to the scene file): the base must be a valid scene on its own
 // (its errors name its own file and lines), and the scene is the base with these keys over it.
 // `depth` counts the files above this one, so that a cycle is an error, not endless recursion.
@@ -217,6 +238,7 @@ YAML::Node ResolveExtends(YAML::Node root, const std::string& name, int depth) {
   YAML::Node base_root = ResolveExtends(ParseText(text, base_name), base_name, depth + 1);
   Parse(YAML::Clone(base_root), YamlSource{base_name, {}}, {},
         std::filesystem::path(base_name).parent_path());
+  AnchorPaths(base_root, std::filesystem::path(base_name).parent_path());
   root.remove("extends");
   if (!root["name"]) root["name"] = std::filesystem::path(name).stem().string();
   return Merge(base_root, root);

@@ -103,6 +103,26 @@ TEST(SceneExtends, TheChildsKeysOverTheBase) {
   EXPECT_DOUBLE_EQ((*s.script[0].position_m)[0], -0.15);
 }
 
+// A base's file paths are its own folder's: a user's scene in another folder extending the
+// shipped capture_panda gets the shipped URDF, and a path the child writes stays the child's.
+TEST(SceneExtends, TheBasesPathsAreRelativeToTheBase) {
+  test::ScratchDir dir("scene_extends_paths");
+  const std::string panda = test::ScenePath("capture_panda.yaml");
+  const SceneSpec s = LoadSceneFromString("extends: " + panda + "\nname: mine\n",
+                                          (dir.path() / "mine.yaml").string());
+  EXPECT_EQ(s.arm.urdf, (std::filesystem::path(ZEROG_SOURCE_DIR) / "arm/models/panda/panda.urdf")
+                            .lexically_normal()
+                            .string());
+  try {
+    LoadSceneFromString("extends: " + panda + "\narm:\n  urdf: mine.urdf\n",
+                        (dir.path() / "mine.yaml").string());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir.path() / "mine.urdf").string()), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SceneExtends, ErrorsNameTheFileTheyAreIn) {
   const std::string dir = std::string(ZEROG_SOURCE_DIR) + "/scenes/";
   try {
