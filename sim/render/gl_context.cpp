@@ -86,10 +86,9 @@ class OsMesaContext final : public GlContext {
     if (!lib_.ok())
       throw std::runtime_error(lib_.error() + " (Debian: apt-get install libosmesa6)");
     using CreateFn = OSMesaContext (*)(const int*, OSMesaContext);
-    using MakeCurrentFn = GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei);
     using ProcFn = OSMESAproc (*)(const char*);
     auto create = lib_.Get<CreateFn>("OSMesaCreateContextAttribs");
-    auto make_current = lib_.Get<MakeCurrentFn>("OSMesaMakeCurrent");
+    make_current_ = lib_.Get<MakeCurrentFn>("OSMesaMakeCurrent");
     destroy_ = lib_.Get<void (*)(OSMesaContext)>("OSMesaDestroyContext");
     auto proc = lib_.Get<ProcFn>("OSMesaGetProcAddress");
     const int attribs[] = {OSMESA_FORMAT,
@@ -106,7 +105,7 @@ class OsMesaContext final : public GlContext {
     ctx_ = create(attribs, nullptr);
     if (ctx_ == nullptr) throw std::runtime_error("OSMesa could not create a 4.5 core context");
     // The default framebuffer is a token 1×1: every frame is drawn into the renderer's FBO.
-    if (!make_current(ctx_, pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
+    if (!make_current_(ctx_, pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
       destroy_(ctx_);
       throw std::runtime_error("OSMesaMakeCurrent failed");
     }
@@ -116,10 +115,17 @@ class OsMesaContext final : public GlContext {
     if (ctx_ != nullptr) destroy_(ctx_);
   }
   const char* backend() const override { return "osmesa"; }
+  void MakeCurrent() override {
+    if (!make_current_(ctx_, pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+    }
+  }
 
  private:
+  using MakeCurrentFn = GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei);
   Library lib_;
   OSMesaContext ctx_{nullptr};
+  MakeCurrentFn make_current_{nullptr};
   void (*destroy_)(OSMesaContext){nullptr};
   unsigned char pixel_[4]{};
 };
@@ -141,7 +147,7 @@ class EglContext final : public GlContext {
     auto initialize = lib_.Get<PFNEGLINITIALIZEPROC>("eglInitialize");
     auto bind_api = lib_.Get<PFNEGLBINDAPIPROC>("eglBindAPI");
     auto create = lib_.Get<PFNEGLCREATECONTEXTPROC>("eglCreateContext");
-    auto make_current = lib_.Get<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
+    make_current_ = lib_.Get<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
     destroy_ = lib_.Get<PFNEGLDESTROYCONTEXTPROC>("eglDestroyContext");
     terminate_ = lib_.Get<PFNEGLTERMINATEPROC>("eglTerminate");
     dpy_ = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
@@ -168,7 +174,7 @@ class EglContext final : public GlContext {
                               EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                               EGL_NONE};
     ctx_ = create(dpy_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
-    if (ctx_ == EGL_NO_CONTEXT || !make_current(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) {
+    if (ctx_ == EGL_NO_CONTEXT || !make_current_(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) {
       if (ctx_ != EGL_NO_CONTEXT) destroy_(dpy_, ctx_);
       terminate_(dpy_);
       throw std::runtime_error("EGL could not create a current 4.5 core context");
@@ -180,11 +186,17 @@ class EglContext final : public GlContext {
     if (dpy_ != EGL_NO_DISPLAY) terminate_(dpy_);
   }
   const char* backend() const override { return "egl"; }
+  void MakeCurrent() override {
+    if (!make_current_(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) {
+      throw std::runtime_error("eglMakeCurrent failed");
+    }
+  }
 
  private:
   Library lib_;
   EGLDisplay dpy_{EGL_NO_DISPLAY};
   EGLContext ctx_{EGL_NO_CONTEXT};
+  PFNEGLMAKECURRENTPROC make_current_{nullptr};
   PFNEGLDESTROYCONTEXTPROC destroy_{nullptr};
   PFNEGLTERMINATEPROC terminate_{nullptr};
 };

@@ -23,6 +23,9 @@ class GlContext {
   virtual ~GlContext() = default;
   // "osmesa" or "egl".
   virtual const char* backend() const = 0;
+  // Makes this the thread's current context again: another context made current since (a second
+  // renderer's, a test's) leaves GL calls going to that one, or nowhere once it is destroyed.
+  virtual void MakeCurrent() = 0;
   const Gl& gl() const { return gl_; }
   // GL_RENDERER and GL_VERSION of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   std::string renderer() const;

@@ -242,6 +242,7 @@ Renderer::Renderer(GlContext& context, const RendererOptions& options)
       options_.height > 8192) {
     throw std::invalid_argument("frame size must be between 1x1 and 8192x8192");
   }
+  context_.MakeCurrent();
   font_ = std::make_unique<FontAtlas>(
       options_.font_path.empty() ? DefaultFontPath() : options_.font_path,
       std::max(10, options_.height / 36));
@@ -313,6 +314,11 @@ Renderer::Renderer(GlContext& context, const RendererOptions& options)
 }
 
 Renderer::~Renderer() {
+  try {
+    context_.MakeCurrent();  // its objects live in its own context
+  } catch (const std::exception&) {
+    return;  // nothing to delete them in: they go with the context
+  }
   const Gl& gl = gl_;
   Impl& m = *impl_;
   for (const auto& g : m.meshes) {
@@ -359,6 +365,7 @@ int Renderer::AddMesh(const Mesh& mesh) {
 }
 
 void Renderer::Begin(const Camera& camera) {
+  context_.MakeCurrent();  // a frame draws into this renderer's context, whatever is current
   Impl& m = *impl_;
   m.opaque.clear();
   m.translucent.clear();
