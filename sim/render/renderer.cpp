@@ -255,7 +255,7 @@ Renderer::Renderer(GlContext& context, const RendererOptions& options)
   Link(gl, m.hud, kHudVs, kHudFs);
 
   // Multisampled colour + depth/stencil, resolved into a single-sample colour buffer.
-  const int samples = std::max(1, options_.samples);
+  const int samples = options_.samples <= 1 ? 0 : options_.samples;
   gl.GenFramebuffers(1, &m.fbo_ms);
   gl.GenRenderbuffers(1, &m.color_ms);
   gl.GenRenderbuffers(1, &m.depth_ms);
