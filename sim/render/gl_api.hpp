@@ -20,6 +20,8 @@ namespace zerog::render {
   X(void, Clear, (GLbitfield))                                                           \
   X(void, Enable, (GLenum))                                                              \
   X(void, Disable, (GLenum))                                                             \
+  X(void, CullFace, (GLenum))                                                            \
+  X(void, FrontFace, (GLenum))                                                           \
   X(void, BlendFunc, (GLenum, GLenum))                                                   \
   X(void, DepthMask, (GLboolean))                                                        \
   X(void, DepthFunc, (GLenum))                                                           \

@@ -41,12 +41,15 @@ Mesh Revolve(const std::vector<ProfilePoint>& profile, int slices) {
       Quad(m, a, b, c, d);
     }
   }
+  // Every profile used here starts and ends on the axis or closes on itself.
+  m.closed = true;
   return m;
 }
 
 }  // namespace
 
 void Mesh::Append(const Mesh& o, const Eigen::Isometry3d& X) {
+  closed = (indices.empty() || closed) && o.closed;
   const std::uint32_t base = static_cast<std::uint32_t>(vertex_count());
   const Eigen::Matrix3d R = X.linear();
   for (std::size_t i = 0; i < o.vertex_count(); ++i) {
@@ -102,6 +105,7 @@ Mesh Box(const Eigen::Vector3d& h) {
       }
     }
   }
+  m.closed = true;
   return m;
 }
 
@@ -167,6 +171,7 @@ Mesh Torus(double R, double r, int segments, int sides) {
       Quad(m, a, b, c, d);
     }
   }
+  m.closed = true;
   return m;
 }
 

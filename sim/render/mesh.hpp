@@ -13,9 +13,13 @@ namespace zerog::render {
 struct Mesh {
   std::vector<float> vertices;  // x, y, z, nx, ny, nz per vertex
   std::vector<std::uint32_t> indices;
+  // A closed surface wound outward (the generated solids): from outside its back faces are
+  // hidden by its front faces and its light-facing triangles cast its whole shadow, so the
+  // renderer culls the others. Meshes read from files may be open or wound either way: false.
+  bool closed{false};
   std::size_t vertex_count() const { return vertices.size() / 6; }
   std::size_t triangle_count() const { return indices.size() / 3; }
-  // Adds `other` moved by X (normals rotated).
+  // Adds `other` moved by X (normals rotated); the sum is closed where both parts are.
   void Append(const Mesh& other, const Eigen::Isometry3d& X = Eigen::Isometry3d::Identity());
 };
 

@@ -151,6 +151,7 @@ struct Renderer::Impl {
   struct GpuMesh {
     GLuint vao{0}, vbo{0}, ebo{0};
     GLsizei count{0};
+    bool closed{false};  // Mesh::closed: opaque draws cull its back faces
   };
   struct Item {
     int mesh;
@@ -176,7 +177,10 @@ struct Renderer::Impl {
   // `triangles`.
   void Clear(const Gl& gl, int width, int height) const;
   void Use(const Gl& gl, const GlProgram& p) const;
-  void DrawItem(const Gl& gl, const GlProgram& p, const Item& it, std::size_t& triangles) const;
+  // `cull`: cull the back faces of a closed mesh (opaque and shadow draws; translucent ones
+  // show both faces, as they blend both).
+  void DrawItem(const Gl& gl, const GlProgram& p, const Item& it, bool cull,
+                std::size_t& triangles) const;
   void DrawFloor(const Gl& gl, std::size_t& triangles) const;
   void DrawShadows(const Gl& gl, std::size_t& triangles) const;
   void DrawLines(const Gl& gl) const;
@@ -360,6 +364,7 @@ int Renderer::AddMesh(const Mesh& mesh) {
                          reinterpret_cast<const void*>(3 * sizeof(float)));
   gl.BindVertexArray(0);
   g.count = static_cast<GLsizei>(mesh.indices.size());
+  g.closed = mesh.closed;
   impl_->meshes.push_back(g);
   return static_cast<int>(impl_->meshes.size()) - 1;
 }
@@ -427,13 +432,22 @@ void Renderer::Impl::Clear(const Gl& gl, int width, int height) const {
   gl.Disable(GL_BLEND);
 }
 
-void Renderer::Impl::DrawItem(const Gl& gl, const GlProgram& p, const Item& it,
+void Renderer::Impl::DrawItem(const Gl& gl, const GlProgram& p, const Item& it, bool cull,
                               std::size_t& triangles) const {
+  const GpuMesh& g = meshes[it.mesh];
+  // Culling back faces halves what the rasterizer does for a solid, whose back faces the front
+  // ones hide (with 4× multisampling llvmpipe's rasterizer, not its vertex work, sets the
+  // pace). A mirroring pose turns the winding over.
+  if (cull && g.closed) {
+    gl.Enable(GL_CULL_FACE);
+    gl.FrontFace(it.model.block<3, 3>(0, 0).determinant() < 0.0f ? GL_CW : GL_CCW);
+  } else {
+    gl.Disable(GL_CULL_FACE);
+  }
   const Eigen::Matrix3f normal = it.model.block<3, 3>(0, 0).inverse().transpose();
   gl.UniformMatrix4fv(p.model, 1, GL_FALSE, it.model.data());
   if (p.normal >= 0) gl.UniformMatrix3fv(p.normal, 1, GL_FALSE, normal.data());
   if (p.color >= 0) gl.Uniform4fv(p.color, 1, it.rgba.data());
-  const GpuMesh& g = meshes[it.mesh];
   gl.BindVertexArray(g.vao);
   gl.DrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
   triangles += static_cast<std::size_t>(g.count) / 3;
@@ -451,11 +465,13 @@ void Renderer::Impl::Use(const Gl& gl, const GlProgram& p) const {
 
 void Renderer::Impl::DrawFloor(const Gl& gl, std::size_t& triangles) const {
   Use(gl, floor);
-  DrawItem(gl, floor, {floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false}, triangles);
+  DrawItem(gl, floor, {floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false}, false, triangles);
 }
 
 // Each opaque mesh flattened onto z = 0 along the key light; the stencil lets a floor pixel
-// darken once however many shadows overlap there.
+// darken once however many shadows overlap there. Of a closed mesh only the triangles facing
+// the light are drawn: flattened, they cover its whole shadow (its silhouette from the light),
+// and seen from above the floor they are the front faces.
 void Renderer::Impl::DrawShadows(const Gl& gl, std::size_t& triangles) const {
   Mat4f project = Mat4f::Identity();
   project(0, 2) = -kKey.x() / kKey.z();
@@ -473,11 +489,12 @@ void Renderer::Impl::DrawShadows(const Gl& gl, std::size_t& triangles) const {
     if (!it.shadow || it.model(2, 3) < -0.01f) continue;  // below the floor: none
     Item s = it;
     s.model = project * it.model;
-    DrawItem(gl, shadow, s, triangles);
+    DrawItem(gl, shadow, s, true, triangles);
   }
   gl.DepthMask(GL_TRUE);
   gl.Disable(GL_STENCIL_TEST);
   gl.Disable(GL_BLEND);
+  gl.Disable(GL_CULL_FACE);
 }
 
 void Renderer::Impl::DrawLines(const Gl& gl) const {
@@ -499,7 +516,7 @@ void Renderer::Impl::DrawTranslucent(const Gl& gl, std::size_t& triangles) {
                    [](const Item& a, const Item& b) { return a.depth > b.depth; });
   Use(gl, mesh);
   gl.DepthMask(GL_FALSE);
-  for (const Item& it : translucent) DrawItem(gl, mesh, it, triangles);
+  for (const Item& it : translucent) DrawItem(gl, mesh, it, false, triangles);
   gl.DepthMask(GL_TRUE);
 }
 
@@ -544,7 +561,8 @@ void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
   m.DrawFloor(gl, triangles_);
   if (options_.shadows) m.DrawShadows(gl, triangles_);
   m.Use(gl, m.mesh);
-  for (const Impl::Item& it : m.opaque) m.DrawItem(gl, m.mesh, it, triangles_);
+  for (const Impl::Item& it : m.opaque) m.DrawItem(gl, m.mesh, it, true, triangles_);
+  gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   m.DrawLines(gl);

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <tuple>
 
 namespace zerog::render {
 namespace {
@@ -39,6 +41,49 @@ void ExpectWoundOutward(const Mesh& m) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+// Closed and consistently wound: every edge between two distinct points is crossed once in each
+// direction (points compared at 1 µm, as seams repeat them). The renderer culls the back faces
+// of meshes marked closed, which shows through a hole or a flipped triangle.
+void ExpectClosed(const Mesh& m) {
+  using Key = std::tuple<long, long, long>;
+  auto key = [&](std::uint32_t i) {
+    const Eigen::Vector3d p = P(m, i) * 1e6;
+    return Key{std::lround(p.x()), std::lround(p.y()), std::lround(p.z())};
+  };
+  std::map<std::pair<Key, Key>, int> edges;
+  for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+    for (int k = 0; k < 3; ++k) {
+      const Key a = key(m.indices[t + k]), b = key(m.indices[t + (k + 1) % 3]);
+      if (a != b) ++edges[{a, b}];
+    }
+  }
+  int open = 0;
+  for (const auto& [e, n] : edges) {
+    const auto back = edges.find({e.second, e.first});
+    open += back == edges.end() || back->second != n;
+  }
+  EXPECT_EQ(open, 0);
+  EXPECT_TRUE(m.closed);
+}
+
+TEST(Mesh, TheSolidsAreClosedAndMeshesFromFilesAreNot) {
+  ExpectClosed(Box({0.1, 0.2, 0.3}));
+  ExpectClosed(Sphere(0.1));
+  ExpectClosed(Cylinder(0.03, 0.5));
+  ExpectClosed(Tube(0.033, 0.03, 0.05, 24));
+  ExpectClosed(Capsule(0.03, 0.5));
+  ExpectClosed(Torus(0.15, 0.005, 64, 6));
+  ExpectClosed(Cone(0.05, 0.1));
+  ExpectClosed(Arrow(0.06, 0.16, 0.3));
+  ExpectClosed(Lattice(0.18, 0.0025, 6, 4));
+  // Read from a file: maybe open, maybe wound either way, so drawn with both faces.
+  const std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  EXPECT_FALSE(Triangles(p, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}).closed);
+  Mesh m = Box({0.1, 0.1, 0.1});
+  m.Append(Triangles(p, {{0, 2, 1}}));
+  EXPECT_FALSE(m.closed);
 }
 
 TEST(Mesh, BoxIsExact) {
