@@ -51,10 +51,14 @@ void WritePng(const std::filesystem::path& path, int w, int h,
     throw std::runtime_error(path.string() + ": libpng failed to write");
   }
   png_init_io(png, file.f);
-  // Fast compression: frames are many and big. zlib level 1 with the Sub filter only encodes a
-  // 640×480 frame several times faster than libpng's defaults, for files ~20 % larger.
+  // Fast compression: frames are many and big. Measured on 640×480 frames of capture_tumble
+  // (overview, follow, gripper): zlib level 1 without row filters encodes in 3.5–6.4 ms and
+  // 77–165 kB, 25–45 % faster and 4–8 % smaller than level 1 with the Sub filter; levels 2 and
+  // 3 save 2–4 % more bytes for as much more time, level 4 takes twice as long, level 6 (zlib's
+  // default) 3.5 times. The frames are flat colours and repeated rows, which deflate's matches
+  // find unfiltered; a filter only turns them into noisier residuals.
   png_set_compression_level(png, 1);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
