@@ -100,6 +100,8 @@ CaptureView::CaptureView(const SceneSpec& scene, Renderer& renderer)
   inner_ring_ = r_.AddMesh(Torus(a.inner_ring_radius_m, 0.005, 64, 6));
   outer_ring_ = r_.AddMesh(Torus(a.outer_ring_radius_m, 0.005, 64, 6));
   lattice_ = r_.AddMesh(Lattice(a.cage_radius_m, 0.0025, 6, 4));
+  // The lattice for a cage seen small (DrawCage): 32 and 28 segments, 3 sides.
+  lattice_far_ = r_.AddMesh(Lattice(a.cage_radius_m, 0.0025, 6, 4, 32, 28, 3));
   marker_ = r_.AddMesh(Sphere(1.0, 12, 8));
   arrow_ = r_.AddMesh(Arrow(0.06, 0.16, 0.3));
   body_ = r_.AddMesh(Box(InertiaBoxHalfExtents(scene.target)));
@@ -292,8 +294,19 @@ void CaptureView::DrawArm(const FrameState&) {
   }
 }
 
+// The lattice is the picture's densest mesh (drawn for the cage and for each ghost, and as a
+// shadow), so a cage seen small gets a coarser one. Below kFarRadiusPx of cage radius on screen
+// the 5 mm wire (1/36 of the 0.18 m radius) is under 1.8 px wide, too thin to show whether it
+// has 3 or 4 sides, and the chords of 32 and 28 segments stay within 0.31 and 0.38 px of their
+// circles (a corner shows from about a pixel). The overview of capture_tumble at 640×480 sees
+// the cage about 52 px in radius; the follow and gripper cameras see it larger.
 void CaptureView::DrawCage(const Eigen::Isometry3d& X_WC, const Rgba& lattice, bool with_fixture) {
-  r_.Draw(lattice_, X_WC, lattice);
+  constexpr double kFarRadiusPx = 64.0;
+  const double r = scene_.drone.airframe.cage_radius_m;
+  const double distance_m = (X_WC.translation() - camera_.eye_W).norm();
+  const double tan_y = std::tan(0.5 * camera_.fov_y_deg * std::numbers::pi / 180.0);
+  const double radius_px = 0.5 * r_.height() * r / std::max(distance_m * tan_y, 1e-9);
+  r_.Draw(radius_px < kFarRadiusPx ? lattice_far_ : lattice_, X_WC, lattice);
   if (!with_fixture) return;
   for (const Part& p : parts_) {
     if (p.body == CageContacts::kFixture) r_.Draw(p.mesh, X_WC * p.X_body_shape, p.rgba);
@@ -357,7 +370,8 @@ void CaptureView::Render(const FrameState& f, const std::string& camera,
     while (!trail->empty() && trail->front().first < f.t_s - keep) trail->pop_front();
   }
 
-  r_.Begin(CameraFor(camera, f));
+  camera_ = CameraFor(camera, f);
+  r_.Begin(camera_);
   const Eigen::Isometry3d X_WC = Isometry(f.p_W, f.q_WC);
   if (f.has_drone) DrawDrone(f);
   DrawCage(X_WC, kResin, true);

@@ -85,7 +85,8 @@ class CaptureView {
   };
   std::vector<Part> parts_;  // fixture, probe, arm
   int fuselage_{-1}, boom_{-1}, duct_{-1}, blade_{-1}, disc_{-1}, inner_ring_{-1}, outer_ring_{-1},
-      lattice_{-1}, marker_{-1}, arrow_{-1}, body_{-1}, unit_box_{-1};
+      lattice_{-1}, lattice_far_{-1}, marker_{-1}, arrow_{-1}, body_{-1}, unit_box_{-1};
+  Camera camera_;  // the frame's camera (Render): how large the cage is on screen
   bool scale_bar_{false}, axes_{false};
   std::deque<std::pair<double, Eigen::Vector3f>> cage_trail_, tool_trail_;
 };

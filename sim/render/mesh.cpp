@@ -193,9 +193,10 @@ Mesh Arrow(double shaft_radius, double head_radius, double head_length) {
   return out;
 }
 
-Mesh Lattice(double R, double wire, int meridians, int parallels) {
+Mesh Lattice(double R, double wire, int meridians, int parallels, int great_segments,
+             int parallel_segments, int sides) {
   Mesh m;
-  const Mesh great = Torus(R, wire, 40, 4);
+  const Mesh great = Torus(R, wire, great_segments, sides);
   for (int i = 0; i < meridians; ++i) {
     const double a = kPi * i / meridians;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -208,7 +209,7 @@ Mesh Lattice(double R, double wire, int meridians, int parallels) {
     const double phi = -0.5 * kPi + kPi * k / (parallels + 1);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Eigen::Vector3d(0, 0, R * std::sin(phi));
-    m.Append(Torus(R * std::cos(phi), wire, 32, 4), X);
+    m.Append(Torus(R * std::cos(phi), wire, parallel_segments, sides), X);
   }
   return m;
 }

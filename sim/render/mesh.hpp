@@ -45,7 +45,9 @@ Mesh Triangles(const std::vector<Eigen::Vector3d>& positions_m,
 // counter-clockwise seen from outside), each face flat.
 Mesh Polytope(const std::vector<Eigen::Vector3d>& vertices_m, const std::vector<int>& faces);
 // A spherical lattice: `meridians` great circles through the z axis and `parallels` circles of
-// latitude, each a thin torus of tube radius `wire_m`.
-Mesh Lattice(double radius_m, double wire_m, int meridians, int parallels);
+// latitude, each a thin torus of tube radius `wire_m`, with `great_segments` and
+// `parallel_segments` along the circles and `sides` around the wire.
+Mesh Lattice(double radius_m, double wire_m, int meridians, int parallels, int great_segments = 40,
+             int parallel_segments = 32, int sides = 4);
 
 }  // namespace zerog::render
