@@ -1,13 +1,16 @@
 // Rendering throughput against its floor, on one context: `build/bench/zerog_render_bench`.
 // For each frame size it times (a) the floor: clear + multisample resolve + readback of an empty
 // frame, (b) whole frames of capture_tumble (the arm holding the cage, all overlays) drawn and
-// read back, (c) the same with PNG encoding, and reports frames per second and the ratios.
+// read back, (c) the same with PNG encoding on the drawing thread, (d) with PNG encoding on a
+// second thread, one frame in flight (as `zerog render` does), and reports frames per second and
+// the ratios.
 // Best of three runs of 60 frames each (the least disturbed by the other core).
 //   zerog_render_bench [--gl auto|osmesa|egl] [--samples N] [--shadows 0|1]
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <string>
 
 #include "sim/render/capture_view.hpp"
@@ -55,8 +58,8 @@ int main(int argc, char** argv) {
   auto gl = zr::CreateGlContext(backend);
   std::printf("GL: %s, %s; %d samples; LP_NUM_THREADS=%s\n", gl->backend(), gl->renderer().c_str(),
               samples, std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "-");
-  std::printf("%-10s %12s %12s %12s %10s %10s\n", "size", "floor fps", "frame fps", "+png fps",
-              "floor/frame", "triangles");
+  std::printf("%-10s %12s %12s %12s %12s %10s %10s\n", "size", "floor fps", "frame fps", "+png fps",
+              "+png 2nd fps", "floor/frame", "triangles");
   const std::filesystem::path png = std::filesystem::temp_directory_path() / "zerog_bench.png";
   for (const auto& [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
     zr::RendererOptions o;
@@ -73,8 +76,17 @@ int main(int argc, char** argv) {
       view.Render(held, "overview", rgb);
       zr::WritePng(png, w, h, rgb);
     });
-    std::printf("%4dx%-5d %12.1f %12.1f %12.1f %10.2f %10zu\n", w, h, floor, frame, with_png,
-                floor / frame, r.triangles_last_frame());
+    std::vector<std::uint8_t> encoding;
+    std::future<void> pending;
+    const double png_thread = BestFps(20, [&](int) {
+      view.Render(held, "overview", rgb);
+      if (pending.valid()) pending.get();
+      encoding.swap(rgb);
+      pending = std::async(std::launch::async, [&] { zr::WritePng(png, w, h, encoding); });
+    });
+    if (pending.valid()) pending.get();
+    std::printf("%4dx%-5d %12.1f %12.1f %12.1f %12.1f %10.2f %10zu\n", w, h, floor, frame, with_png,
+                png_thread, floor / frame, r.triangles_last_frame());
     // Cost of a draw call on its own: 100 small boxes against one.
     const int box = r.AddMesh(zr::Box({0.01, 0.01, 0.01}));
     for (int n : {1, 100}) {
