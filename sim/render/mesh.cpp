@@ -41,12 +41,15 @@ Mesh Revolve(const std::vector<ProfilePoint>& profile, int slices) {
       Quad(m, a, b, c, d);
     }
   }
+  // Every profile used here starts and ends on the axis or closes on itself.
+  m.closed = true;
   return m;
 }
 
 }  // namespace
 
 void Mesh::Append(const Mesh& o, const Eigen::Isometry3d& X) {
+  closed = (indices.empty() || closed) && o.closed;
   const std::uint32_t base = static_cast<std::uint32_t>(vertex_count());
   const Eigen::Matrix3d R = X.linear();
   for (std::size_t i = 0; i < o.vertex_count(); ++i) {
@@ -102,6 +105,7 @@ Mesh Box(const Eigen::Vector3d& h) {
       }
     }
   }
+  m.closed = true;
   return m;
 }
 
@@ -167,6 +171,7 @@ Mesh Torus(double R, double r, int segments, int sides) {
       Quad(m, a, b, c, d);
     }
   }
+  m.closed = true;
   return m;
 }
 
@@ -188,9 +193,10 @@ Mesh Arrow(double shaft_radius, double head_radius, double head_length) {
   return out;
 }
 
-Mesh Lattice(double R, double wire, int meridians, int parallels) {
+Mesh Lattice(double R, double wire, int meridians, int parallels, int great_segments,
+             int parallel_segments, int sides) {
   Mesh m;
-  const Mesh great = Torus(R, wire, 40, 4);
+  const Mesh great = Torus(R, wire, great_segments, sides);
   for (int i = 0; i < meridians; ++i) {
     const double a = kPi * i / meridians;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -203,7 +209,7 @@ Mesh Lattice(double R, double wire, int meridians, int parallels) {
     const double phi = -0.5 * kPi + kPi * k / (parallels + 1);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Eigen::Vector3d(0, 0, R * std::sin(phi));
-    m.Append(Torus(R * std::cos(phi), wire, 32, 4), X);
+    m.Append(Torus(R * std::cos(phi), wire, parallel_segments, sides), X);
   }
   return m;
 }

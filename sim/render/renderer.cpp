@@ -151,6 +151,7 @@ struct Renderer::Impl {
   struct GpuMesh {
     GLuint vao{0}, vbo{0}, ebo{0};
     GLsizei count{0};
+    bool closed{false};  // Mesh::closed: opaque draws cull its back faces
   };
   struct Item {
     int mesh;
@@ -171,12 +172,16 @@ struct Renderer::Impl {
   int floor_mesh{-1};
   Mat4f view_proj{Mat4f::Identity()};
   Eigen::Vector3d eye{Eigen::Vector3d::Zero()};
+  std::vector<std::uint8_t> readback;  // the last frame as read (RGBA, bottom row first)
 
   // The steps of a frame (Renderer::Finish), in order; the draws add their triangles to
   // `triangles`.
   void Clear(const Gl& gl, int width, int height) const;
   void Use(const Gl& gl, const GlProgram& p) const;
-  void DrawItem(const Gl& gl, const GlProgram& p, const Item& it, std::size_t& triangles) const;
+  // `cull`: cull the back faces of a closed mesh (opaque and shadow draws; translucent ones
+  // show both faces, as they blend both).
+  void DrawItem(const Gl& gl, const GlProgram& p, const Item& it, bool cull,
+                std::size_t& triangles) const;
   void DrawFloor(const Gl& gl, std::size_t& triangles) const;
   void DrawShadows(const Gl& gl, std::size_t& triangles) const;
   void DrawLines(const Gl& gl) const;
@@ -242,6 +247,7 @@ Renderer::Renderer(GlContext& context, const RendererOptions& options)
       options_.height > 8192) {
     throw std::invalid_argument("frame size must be between 1x1 and 8192x8192");
   }
+  context_.MakeCurrent();
   font_ = std::make_unique<FontAtlas>(
       options_.font_path.empty() ? DefaultFontPath() : options_.font_path,
       std::max(10, options_.height / 36));
@@ -254,7 +260,7 @@ Renderer::Renderer(GlContext& context, const RendererOptions& options)
   Link(gl, m.hud, kHudVs, kHudFs);
 
   // Multisampled colour + depth/stencil, resolved into a single-sample colour buffer.
-  const int samples = std::max(1, options_.samples);
+  const int samples = options_.samples <= 1 ? 0 : options_.samples;
   gl.GenFramebuffers(1, &m.fbo_ms);
   gl.GenRenderbuffers(1, &m.color_ms);
   gl.GenRenderbuffers(1, &m.depth_ms);
@@ -313,6 +319,11 @@ Renderer::Renderer(GlContext& context, const RendererOptions& options)
 }
 
 Renderer::~Renderer() {
+  try {
+    context_.MakeCurrent();  // its objects live in its own context
+  } catch (const std::exception&) {
+    return;  // nothing to delete them in: they go with the context
+  }
   const Gl& gl = gl_;
   Impl& m = *impl_;
   for (const auto& g : m.meshes) {
@@ -354,11 +365,13 @@ int Renderer::AddMesh(const Mesh& mesh) {
                          reinterpret_cast<const void*>(3 * sizeof(float)));
   gl.BindVertexArray(0);
   g.count = static_cast<GLsizei>(mesh.indices.size());
+  g.closed = mesh.closed;
   impl_->meshes.push_back(g);
   return static_cast<int>(impl_->meshes.size()) - 1;
 }
 
 void Renderer::Begin(const Camera& camera) {
+  context_.MakeCurrent();  // a frame draws into this renderer's context, whatever is current
   Impl& m = *impl_;
   m.opaque.clear();
   m.translucent.clear();
@@ -420,13 +433,22 @@ void Renderer::Impl::Clear(const Gl& gl, int width, int height) const {
   gl.Disable(GL_BLEND);
 }
 
-void Renderer::Impl::DrawItem(const Gl& gl, const GlProgram& p, const Item& it,
+void Renderer::Impl::DrawItem(const Gl& gl, const GlProgram& p, const Item& it, bool cull,
                               std::size_t& triangles) const {
+  const GpuMesh& g = meshes[it.mesh];
+  // Culling back faces halves what the rasterizer does for a solid, whose back faces the front
+  // ones hide (with 4× multisampling llvmpipe's rasterizer, not its vertex work, sets the
+  // pace). A mirroring pose turns the winding over.
+  if (cull && g.closed) {
+    gl.Enable(GL_CULL_FACE);
+    gl.FrontFace(it.model.block<3, 3>(0, 0).determinant() < 0.0f ? GL_CW : GL_CCW);
+  } else {
+    gl.Disable(GL_CULL_FACE);
+  }
   const Eigen::Matrix3f normal = it.model.block<3, 3>(0, 0).inverse().transpose();
   gl.UniformMatrix4fv(p.model, 1, GL_FALSE, it.model.data());
   if (p.normal >= 0) gl.UniformMatrix3fv(p.normal, 1, GL_FALSE, normal.data());
   if (p.color >= 0) gl.Uniform4fv(p.color, 1, it.rgba.data());
-  const GpuMesh& g = meshes[it.mesh];
   gl.BindVertexArray(g.vao);
   gl.DrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
   triangles += static_cast<std::size_t>(g.count) / 3;
@@ -444,11 +466,13 @@ void Renderer::Impl::Use(const Gl& gl, const GlProgram& p) const {
 
 void Renderer::Impl::DrawFloor(const Gl& gl, std::size_t& triangles) const {
   Use(gl, floor);
-  DrawItem(gl, floor, {floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false}, triangles);
+  DrawItem(gl, floor, {floor_mesh, Mat4f::Identity(), Rgba::Ones(), 0.0f, false}, false, triangles);
 }
 
 // Each opaque mesh flattened onto z = 0 along the key light; the stencil lets a floor pixel
-// darken once however many shadows overlap there.
+// darken once however many shadows overlap there. Of a closed mesh only the triangles facing
+// the light are drawn: flattened, they cover its whole shadow (its silhouette from the light),
+// and seen from above the floor they are the front faces.
 void Renderer::Impl::DrawShadows(const Gl& gl, std::size_t& triangles) const {
   Mat4f project = Mat4f::Identity();
   project(0, 2) = -kKey.x() / kKey.z();
@@ -466,11 +490,12 @@ void Renderer::Impl::DrawShadows(const Gl& gl, std::size_t& triangles) const {
     if (!it.shadow || it.model(2, 3) < -0.01f) continue;  // below the floor: none
     Item s = it;
     s.model = project * it.model;
-    DrawItem(gl, shadow, s, triangles);
+    DrawItem(gl, shadow, s, true, triangles);
   }
   gl.DepthMask(GL_TRUE);
   gl.Disable(GL_STENCIL_TEST);
   gl.Disable(GL_BLEND);
+  gl.Disable(GL_CULL_FACE);
 }
 
 void Renderer::Impl::DrawLines(const Gl& gl) const {
@@ -492,7 +517,7 @@ void Renderer::Impl::DrawTranslucent(const Gl& gl, std::size_t& triangles) {
                    [](const Item& a, const Item& b) { return a.depth > b.depth; });
   Use(gl, mesh);
   gl.DepthMask(GL_FALSE);
-  for (const Item& it : translucent) DrawItem(gl, mesh, it, triangles);
+  for (const Item& it : translucent) DrawItem(gl, mesh, it, false, triangles);
   gl.DepthMask(GL_TRUE);
 }
 
@@ -537,7 +562,8 @@ void Renderer::Finish(std::vector<std::uint8_t>& rgb) {
   m.DrawFloor(gl, triangles_);
   if (options_.shadows) m.DrawShadows(gl, triangles_);
   m.Use(gl, m.mesh);
-  for (const Impl::Item& it : m.opaque) m.DrawItem(gl, m.mesh, it, triangles_);
+  for (const Impl::Item& it : m.opaque) m.DrawItem(gl, m.mesh, it, true, triangles_);
+  gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   m.DrawLines(gl);
@@ -565,15 +591,21 @@ void Renderer::Resolve(std::vector<std::uint8_t>& rgb) {
   gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
   gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(w) * h * 3);
-  gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
-  // GL rows run bottom-up: flip into the top-down order image files use.
-  rgb.resize(bottom_up.size());
-  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  // Read as RGBA, the buffer's own layout (Mesa copies it; asked for RGB it converts pixel by
+  // pixel, about 30 % slower at 640×480), then drop alpha while flipping the rows: GL rows run
+  // bottom-up, image files top-down.
+  m.readback.resize(static_cast<std::size_t>(w) * h * 4);
+  gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, m.readback.data());
+  rgb.resize(static_cast<std::size_t>(w) * h * 3);
   for (int y = 0; y < h; ++y) {
-    std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row), row,
-                rgb.begin() + static_cast<std::ptrdiff_t>(y * row));
+    const std::uint8_t* src = m.readback.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+    std::uint8_t* dst = rgb.data() + static_cast<std::size_t>(y) * w * 3;
+    for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+    }
   }
   if (gl.GetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL error while rendering");
 }
