@@ -211,10 +211,10 @@ struct StepCount {
   bool in_contact, event;
 };
 
-TEST(Allocation, NoneInTheStepsOfACaptureWithFiles) {
+void ExpectNoAllocationInTheSteps(const std::string& scene_file) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_allocation_test";
   std::filesystem::remove_all(dir);
-  const SceneSpec scene = LoadScene(test::ScenePath("capture_tumble.yaml"));
+  const SceneSpec scene = LoadScene(test::ScenePath(scene_file));
   Trial trial(scene, dir);
   const std::filesystem::path events = dir / "events.jsonl";
   std::vector<StepCount> steps;
@@ -271,6 +271,16 @@ TEST(Allocation, NoneInTheStepsOfACaptureWithFiles) {
   EXPECT_EQ(project, 0) << "the project allocates inside the step; the first allocations:\n"
                         << Where();
   std::filesystem::remove_all(dir);
+}
+
+TEST(Allocation, NoneInTheStepsOfACaptureWithFiles) {
+  ExpectNoAllocationInTheSteps("capture_tumble.yaml");
+}
+
+// The same with the meshed panda: its convex hulls in the contact world and its self-collision
+// check, which queries the wrist's pairs every arm tick.
+TEST(Allocation, NoneInTheStepsOfAMeshedArmsCapture) {
+  ExpectNoAllocationInTheSteps("capture_panda.yaml");
 }
 
 }  // namespace
