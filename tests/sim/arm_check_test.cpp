@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "meshed_arm.hpp"
 #include "sim/run.hpp"
 #include "sim/scene/scene.hpp"
 #include "test_util.hpp"
@@ -19,14 +22,21 @@ std::string JointsSet(const std::vector<double>& q_deg) {
   return s + "]";
 }
 
-// The shipped static captures, with either shipped arm: the target's path is inside the reach
-// and solvable at every sample, and the pose it suggests is one the arm captures from, emulated
-// and ideal alike: the suggestion is judged by a trial, not by the check's own arithmetic.
+// The shipped static capture with either shipped arm, and with a lab's own arm as a user brings
+// it (meshed_arm7: collision meshes behind package:// and relative URIs, found through
+// arm.package_path): the target's path is inside the reach and solvable at every sample, and
+// the pose the check suggests is one the arm captures from, emulated and ideal alike: the
+// suggestion is judged by a trial, not by the check's own arithmetic.
 TEST(ArmCheck, TheSuggestedPoseFacesTheTargetAndCapturesIt) {
-  for (const char* file : {"capture_static.yaml", "capture_panda.yaml"}) {
-    SCOPED_TRACE(file);
-    const SceneSpec scene = LoadScene(test::ScenePath(file));
-    const ArmCheck c = CheckArm(scene);
+  test::ScratchDir dir("arm_check_meshed");
+  const test::MeshedArmFiles meshed = test::WriteMeshedArm(dir.path());
+  const std::vector<std::string> own = {"arm.urdf=" + meshed.urdf.string(),
+                                        "arm.package_path=[" + meshed.package_root.string() + "]"};
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"capture_static.yaml", {}}, {"capture_panda.yaml", {}}, {"capture_static.yaml", own}};
+  for (const auto& [file, sets] : cases) {
+    SCOPED_TRACE(file + (sets.empty() ? "" : " with meshed_arm7"));
+    const ArmCheck c = CheckArm(LoadScene(test::ScenePath(file), sets));
     EXPECT_TRUE(c.ok()) << c.text;
     ASSERT_FALSE(c.path.empty());
     for (const ArmPathSample& p : c.path) {
@@ -35,8 +45,9 @@ TEST(ArmCheck, TheSuggestedPoseFacesTheTargetAndCapturesIt) {
     }
     ASSERT_EQ(c.suggested_joints_deg.size(), 7u) << c.text;
     EXPECT_NE(c.text.find("arm.initial_joints_deg: ["), std::string::npos);
-    const RunResult r = RunScene(
-        LoadScene(test::ScenePath(file), {JointsSet(c.suggested_joints_deg)}), RunMode::kBoth);
+    std::vector<std::string> with_pose = sets;
+    with_pose.push_back(JointsSet(c.suggested_joints_deg));
+    const RunResult r = RunScene(LoadScene(test::ScenePath(file), with_pose), RunMode::kBoth);
     EXPECT_TRUE(r.summary["emulated"]["capture"]["captured"].get<bool>()) << r.status;
     EXPECT_TRUE(r.summary["ideal"]["capture"]["captured"].get<bool>()) << r.status;
   }
