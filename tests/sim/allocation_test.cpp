@@ -212,7 +212,9 @@ struct StepCount {
 };
 
 void ExpectNoAllocationInTheSteps(const std::string& scene_file) {
-  const auto dir = std::filesystem::temp_directory_path() / "zerog_allocation_test";
+  // A folder per scene: ctest runs the two tests below at once.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("zerog_allocation_test_" + std::filesystem::path(scene_file).stem().string());
   std::filesystem::remove_all(dir);
   const SceneSpec scene = LoadScene(test::ScenePath(scene_file));
   Trial trial(scene, dir);
