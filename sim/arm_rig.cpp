@@ -226,11 +226,12 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
       bound_radius_m_[idx] = std::max(bound_radius_m_[idx], (c - bound_centre_L_[idx]).norm() + r);
     }
   }
+  std::vector<std::pair<std::string, std::string>> exclude;  // split once, not once per pair
+  for (const std::string& e : spec.exclude) {
+    if (const auto names = ExcludedPair(e)) exclude.push_back(*names);  // the scene checked each
+  }
   const auto excluded = [&](int a, int b) {
-    for (const std::string& e : spec.exclude) {
-      const auto names = ExcludedPair(e);  // the scene checked every entry
-      if (!names) continue;
-      const auto& [x, y] = *names;
+    for (const auto& [x, y] : exclude) {
       if ((x == body_names_[a] && y == body_names_[b]) ||
           (x == body_names_[b] && y == body_names_[a]))
         return true;
