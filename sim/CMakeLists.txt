@@ -18,6 +18,7 @@ add_library(zerog_sim
   batch/trial_pool.cpp
   cage_contacts.cpp
   contact.cpp
+  primitive_contact.cpp
   divergence_guard.cpp
   fault_injector.cpp
   faults.cpp

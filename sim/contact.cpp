@@ -15,11 +15,18 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "sim/primitive_contact.hpp"
+
 namespace zerog {
 
 struct ContactWorld::Shape {
   int body;
   int index;
+  // What the closed forms (sim/primitive_contact.hpp) need: a box's half extents, a cylinder's
+  // or capsule's radius and half length (axis along the shape's z).
+  ShapeInfo::Kind kind{ShapeInfo::Kind::kSphere};
+  Vec3 half{Vec3::Zero()};
+  double radius_m{0.0}, half_length_m{0.0};
   Eigen::Isometry3d X_body_shape;
   std::unique_ptr<fcl::CollisionObject<double>> object;
   std::shared_ptr<const std::vector<Vec3>> vertices;  // a convex shape's, for Shapes()
@@ -57,6 +64,8 @@ int ContactWorld::AddSphere(int body, double r, const Vec3& p) {
 int ContactWorld::AddBox(int body, const Vec3& half, const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
   s->X_body_shape = Isometry(p, q);
+  s->kind = ShapeInfo::Kind::kBox;
+  s->half = half;
   s->object = std::make_unique<fcl::CollisionObject<double>>(
       std::make_shared<fcl::Box<double>>(2 * half.x(), 2 * half.y(), 2 * half.z()));
   return Add(body, std::move(s));
@@ -65,6 +74,9 @@ int ContactWorld::AddBox(int body, const Vec3& half, const Vec3& p, const Quat& 
 int ContactWorld::AddCapsule(int body, double r, double length, const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
   s->X_body_shape = Isometry(p, q);
+  s->kind = ShapeInfo::Kind::kCapsule;
+  s->radius_m = r;
+  s->half_length_m = 0.5 * length;
   s->object = std::make_unique<fcl::CollisionObject<double>>(
       std::make_shared<fcl::Capsule<double>>(r, length));
   return Add(body, std::move(s));
@@ -73,6 +85,9 @@ int ContactWorld::AddCapsule(int body, double r, double length, const Vec3& p, c
 int ContactWorld::AddCylinder(int body, double r, double length, const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
   s->X_body_shape = Isometry(p, q);
+  s->kind = ShapeInfo::Kind::kCylinder;
+  s->radius_m = r;
+  s->half_length_m = 0.5 * length;
   s->object = std::make_unique<fcl::CollisionObject<double>>(
       std::make_shared<fcl::Cylinder<double>>(r, length));
   return Add(body, std::move(s));
@@ -83,6 +98,7 @@ int ContactWorld::AddConvex(int body, std::shared_ptr<const std::vector<Vec3>> v
                             const Vec3& p, const Quat& q) {
   auto s = std::make_unique<Shape>();
   s->X_body_shape = Isometry(p, q);
+  s->kind = ShapeInfo::Kind::kConvex;
   s->vertices = std::move(vertices);
   s->faces = std::move(faces);
   s->object = std::make_unique<fcl::CollisionObject<double>>(
@@ -136,11 +152,61 @@ void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
   }
 }
 
+PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, ContactPoint* contact,
+                                         double* distance_m) const {
+  using Kind = ShapeInfo::Kind;
+  const bool first_box = s1->kind == Kind::kBox;
+  const Shape* box = first_box ? s1 : s2;
+  const Shape* other = first_box ? s2 : s1;
+  if (box->kind != Kind::kBox ||
+      (other->kind != Kind::kCylinder && other->kind != Kind::kCapsule)) {
+    return PrimitiveAnswer::kUndecided;
+  }
+  const Eigen::Isometry3d& X_Wb = box->object->getTransform();
+  const Eigen::Isometry3d& X_Wo = other->object->getTransform();
+  const Mat3 R_bW = X_Wb.linear().transpose();
+  const Vec3 c = R_bW * (X_Wo.translation() - X_Wb.translation());
+  const Vec3 u = R_bW * X_Wo.linear().col(2);
+  const double l = other->half_length_m, r = other->radius_m;
+  const bool cylinder = other->kind == Kind::kCylinder;
+  if (distance_m) {
+    return cylinder ? BoxCylinderDistance(box->half, c, u, l, r, distance_m)
+                    : BoxCapsuleDistance(box->half, c, u, l, r, distance_m);
+  }
+  PrimitiveContact k;
+  const PrimitiveAnswer a = cylinder ? BoxCylinderContact(box->half, c, u, l, r, &k)
+                                     : BoxCapsuleContact(box->half, c, u, l, r, &k);
+  if (a != PrimitiveAnswer::kContact) return a;
+  contact->body_a = box->body;
+  contact->body_b = other->body;
+  contact->shape_a = box->index;
+  contact->shape_b = other->index;
+  contact->point_W = X_Wb * k.point;
+  contact->normal_W = X_Wb.linear() * k.normal;  // from the box into the other
+  contact->depth_m = k.depth_m;
+  return a;
+}
+
 const std::vector<ContactPoint>& ContactWorld::Collide() {
   contacts_.clear();
   // The narrowphase in a fixed order (lower shape index first): GJK/EPA are not exactly
   // symmetric, so the order must not depend on anything but the shapes.
   auto narrow = [&](const Shape* s1, const Shape* s2) {
+    ContactPoint closed;
+    switch (ClosedForm(s1, s2, &closed, nullptr)) {
+      case PrimitiveAnswer::kSeparated:
+        return;
+      case PrimitiveAnswer::kContact:
+        if (closed.body_a > closed.body_b) {
+          std::swap(closed.body_a, closed.body_b);
+          std::swap(closed.shape_a, closed.shape_b);
+          closed.normal_W = -closed.normal_W;
+        }
+        contacts_.push_back(closed);
+        return;
+      case PrimitiveAnswer::kUndecided:
+        break;
+    }
     fcl::CollisionObject<double>* o1 = s1->object.get();
     fcl::CollisionObject<double>* o2 = s2->object.get();
     fcl::CollisionResult<double>& result = query_->result;
@@ -205,6 +271,14 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
     if (sa->body != body_a) continue;
     for (const auto& sb : shapes_) {
       if (sb->body != body_b) continue;
+      // The closed forms where no nearest points are asked for (they are, to name a pair at
+      // a stop).
+      double closed = 0.0;
+      if (!pa && !pb &&
+          ClosedForm(sa.get(), sb.get(), nullptr, &closed) != PrimitiveAnswer::kUndecided) {
+        best = std::min(best, closed);
+        continue;
+      }
       // Unsigned: FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin
       // outside of the polytope") and leaks on that path; depths come from Collide().
       fcl::DistanceRequest<double> request(true, false);

@@ -40,6 +40,8 @@ class CollisionObject;
 
 namespace zerog {
 
+enum class PrimitiveAnswer;
+
 enum class FrictionModel { kAnchored, kRegularized };
 inline const EnumNames<FrictionModel> kFrictionModelNames = {
     {"anchored", FrictionModel::kAnchored}, {"regularized", FrictionModel::kRegularized}};
@@ -127,6 +129,11 @@ class ContactWorld {
   struct Query;
   int Add(int body, std::unique_ptr<Shape> shape);
   int GroupOf(int body) const;
+  // The closed-form answer for a box against a cylinder or a capsule (sim/primitive_contact.hpp):
+  // the contact (distance_m null) or the distance; kUndecided for other pairs and for the
+  // configurations the closed forms leave to FCL.
+  PrimitiveAnswer ClosedForm(const Shape* s1, const Shape* s2, ContactPoint* contact,
+                             double* distance_m) const;
   std::vector<int> group_;  // by body id; -1: the body's own
   std::vector<std::unique_ptr<Shape>> shapes_;
   std::vector<std::vector<Shape*>> by_body_;  // shapes of each body id

@@ -40,6 +40,7 @@ zerog_test_executable(sim_tests
   sim/batch/reliability_test.cpp
   sim/capture_test.cpp
   sim/contact_test.cpp
+  sim/primitive_contact_test.cpp
   sim/determinism_test.cpp
   sim/faults_test.cpp
   sim/file_io_test.cpp

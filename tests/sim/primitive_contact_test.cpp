@@ -1,0 +1,285 @@
+#include "sim/primitive_contact.hpp"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "sim/contact.hpp"
+
+namespace zerog {
+namespace {
+
+// The distance from the box [−h, h] to the segment's point at t.
+double PointBoxDistance(const Vec3& h, const Vec3& p) {
+  return (p - p.cwiseMax(-h).cwiseMin(h)).norm();
+}
+
+// Golden-section search of the convex distance along the segment: an independent minimiser.
+double SearchedDistance(const Vec3& h, const Vec3& c, const Vec3& u, double l) {
+  double a = -l, b = l;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    if (PointBoxDistance(h, c + x1 * u) < PointBoxDistance(h, c + x2 * u)) {
+      b = x2;
+    } else {
+      a = x1;
+    }
+  }
+  return PointBoxDistance(h, c + 0.5 * (a + b) * u);
+}
+
+Vec3 RandomUnit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return Vec3(n(rng), n(rng), n(rng)).normalized();
+}
+
+TEST(PrimitiveContact, SegmentBoxClosestIsTheSegmentsNearestPoint) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int k = 0; k < 5000; ++k) {
+    const Vec3 h(0.01 + 0.02 * std::abs(uni(rng)), 0.02 * std::abs(uni(rng)) + 1e-3, 0.003);
+    const Vec3 c(0.04 * uni(rng), 0.04 * uni(rng), 0.04 * uni(rng));
+    Vec3 u = RandomUnit(rng);
+    if (k % 4 == 0) u = Vec3(u.x(), u.y(), 0.0).normalized();  // parallel to the z faces
+    const double l = 0.002 + 0.02 * std::abs(uni(rng));
+    const SegmentBoxClosest s = ClosestSegmentBox(h, c, u, l);
+    // Golden section converges to ~1e-16 m along t; the distance is flat at its minimum, so
+    // both agree to round-off of the 1e-2 m coordinates.
+    EXPECT_NEAR(s.distance_m, SearchedDistance(h, c, u, l), 1e-12) << k;
+    EXPECT_NEAR(s.distance_m, PointBoxDistance(h, c + s.t * u), 1e-15) << k;
+    EXPECT_LE(std::abs(s.t), l);
+  }
+}
+
+TEST(PrimitiveContact, ALineContactIsCentredOnItsOverlap) {
+  // A bar segment along x lying flat on the box's +z face, over the face's x ∈ [−0.01, 0.01]
+  // from x = 0.004 to 0.024: closest over [0.004, 0.01], centred at x = 0.007.
+  const Vec3 h(0.01, 0.02, 0.003);
+  const double r = 0.005, depth = 2e-4;
+  const Vec3 c(0.014, 0.0, h.z() + r - depth);
+  PrimitiveContact k;
+  ASSERT_EQ(BoxCylinderContact(h, c, Vec3::UnitX(), 0.01, r, &k), PrimitiveAnswer::kContact);
+  EXPECT_NEAR(k.depth_m, depth, 1e-15);
+  EXPECT_LT((k.normal - Vec3::UnitZ()).norm(), 1e-15);
+  EXPECT_NEAR(k.point.x(), 0.007, 1e-12);
+  EXPECT_NEAR(k.point.z(), h.z() - 0.5 * depth, 1e-15);
+}
+
+TEST(PrimitiveContact, ATiltedBarTouchesWithItsRim) {
+  // Tilted by 3° about y, its −x end lower: the rim at that end is the deepest point.
+  const Vec3 h(0.01, 0.02, 0.003);
+  const double r = 0.005, l = 0.008, a = 3.0 * M_PI / 180.0;
+  const Vec3 u(std::cos(a), 0.0, std::sin(a));
+  const double rim_depth = 3e-4;
+  // The −l end's rim lowest point: c − l u − r (−sin a, 0, cos a) at z = h_z − rim_depth.
+  const Vec3 w(-std::sin(a), 0.0, std::cos(a));
+  const Vec3 c = Vec3(0.0, 0.0, h.z() - rim_depth) + l * u + r * w;
+  PrimitiveContact k;
+  ASSERT_EQ(BoxCylinderContact(h, c, u, l, r, &k), PrimitiveAnswer::kContact);
+  EXPECT_NEAR(k.depth_m, rim_depth, 1e-15);
+  EXPECT_LT((k.normal - Vec3::UnitZ()).norm(), 1e-15);
+  EXPECT_NEAR(k.point.x(), 0.0, 1e-15);
+  // Lifted clear by 0.1 mm, the face's plane separates it at that gap.
+  double d = 0.0;
+  EXPECT_EQ(BoxCylinderDistance(h, c + Vec3(0, 0, rim_depth + 1e-4), u, l, r, &d),
+            PrimitiveAnswer::kSeparated);
+  EXPECT_NEAR(d, 1e-4, 1e-15);
+}
+
+// The overlap of the box [−h, h] and the cylinder or capsule along n: how far the latter must
+// move along n to be free, from the shapes' support functions. The penetration depth is its
+// minimum over all directions (the origin's distance to the boundary of the difference set).
+double Overlap(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r, bool capsule,
+               const Vec3& n) {
+  const double box = h.dot(n.cwiseAbs());
+  const double un = u.dot(n);
+  const double side = capsule ? r : r * std::sqrt(std::max(0.0, 1.0 - un * un));
+  return box - (n.dot(c) - l * std::abs(un) - side);
+}
+
+// An independent minimiser of the overlap: a grid of directions, then a shrinking local search.
+double SearchedDepth(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                     bool capsule) {
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_n = Vec3::UnitZ();
+  const int grid = 4000;
+  for (int i = 0; i < grid; ++i) {  // a Fibonacci sphere
+    const double z = 1.0 - 2.0 * (i + 0.5) / grid;
+    const double phi = i * M_PI * (3.0 - std::sqrt(5.0));
+    const Vec3 n(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+    const double o = Overlap(h, c, u, l, r, capsule, n);
+    if (o < best) best = o, best_n = n;
+  }
+  for (double step = 0.05; step > 1e-9; step *= 0.7) {
+    for (int tries = 0; tries < 40; ++tries) {
+      bool better = false;
+      for (int axis = 0; axis < 6; ++axis) {
+        const Vec3 d = (axis < 3 ? 1.0 : -1.0) * Vec3::Unit(axis % 3);
+        const Vec3 n = (best_n + step * d).normalized();
+        const double o = Overlap(h, c, u, l, r, capsule, n);
+        if (o < best) best = o, best_n = n, better = true;
+      }
+      if (!better) break;
+    }
+  }
+  // The twelve face and axis directions, where the minimum often sits exactly.
+  for (int i = 0; i < 3; ++i) {
+    for (const double s : {1.0, -1.0}) {
+      best = std::min(best, Overlap(h, c, u, l, r, capsule, s * Vec3::Unit(i)));
+    }
+  }
+  return best;
+}
+
+// Random poses of a finger's pad (a thin box) against a bar segment (a cylinder) or a stem (a
+// capsule), from 1 mm clear to 1 mm deep, the axis mostly along the pad's face as in a grasp.
+struct Stats {
+  int total = 0, decided = 0, contacts = 0, fcl_agrees = 0;
+};
+
+Stats CheckOnRandomPoses(bool capsule, std::uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const Vec3 h(0.012, 0.02, 0.003);
+  const double r = 0.006, l = 0.0075;
+  auto box = std::make_shared<fcl::Box<double>>(2 * h.x(), 2 * h.y(), 2 * h.z());
+  std::shared_ptr<fcl::CollisionGeometry<double>> other;
+  if (capsule) {
+    other = std::make_shared<fcl::Capsule<double>>(r, 2 * l);
+  } else {
+    other = std::make_shared<fcl::Cylinder<double>>(r, 2 * l);
+  }
+  fcl::CollisionObject<double> ob(box), oo(other);
+  Stats st;
+  for (int k = 0; k < n; ++k) {
+    Vec3 u = RandomUnit(rng);
+    if (k % 3 != 0) u = Vec3(u.x(), u.y(), 0.15 * u.z()).normalized();
+    const Vec3 n_perp = (Vec3::UnitZ() - u.z() * u).normalized();
+    const double reach = l * std::abs(u.z()) + r * n_perp.z();
+    const double z = h.z() + reach - 1e-3 * uni(rng);
+    const Vec3 c(0.015 * uni(rng), 0.022 * uni(rng), (k % 2 ? 1.0 : -1.0) * z);
+    Eigen::Isometry3d X_bo = Eigen::Isometry3d::Identity();
+    X_bo.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), u).toRotationMatrix();
+    X_bo.translation() = c;
+    ob.setTransform(Eigen::Isometry3d::Identity());
+    oo.setTransform(X_bo);
+    ob.computeAABB();
+    oo.computeAABB();
+    fcl::CollisionRequest<double> req(4, true);
+    fcl::CollisionResult<double> res;
+    fcl::collide(&ob, &oo, req, res);
+    PrimitiveContact pc;
+    const PrimitiveAnswer a =
+        capsule ? BoxCapsuleContact(h, c, u, l, r, &pc) : BoxCylinderContact(h, c, u, l, r, &pc);
+    ++st.total;
+    if (a == PrimitiveAnswer::kUndecided) continue;
+    ++st.decided;
+    // FCL's MPR stops within its tolerance of 1e-6 (its default), so a touch that shallow may
+    // be called either way.
+    const double fcl_depth = res.numContacts() > 0 ? res.getContact(0).penetration_depth : 0.0;
+    if (a == PrimitiveAnswer::kSeparated) {
+      EXPECT_LT(fcl_depth, 1e-6) << "FCL finds a contact where the closed form proves none, " << k;
+      continue;
+    }
+    ++st.contacts;
+    EXPECT_GT(res.numContacts(), 0u) << "FCL finds no contact at " << pc.depth_m << " m, " << k;
+    // The depth is the minimum translation: moving along the normal by it frees the shapes
+    // (the support functions say so to round-off), and no direction frees them sooner (an
+    // independent search over directions, which can only find more).
+    EXPECT_NEAR(Overlap(h, c, u, l, r, capsule, pc.normal), pc.depth_m, 1e-15) << k;
+    EXPECT_GE(SearchedDepth(h, c, u, l, r, capsule), pc.depth_m - 1e-12) << k;
+    // FCL's MPR gives the penetration along the direction its portal settles on, never less than
+    // the minimum; on most poses it settles on the minimum's.
+    EXPECT_LE(pc.depth_m, fcl_depth + 1e-6) << k;
+    if (std::abs(fcl_depth - pc.depth_m) < 1e-6) ++st.fcl_agrees;
+  }
+  return st;
+}
+
+TEST(PrimitiveContact, BoxCylinderIsTheMinimumTranslationAndFclAgrees) {
+  const Stats s = CheckOnRandomPoses(false, 11, 3000);
+  std::printf(
+      "box-cylinder: %d poses, %d decided here, %d contacts, FCL's depth within 1e-6 m on "
+      "%d\n",
+      s.total, s.decided, s.contacts, s.fcl_agrees);
+  // Most of these poses are a face against the side or the rim, which is decided here; edges
+  // and corners against the side go to FCL.
+  EXPECT_GT(s.decided, s.total * 3 / 4);
+  EXPECT_GT(s.fcl_agrees, s.contacts * 9 / 10);
+}
+
+TEST(PrimitiveContact, BoxCapsuleIsTheMinimumTranslationAndFclAgrees) {
+  const Stats s = CheckOnRandomPoses(true, 12, 3000);
+  std::printf(
+      "box-capsule: %d poses, %d decided here, %d contacts, FCL's depth within 1e-6 m on "
+      "%d\n",
+      s.total, s.decided, s.contacts, s.fcl_agrees);
+  EXPECT_GE(s.decided, s.total - 5);  // all but the axis inside the box
+  EXPECT_GT(s.fcl_agrees, s.contacts * 3 / 4);
+}
+
+TEST(PrimitiveContact, DistancesAreFclsWhereSeparated) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const Vec3 h(0.012, 0.02, 0.003);
+  const double r = 0.006, l = 0.0075;
+  for (const bool capsule : {false, true}) {
+    auto box = std::make_shared<fcl::Box<double>>(2 * h.x(), 2 * h.y(), 2 * h.z());
+    std::shared_ptr<fcl::CollisionGeometry<double>> other;
+    if (capsule) {
+      other = std::make_shared<fcl::Capsule<double>>(r, 2 * l);
+    } else {
+      other = std::make_shared<fcl::Cylinder<double>>(r, 2 * l);
+    }
+    fcl::CollisionObject<double> ob(box), oo(other);
+    int decided = 0;
+    double worst = 0.0;
+    int close = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 u = RandomUnit(rng);
+      const Vec3 c(0.03 * uni(rng), 0.04 * uni(rng), 0.03 * uni(rng));
+      double d = 0.0;
+      const PrimitiveAnswer a =
+          capsule ? BoxCapsuleDistance(h, c, u, l, r, &d) : BoxCylinderDistance(h, c, u, l, r, &d);
+      if (a != PrimitiveAnswer::kSeparated) continue;
+      ++decided;
+      Eigen::Isometry3d X_bo = Eigen::Isometry3d::Identity();
+      X_bo.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), u).toRotationMatrix();
+      X_bo.translation() = c;
+      ob.setTransform(Eigen::Isometry3d::Identity());
+      oo.setTransform(X_bo);
+      fcl::DistanceRequest<double> req(true, false);
+      fcl::DistanceResult<double> res;
+      fcl::distance(&ob, &oo, req, res);
+      // Between two independent bounds: for separated convex shapes minus the overlap along any
+      // direction is a lower bound on the distance (the searched direction's is the best found),
+      // and GJK's distance, between two points of the shapes, an upper bound (libccd stops at a
+      // relative tolerance, from above). Round-off of the 1e-2 m coordinates: 1e-12.
+      EXPECT_LE(-SearchedDepth(h, c, u, l, r, capsule), d + 1e-12) << k;
+      EXPECT_LE(d, res.min_distance + 1e-12) << k;
+      worst = std::max(worst, res.min_distance - d);
+      if (res.min_distance - d < 1e-6) ++close;
+    }
+    EXPECT_GT(decided, 500) << capsule;
+    std::printf("%s distance: %d decided, FCL's within 1e-6 m on %d, at most %.3g m above\n",
+                capsule ? "box-capsule" : "box-cylinder", decided, close, worst);
+    // GJK's distance stops early on some poses (by up to a millimetre here; 81–85 % of these
+    // poses agree to 1e-6 m, measured), always above the closed form, as the bounds require.
+    EXPECT_GT(close, decided * 3 / 4);
+  }
+}
+
+}  // namespace
+}  // namespace zerog
