@@ -87,6 +87,15 @@ PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, 
     if (std::abs(n.dot(u)) > 1e-9) return PrimitiveAnswer::kUndecided;
     y = p - r * n;
     depth = r - s.distance_m;
+    // No shorter translation frees it where the closest point lies on the axis of the capsule
+    // the cylinder holds (radius r, the axis r shorter at each end): that capsule's depth is
+    // the same r − d. This decides a box's edge across the side, as a pad's edge across the bar.
+    if (std::abs(s.t) <= l - r) {
+      out->normal = n;
+      out->depth_m = depth;
+      out->point = y + 0.5 * depth * n;
+      return PrimitiveAnswer::kContact;
+    }
   } else {
     // Closest at an end of the axis: a box face against the rim, where the box's closest point
     // lies on exactly one face.
