@@ -47,7 +47,9 @@ void Actors::AfterContact(const ContactFindings& found, const Vec3& cage_force_W
     // Overlapping shapes are at distance ≤ 0, within any tolerance: the distance query (GJK,
     // a sixth of a held step's time) only for a finger that does not touch.
     for (int k = 0; k < 2; ++k) {
-      d[k] = found.pad_touches[k] ? 0.0 : world.Distance(arm_->finger_body(k), kFixture);
+      d[k] = found.pad_touches[k] ? 0.0
+                                  : world.DistanceAtMost(arm_->finger_body(k), kFixture,
+                                                         arm_spec_.gripper.touch_tolerance_m);
     }
     enclosed_ =
         arm_->enclosure().Enclosed(arm_->X_WT(), X_WF, d, arm_spec_.gripper.touch_tolerance_m);

@@ -301,7 +301,8 @@ bool ArmRig::AnyPairWithinMargin() const {
     // Only pairs whose bounding spheres come within the margin need the exact distance; the
     // closest pair itself is only wanted to name it, once, at a stop.
     if (BoundingGap(k) > self_margin_m_) continue;
-    if (self_world_.Distance(self_pairs_[k].first, self_pairs_[k].second) < self_margin_m_) {
+    if (self_world_.DistanceAtMost(self_pairs_[k].first, self_pairs_[k].second, self_margin_m_) <
+        self_margin_m_) {
       return true;
     }
   }

@@ -160,6 +160,7 @@ PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, Conta
   const Shape* other = first_box ? s2 : s1;
   if (box->kind != Kind::kBox ||
       (other->kind != Kind::kCylinder && other->kind != Kind::kCapsule)) {
+    if (distance_m) *distance_m = -std::numeric_limits<double>::infinity();
     return PrimitiveAnswer::kUndecided;
   }
   const Eigen::Isometry3d& X_Wb = box->object->getTransform();
@@ -267,28 +268,63 @@ double ContactWorld::BoundingRadius(int body) const {
 
 double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& sa : shapes_) {
-    if (sa->body != body_a) continue;
-    for (const auto& sb : shapes_) {
-      if (sb->body != body_b) continue;
-      // The closed forms where no nearest points are asked for (they are, to name a pair at
-      // a stop).
+  auto fcl_distance = [&](const Shape* sa, const Shape* sb) {
+    // Unsigned: FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin
+    // outside of the polytope") and leaks on that path; depths come from Collide().
+    fcl::DistanceRequest<double> request(true, false);
+    fcl::DistanceResult<double> result;
+    fcl::distance(sa->object.get(), sb->object.get(), request, result);
+    if (result.min_distance < best) {
+      best = result.min_distance;
+      if (pa) *pa = result.nearest_points[0];
+      if (pb) *pb = result.nearest_points[1];
+    }
+  };
+  const int bodies = static_cast<int>(by_body_.size());
+  if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
+  if (pa || pb) {
+    // The nearest points are asked for (to name a pair at a stop): FCL's for every pair.
+    for (const Shape* sa : by_body_[body_a]) {
+      for (const Shape* sb : by_body_[body_b]) fcl_distance(sa, sb);
+    }
+    return best;
+  }
+  for (const Shape* sa : by_body_[body_a]) {
+    for (const Shape* sb : by_body_[body_b]) {
       double closed = 0.0;
-      if (!pa && !pb &&
-          ClosedForm(sa.get(), sb.get(), nullptr, &closed) != PrimitiveAnswer::kUndecided) {
+      if (ClosedForm(sa, sb, nullptr, &closed) != PrimitiveAnswer::kUndecided) {
+        best = std::min(best, closed);
+      } else {
+        fcl_distance(sa, sb);
+      }
+    }
+  }
+  return best;
+}
+
+double ContactWorld::DistanceAtMost(int body_a, int body_b, double threshold_m) const {
+  double best = std::numeric_limits<double>::infinity();
+  const int bodies = static_cast<int>(by_body_.size());
+  if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
+  // A pair is skipped with a lower bound above the threshold: if the answer is at most the
+  // threshold it comes from a pair computed exactly, and no skipped pair is nearer.
+  for (const Shape* sa : by_body_[body_a]) {
+    for (const Shape* sb : by_body_[body_b]) {
+      const double boxes = sa->object->getAABB().distance(sb->object->getAABB());
+      if (boxes > threshold_m) {
+        best = std::min(best, boxes);
+        continue;
+      }
+      double closed = 0.0;
+      if (ClosedForm(sa, sb, nullptr, &closed) != PrimitiveAnswer::kUndecided ||
+          closed > threshold_m) {
         best = std::min(best, closed);
         continue;
       }
-      // Unsigned: FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin
-      // outside of the polytope") and leaks on that path; depths come from Collide().
       fcl::DistanceRequest<double> request(true, false);
       fcl::DistanceResult<double> result;
       fcl::distance(sa->object.get(), sb->object.get(), request, result);
-      if (result.min_distance < best) {
-        best = result.min_distance;
-        if (pa) *pa = result.nearest_points[0];
-        if (pb) *pb = result.nearest_points[1];
-      }
+      best = std::min(best, result.min_distance);
     }
   }
   return best;

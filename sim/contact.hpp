@@ -123,6 +123,10 @@ class ContactWorld {
   // Smallest distance between two bodies and the nearest points; ≤ 0 when they touch or overlap
   // (no penetration depth here: Collide() gives depths).
   double Distance(int body_a, int body_b, Vec3* point_a = nullptr, Vec3* point_b = nullptr) const;
+  // For a query that only asks whether two bodies come within threshold_m: their distance where
+  // it is at most threshold_m, else some value above it. A pair that cannot be that near (by the
+  // gap of the world boxes, or the closed forms' bound) is not asked of FCL.
+  double DistanceAtMost(int body_a, int body_b, double threshold_m) const;
 
  private:
   struct Shape;
@@ -131,7 +135,8 @@ class ContactWorld {
   int GroupOf(int body) const;
   // The closed-form answer for a box against a cylinder or a capsule (sim/primitive_contact.hpp):
   // the contact (distance_m null) or the distance; kUndecided for other pairs and for the
-  // configurations the closed forms leave to FCL.
+  // configurations the closed forms leave to FCL, with *distance_m then a lower bound (−∞ for
+  // other pairs).
   PrimitiveAnswer ClosedForm(const Shape* s1, const Shape* s2, ContactPoint* contact,
                              double* distance_m) const;
   std::vector<int> group_;  // by body id; -1: the body's own

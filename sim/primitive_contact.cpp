@@ -145,6 +145,7 @@ PrimitiveAnswer BoxCapsuleContact(const Vec3& h, const Vec3& c, const Vec3& u, d
 PrimitiveAnswer BoxCylinderDistance(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                     double* distance_m) {
   const SegmentBoxClosest s = ClosestSegmentBox(h, c, u, l);
+  *distance_m = s.distance_m - r;  // the capsule's: a lower bound, where undecided
   if (s.distance_m < r) {
     PrimitiveContact contact;
     if (BoxCylinderContact(h, c, u, l, r, &contact) != PrimitiveAnswer::kContact) {
@@ -180,8 +181,10 @@ PrimitiveAnswer BoxCylinderDistance(const Vec3& h, const Vec3& c, const Vec3& u,
   for (int j = 0; j < 3; ++j) {
     if (j != face && std::abs(y[j]) > h[j]) return PrimitiveAnswer::kUndecided;
   }
-  *distance_m = sign * y[face] - h[face];
-  return *distance_m > 0.0 ? PrimitiveAnswer::kSeparated : PrimitiveAnswer::kUndecided;
+  const double gap = sign * y[face] - h[face];
+  if (gap <= 0.0) return PrimitiveAnswer::kUndecided;
+  *distance_m = gap;
+  return PrimitiveAnswer::kSeparated;
 }
 
 PrimitiveAnswer BoxCapsuleDistance(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,

@@ -56,9 +56,9 @@ PrimitiveAnswer BoxCapsuleContact(const Vec3& h, const Vec3& c, const Vec3& u, d
                                   PrimitiveContact* out);
 
 // Distances for the same pairs (≤ 0 where they touch or overlap: then −depth), kUndecided where
-// no exact answer is at hand. Box–cylinder is exact where the axis's closest point is an inner
-// one (the side is the capsule's) or the rim's nearest point lies over a face (that face's plane
-// separates the two at the gap).
+// no exact answer is at hand; the box–cylinder distance is then a lower bound (the capsule's).
+// Box–cylinder is exact where the axis's closest point is an inner one (the side is the capsule's)
+// or the rim's nearest point lies over a face (that face's plane separates the two at the gap).
 PrimitiveAnswer BoxCylinderDistance(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                     double* distance_m);
 PrimitiveAnswer BoxCapsuleDistance(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
