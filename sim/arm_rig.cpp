@@ -90,8 +90,8 @@ EnclosureCheck::EnclosureCheck(const Gripper& g, double bar_length_m) {
 bool EnclosureCheck::Enclosed(const Eigen::Isometry3d& X_WT, const Eigen::Isometry3d& X_WF,
                               const double d[2], double tol) {
   if (d[0] > tol || d[1] > tol) return false;
-  query_.SetBodyPose(0, X_WT.translation(), Quat(X_WT.linear()));
-  query_.SetBodyPose(1, X_WF.translation(), Quat(X_WF.linear()));
+  query_.SetBodyPose(0, X_WT);
+  query_.SetBodyPose(1, X_WF);
   return query_.Distance(0, 1) <= 0.0;
 }
 
@@ -158,6 +158,7 @@ ArmRig::ArmRig(const SceneSpec& scene, ContactWorld& world)
   prev_poses_.reserve(n_bodies_ + 1);
   v_W_.assign(n_bodies_ + 1, Vec3::Zero());
   w_W_.assign(n_bodies_ + 1, Vec3::Zero());
+  velocity_due_.assign(n_bodies_ + 1, 0);
 
   const Eigen::Isometry3d X_WS = X_WB_ * Translation(m.shoulder_B);
   law_context_ = {scene.arm, TargetOf(scene), X_WS.translation(), m.reach_m,
@@ -262,7 +263,7 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
 
 void ArmRig::PlaceSelfWorld() const {
   for (const BodyPose& b : poses_) {
-    self_world_.SetBodyPose(b.body, b.X_W.translation(), Quat(b.X_W.linear()));
+    self_world_.SetBodyPose(b.body, b.X_W);
   }
 }
 
@@ -343,17 +344,24 @@ void ArmRig::UpdatePoses(double dt) {
     poses_.push_back({finger_[k], X_WT_ * Translation(gripper_.FingerCentre_T(k))});
   }
   for (const BodyPose& b : poses_) {
-    world_->SetBodyPose(b.body, b.X_W.translation(), Quat(b.X_W.linear()));
+    world_->SetBodyPose(b.body, b.X_W);
   }
   if (dt > 0.0 && prev_poses_.size() == poses_.size()) {
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      v_W_[i] = (poses_[i].X_W.translation() - prev_poses_[i].X_W.translation()) / dt;
-      w_W_[i] = RotationError(poses_[i].X_W.linear(), prev_poses_[i].X_W.linear()) / dt;
-    }
+    velocity_dt_s_ = dt;
+    std::fill(velocity_due_.begin(), velocity_due_.end(), 1);
     const std::size_t tool = X_BL_.size();  // index of the last segment in poses_
+    MakeVelocity(tool);
     V_WT_.head<3>() = v_W_[tool];
     V_WT_.tail<3>() = w_W_[tool];
   }
+}
+
+void ArmRig::MakeVelocity(std::size_t i) const {
+  if (!velocity_due_[i]) return;
+  velocity_due_[i] = 0;
+  const double dt = velocity_dt_s_;
+  v_W_[i] = (poses_[i].X_W.translation() - prev_poses_[i].X_W.translation()) / dt;
+  w_W_[i] = RotationError(poses_[i].X_W.linear(), prev_poses_[i].X_W.linear()) / dt;
 }
 
 void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const PlannerInputs& fb) {
@@ -402,6 +410,8 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
 }
 
 void ArmRig::SetConfiguration(const Eigen::VectorXd& q, double opening_m) {
+  // The last step's velocities stand through a pose set by hand: work them out before it.
+  for (std::size_t i = 0; i < velocity_due_.size(); ++i) MakeVelocity(i);
   q_ = q;
   gripper_.set_opening_m(opening_m);
   UpdatePoses(0.0);
@@ -409,7 +419,9 @@ void ArmRig::SetConfiguration(const Eigen::VectorXd& q, double opening_m) {
 
 Vec3 ArmRig::PointVelocity(int body, const Vec3& p_W) const {
   for (std::size_t i = 0; i < poses_.size(); ++i) {
-    if (poses_[i].body == body) return v_W_[i] + w_W_[i].cross(p_W - poses_[i].X_W.translation());
+    if (poses_[i].body != body) continue;
+    MakeVelocity(i);
+    return v_W_[i] + w_W_[i].cross(p_W - poses_[i].X_W.translation());
   }
   return Vec3::Zero();
 }

@@ -158,7 +158,12 @@ class ArmRig {
   std::vector<Vec3> bound_centre_L_;     // its centre, body frame
   double self_margin_m_{0.0};
   std::string safety_stop_;
-  std::vector<Vec3> v_W_, w_W_;  // per body (index: body − kBase)
+  // Per body (index: body − kBase), over the last step of velocity_dt_s_: worked out when first
+  // asked for (a contact point's velocity), since most bodies touch nothing in a step.
+  void MakeVelocity(std::size_t i) const;
+  mutable std::vector<Vec3> v_W_, w_W_;
+  mutable std::vector<char> velocity_due_;
+  double velocity_dt_s_{0.0};
 };
 
 }  // namespace zerog

@@ -144,7 +144,10 @@ int ContactWorld::GroupOf(int body) const {
 }
 
 void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
-  const Eigen::Isometry3d X_W_body = Isometry(p_W, q_W);
+  SetBodyPose(body, Isometry(p_W, q_W));
+}
+
+void ContactWorld::SetBodyPose(int body, const Eigen::Isometry3d& X_W_body) {
   if (body < 0 || body >= static_cast<int>(by_body_.size())) return;
   for (Shape* s : by_body_[body]) {
     s->object->setTransform(X_W_body * s->X_body_shape);

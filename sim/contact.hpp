@@ -101,6 +101,7 @@ class ContactWorld {
 
   // Moves every shape of `body` with the body's pose.
   void SetBodyPose(int body, const Vec3& p_W, const Quat& q_W);
+  void SetBodyPose(int body, const Eigen::Isometry3d& X_W_body);  // as given: no quaternion
 
   // All contacts between shapes of different bodies.
   const std::vector<ContactPoint>& Collide();
