@@ -28,6 +28,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/rotation.hpp"
@@ -144,6 +145,8 @@ class ContactWorld {
   std::vector<std::unique_ptr<Shape>> shapes_;
   std::vector<std::vector<Shape*>> by_body_;  // shapes of each body id
   std::vector<ContactPoint> contacts_;        // reserved: no allocation while a capture is held
+  std::vector<std::pair<const Shape*, const Shape*>> pairs_;  // Collide's candidates
+  bool pairs_dirty_{true};
   std::unique_ptr<Query> query_;
 };
 

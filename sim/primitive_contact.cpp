@@ -71,8 +71,27 @@ SegmentBoxClosest ClosestSegmentBox(const Vec3& h, const Vec3& c, const Vec3& u,
   return out;
 }
 
+namespace {
+
+// A box face's plane that parts the box from the shape around the axis (c, u, l) whose extent
+// across the plane at a point of the axis is `across(u_i)`: the cheap test first.
+template <class Across>
+bool FacePlaneParts(const Vec3& h, const Vec3& c, const Vec3& u, double l, Across across) {
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(c[i]) > h[i] + l * std::abs(u[i]) + across(u[i])) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    PrimitiveContact* out) {
+  // The cylinder's reach across a plane of normal e_i from its axis: r √(1 − u_i²).
+  if (FacePlaneParts(h, c, u, l,
+                     [r](double ui) { return r * std::sqrt(std::max(0.0, 1.0 - ui * ui)); })) {
+    return PrimitiveAnswer::kSeparated;
+  }
   const SegmentBoxClosest s = ClosestSegmentBox(h, c, u, l);
   if (s.distance_m >= r) return PrimitiveAnswer::kSeparated;  // the capsule holds the cylinder
   if (s.distance_m <= 1e-9 * r) return PrimitiveAnswer::kUndecided;  // the axis meets the box
@@ -130,6 +149,7 @@ PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, 
 
 PrimitiveAnswer BoxCapsuleContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                   PrimitiveContact* out) {
+  if (FacePlaneParts(h, c, u, l, [r](double) { return r; })) return PrimitiveAnswer::kSeparated;
   const SegmentBoxClosest s = ClosestSegmentBox(h, c, u, l);
   if (s.distance_m >= r) return PrimitiveAnswer::kSeparated;
   if (s.distance_m <= 1e-9 * r) return PrimitiveAnswer::kUndecided;
