@@ -42,10 +42,21 @@ MassSplit SplitMass(const AirframeSpec& a, std::string* error) {
   return m;
 }
 
+namespace {
+Vec3 CageRate_W(const DroneState& s, const Mat3& R_WI) {
+  return s.w_W + s.R_WB * Vec3(0, s.alpha_rate_rad_s, 0) + R_WI * Vec3(s.beta_rate_rad_s, 0, 0);
+}
+}  // namespace
+
 Vec3 DroneState::w_cage_W() const {
   const Mat3 R_WI = R_WB * RotY(alpha_rad);
-  return w_W + R_WB * Vec3(0, alpha_rate_rad_s, 0) + R_WI * Vec3(beta_rate_rad_s, 0, 0);
+  return CageRate_W(*this, R_WI);
 }
+
+RingFrames::RingFrames(const DroneState& s)
+    : R_WI(s.R_WB * RotY(s.alpha_rad)),
+      R_WC(R_WI * RotX(s.beta_rad)),
+      w_cage_W(CageRate_W(s, R_WI)) {}
 
 DroneBody::DroneBody(const DroneSpec& spec, btMultiBodyDynamicsWorld* world)
     : spec_(spec), world_(world) {
@@ -154,6 +165,10 @@ void DroneBody::AddTorque_B(const Vec3& tau_B) {
   mb_->addBaseTorque(ToBt(R_WB * tau_B));
 }
 
+void DroneBody::AddBaseForce_W(const Vec3& f_W) { mb_->addBaseForce(ToBt(f_W)); }
+
+void DroneBody::AddBaseTorque_W(const Vec3& tau_W) { mb_->addBaseTorque(ToBt(tau_W)); }
+
 void DroneBody::AddServoTorques(double tau1_Nm, double tau2_Nm) {
   mb_->addJointTorque(0, tau1_Nm);
   mb_->addJointTorque(1, tau2_Nm);
@@ -185,8 +200,12 @@ Vec3 DroneBody::AngularMomentum_W() const {
 }
 
 double DroneBody::KineticEnergy_J(const DroneState& s) const {
+  return KineticEnergy_J(s, RingFrames(s));
+}
+
+double DroneBody::KineticEnergy_J(const DroneState& s, const RingFrames& f) const {
   // All COMs coincide: ½ m v² of the whole plus ½ ωᵀ J ω of each body about it.
-  const Mat3 R_WI = s.R_WB * RotY(s.alpha_rad);
+  const Mat3& R_WI = f.R_WI;
   const Vec3 w_I_W = s.w_W + s.R_WB * Vec3(0, s.alpha_rate_rad_s, 0);
   auto spin = [](const Mat3& R, const Vec3& J, const Vec3& w_W) {
     const Vec3 w = R.transpose() * w_W;
@@ -195,7 +214,7 @@ double DroneBody::KineticEnergy_J(const DroneState& s) const {
   return 0.5 * spec_.airframe.mass_kg * s.v_W.squaredNorm() +
          spin(s.R_WB, split_.base_inertia_kg_m2, s.w_W) +
          spin(R_WI, split_.inner_inertia_kg_m2, w_I_W) +
-         spin(s.R_WC(), split_.cage_inertia_kg_m2, s.w_cage_W());
+         spin(f.R_WC, split_.cage_inertia_kg_m2, f.w_cage_W);
 }
 
 Mobility DroneBody::CageMobility(const DroneState& s) const {

@@ -140,6 +140,16 @@ struct DroneState {
   Vec3 w_cage_W() const;  // cage angular velocity, world frame
 };
 
+// The rings' frames and the cage's rate in a state, each built once: R_WC() and w_cage_W()
+// build Ry(α) and Rx(β) again on every call, and a trial step wants them about ten times. The
+// same expressions in the same order, so the same values to the bit.
+struct RingFrames {
+  explicit RingFrames(const DroneState& s);
+  Mat3 R_WI;      // inner ring
+  Mat3 R_WC;      // cage, = s.R_WC()
+  Vec3 w_cage_W;  // cage angular velocity, world frame, rad/s, = s.w_cage_W()
+};
+
 class DroneBody {
  public:
   DroneBody(const DroneSpec& spec, btMultiBodyDynamicsWorld* world);
@@ -151,6 +161,10 @@ class DroneBody {
   // Forces for the next physics step (cleared by Bullet after it).
   void AddForceAtPoint_B(const Vec3& f_B, const Vec3& point_B);  // at a point of the fuselage
   void AddTorque_B(const Vec3& tau_B);
+  // The same with the world-frame vectors in hand (a caller that holds the state's R_WB need
+  // not have the multibody build it again for every rotor).
+  void AddBaseForce_W(const Vec3& f_W);
+  void AddBaseTorque_W(const Vec3& tau_W);
   void AddServoTorques(double tau1_Nm, double tau2_Nm);
   // An external wrench on the cage (world frame; torque about the cage centre).
   void AddCageWrench_W(const Vec3& force_W, const Vec3& torque_W);
@@ -162,6 +176,7 @@ class DroneBody {
   // Kinetic energy of the three bodies in state s (translation of the common COM plus each
   // body's spin), J.
   double KineticEnergy_J(const DroneState& s) const;
+  double KineticEnergy_J(const DroneState& s, const RingFrames& f) const;  // f = RingFrames(s)
   // The cage's mobility about its centre in state s: how it answers a wrench on it through the
   // whole vehicle (the fuselage and both rings, joined by the servo joints, which are free on
   // a contact's time scale). The centres of mass coincide, so translation (the whole mass) and

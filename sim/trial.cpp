@@ -56,9 +56,10 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
   refs_.yaw_rad = DegToRad(scene.drone.initial_yaw_deg);
   prev_v_W_ = s0.v_W;
   sensors_->Update(0, s0, Vec3::Zero());
-  energy0_J_ = MechanicalEnergy_J(s0);
+  const RingFrames f0(s0);
+  energy0_J_ = MechanicalEnergy_J(s0, f0);
   ApplyScriptAndFaults(0.0);
-  Log(s0);
+  Log(s0, f0);
 }
 
 Trial::~Trial() = default;
@@ -78,19 +79,21 @@ bool Trial::Step() {
                                ? flight_law_->Tick(step_, refs_, sensors_->measured())
                                : controller_->Tick(step_, refs_, sensors_->measured());  // 3
   const DroneState s = drone_->State();
-  StepActorsAndContact(t, s);  // 4
-  ApplyActuators(s, u);        // 5
-  world_->Step();              // 6
+  const RingFrames f(s);
+  StepActorsAndContact(t, s, f);  // 4
+  ApplyActuators(s, u);           // 5
+  world_->Step();                 // 6
   ++step_;
-  SenseAndAdmit(s);  // 7
+  SenseAndAdmit(s, f);  // 7
   const DroneState s1 = drone_->State();
-  if (!Guard(s, s1)) {  // 8
-    Log(s1);
+  const RingFrames f1(s1);
+  if (!Guard(s, f, s1, f1)) {  // 8
+    Log(s1, f1);
     return false;
   }
-  AfterStep(s1);  // 9
+  AfterStep(s1, f1);  // 9
   const bool aborted = status_.outcome == Outcome::kAborted;
-  if (step_ % log_every_ == 0 || aborted) Log(s1);  // 10
+  if (step_ % log_every_ == 0 || aborted) Log(s1, f1);  // 10
   return !aborted && step_ < total_steps_;
 }
 
@@ -112,15 +115,14 @@ void Trial::SetReferences(double t) {
   }
 }
 
-void Trial::StepActorsAndContact(double t, const DroneState& s) {
-  const Quat q_WC(s.R_WC());
+void Trial::StepActorsAndContact(double t, const DroneState& s, const RingFrames& f) {
+  const Quat q_WC(f.R_WC);
   Actors& actors = contacts_.actors();
   const EnvelopeViolation* active = emulator_.active_violation();
   actors.SetEnvelope(active == nullptr,
                      active ? std::string_view(active->what) : std::string_view());
   actors.Step(t, dt_s_, contacts_.X_WF(s.p_W, q_WC));
-  contacts_.Compute(s.p_W, q_WC, s.v_W, s.w_cage_W(),
-                    [this, &s] { return drone_->CageMobility(s); });
+  contacts_.Compute(s.p_W, q_WC, s.v_W, f.w_cage_W, [this, &s] { return drone_->CageMobility(s); });
   applied_force_W_ = contacts_.force_W();
   applied_torque_W_ = contacts_.torque_W();
 }
@@ -133,10 +135,15 @@ void Trial::ApplyActuators(const DroneState& s, const ControlOutput& u) {
     const double gain = faults_.rotor_gain(i);
     const Vec3 f_B(0, 0, rotors_.Thrust(omega_[i]) * gain);
     const Vec3 tau_B(0, 0, -rotors_.spin(i) * rotors_.DragTorque(omega_[i]) * gain);
-    drone_->AddForceAtPoint_B(f_B, rotors_.position_B(i));
-    drone_->AddTorque_B(tau_B);
+    // What DroneBody::AddForceAtPoint_B and AddTorque_B apply, from the state's R_WB (the
+    // multibody's attitude, unchanged since the state was read) instead of one rebuilt per
+    // call; the arms are kept for the step's input power.
     rotor_force_W_[i] = s.R_WB * f_B;
     rotor_torque_W_[i] = s.R_WB * tau_B;
+    rotor_arm_W_[i] = s.R_WB * rotors_.position_B(i);
+    drone_->AddBaseForce_W(rotor_force_W_[i]);
+    drone_->AddBaseTorque_W(rotor_arm_W_[i].cross(rotor_force_W_[i]));
+    drone_->AddBaseTorque_W(rotor_torque_W_[i]);
   }
   // A stalled servo holds the angle it stalled at, whatever the command; a limp one gives none.
   const double cmd1 = faults_.servo_hold_rad(0) ? *faults_.servo_hold_rad(0) : refs_.servo_rad[0];
@@ -150,9 +157,9 @@ void Trial::ApplyActuators(const DroneState& s, const ControlOutput& u) {
   for (int i = 0; i < 4; ++i) omega_[i] = rotors_.StepOmega(omega_[i], u.throttle[i], dt_s_);
 }
 
-void Trial::SenseAndAdmit(const DroneState& s) {
-  const Mat3 R_WC = s.R_WC();
-  emulator_.AddRealWork(applied_force_W_, applied_torque_W_, s.v_W, s.w_cage_W());
+void Trial::SenseAndAdmit(const DroneState& s, const RingFrames& f) {
+  const Mat3& R_WC = f.R_WC;
+  emulator_.AddRealWork(applied_force_W_, applied_torque_W_, s.v_W, f.w_cage_W);
   ft_.SetInContact(contacts_.in_contact());
   ft_.Update(step_, R_WC.transpose() * applied_force_W_, R_WC.transpose() * applied_torque_W_);
   AccountContacts();
@@ -162,13 +169,14 @@ void Trial::SenseAndAdmit(const DroneState& s) {
   }
 }
 
-bool Trial::Guard(const DroneState& before, const DroneState& after) {
-  CheckDivergence(before, after);
+bool Trial::Guard(const DroneState& before, const RingFrames& f_before, const DroneState& after,
+                  const RingFrames& f_after) {
+  CheckDivergence(before, f_before, after, f_after);
   if (!diverged()) CheckCrash(after, before.v_W);
   return !diverged() && !crashed();
 }
 
-void Trial::AfterStep(const DroneState& s1) {
+void Trial::AfterStep(const DroneState& s1, const RingFrames& f1) {
   const EventSink& sink = sink_;
   const Vec3 accel_W = (s1.v_W - prev_v_W_) / dt_s_;
   prev_v_W_ = s1.v_W;
@@ -179,11 +187,11 @@ void Trial::AfterStep(const DroneState& s1) {
                   script_->CageMoving(time_s()), omega_[0],
                   metrics_.sampling_thrust() ? total_thrust_N() : 0.0, sink);
   if (emulating()) {
-    emulator_.Track(time_s(), s1.p_W, s1.R_WC(), refs_, control().mix.saturated(),
+    emulator_.Track(time_s(), s1.p_W, f1.R_WC, refs_, control().mix.saturated(),
                     scene_.metrics.from_s);
     if (contacts_.in_contact()) {
       const FreeBodyState& vb = emulator_.virtual_body()->state();
-      const double lag = (s1.w_cage_W() - vb.q_WC * vb.w_C).norm();
+      const double lag = (f1.w_cage_W - vb.q_WC * vb.w_C).norm();
       contact_rate_lag_max_rad_s_ = std::max(contact_rate_lag_max_rad_s_.value_or(0.0), lag);
     }
     EnvelopeEvents();
@@ -199,26 +207,28 @@ void Trial::EnvelopeEvents() {
   for (const EnvelopeChange& c : emulator_.TakeEnvelopeChanges()) Record(c);
 }
 
-double Trial::MechanicalEnergy_J(const DroneState& s) const {
-  return drone_->KineticEnergy_J(s) +
+double Trial::MechanicalEnergy_J(const DroneState& s, const RingFrames& f) const {
+  return drone_->KineticEnergy_J(s, f) +
          drone_->total_mass_kg() * scene_.physics.gravity_m_s2 * s.p_W.z();
 }
 
-std::array<double, 3> Trial::InputPower_W(const DroneState& x) const {
+std::array<double, 3> Trial::InputPower_W(const DroneState& x, const RingFrames& f,
+                                          const std::array<Vec3, 4>& arm_W) const {
   double rotors = 0.0;
   for (int i = 0; i < 4; ++i) {
-    const Vec3 v_point = x.v_W + x.w_W.cross(x.R_WB * rotors_.position_B(i));
+    const Vec3 v_point = x.v_W + x.w_W.cross(arm_W[i]);
     rotors += std::max(0.0, rotor_force_W_[i].dot(v_point)) +
               std::max(0.0, rotor_torque_W_[i].dot(x.w_W));
   }
   const double servos = std::max(0.0, servo_torque_[0] * x.alpha_rate_rad_s) +
                         std::max(0.0, servo_torque_[1] * x.beta_rate_rad_s);
   const double contact =
-      std::max(0.0, applied_force_W_.dot(x.v_W) + applied_torque_W_.dot(x.w_cage_W()));
+      std::max(0.0, applied_force_W_.dot(x.v_W) + applied_torque_W_.dot(f.w_cage_W));
   return {rotors, servos, contact};
 }
 
-void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
+void Trial::CheckDivergence(const DroneState& before, const RingFrames& f_before,
+                            const DroneState& s, const RingFrames& f) {
   using G = DivergenceGuard;
   G& g = guard_;
   g.Begin(step_, time_s());
@@ -233,7 +243,7 @@ void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
   g.Scalar("inner ring", "servo1 rate", s.alpha_rate_rad_s, "rad/s", G::kMaxRate_rad_s);
   g.Scalar("cage", "servo2 angle", s.beta_rad, "rad", G::kUnbounded);
   g.Scalar("cage", "servo2 rate", s.beta_rate_rad_s, "rad/s", G::kMaxRate_rad_s);
-  g.Vector("cage", "w_W", s.w_cage_W(), "rad/s", G::kMaxRate_rad_s);
+  g.Vector("cage", "w_W", f.w_cage_W, "rad/s", G::kMaxRate_rad_s);
   static const char* kRotor[4] = {"rotor 1", "rotor 2", "rotor 3", "rotor 4"};
   for (int i = 0; i < 4; ++i) g.Scalar(kRotor[i], "omega", omega_[i], "rad/s", G::kUnbounded);
   g.Vector("force/torque sensor", "force_C", ft_.force_C(), "N", G::kUnbounded);
@@ -262,9 +272,11 @@ void Trial::CheckDivergence(const DroneState& before, const DroneState& s) {
   // a few steps. summary.json's guard.energy_excess_max_J, the largest E − E0 − energy_in_J_ of
   // the trial, shows how far from the slack a trial stayed (shipped scenes: 0.002 J, during
   // the take-off from the floor).
-  const auto p0 = InputPower_W(before), p1 = InputPower_W(s);
+  std::array<Vec3, 4> arm_W;
+  for (int i = 0; i < 4; ++i) arm_W[i] = s.R_WB * rotors_.position_B(i);
+  const auto p0 = InputPower_W(before, f_before, rotor_arm_W_), p1 = InputPower_W(s, f, arm_W);
   for (int k = 0; k < 3; ++k) energy_in_J_ += 0.5 * (p0[k] + p1[k]) * dt_s_;
-  const double E = MechanicalEnergy_J(s);
+  const double E = MechanicalEnergy_J(s, f);
   const double bound = energy0_J_ + energy_in_J_ + 1.0 + 0.05 * energy_in_J_;
   energy_excess_max_J_ = std::max(energy_excess_max_J_, E - energy0_J_ - energy_in_J_);
   if (!std::isfinite(E)) {
@@ -295,15 +307,15 @@ void Trial::CheckCrash(const DroneState& s, const Vec3& v_before_W) {
   Record(CrashedEvent{time_s(), descent, tilt_deg, status()});
 }
 
-void Trial::Log(const DroneState& s) {
-  const Quat q = ContinuousQuat(s.R_WC(), prev_q_log_);
+void Trial::Log(const DroneState& s, const RingFrames& f) {
+  const Quat q = ContinuousQuat(f.R_WC, prev_q_log_);
   prev_q_log_ = q;
-  LogCage(s.p_W, q, s.v_W, s.w_cage_W());
+  LogCage(s.p_W, q, s.v_W, f.w_cage_W);
   if (!recorder_.active()) return;
 
   const Euler e = EulerFromRotation(s.R_WB);
   const ControlOutput& u = control();
-  const Vec3 wc = s.w_cage_W();
+  const Vec3& wc = f.w_cage_W;
   const bool open = refs_.mode == FlightMode::kOpenLoop;
   const double nan = std::nan("");
   Vec3 ref_p = Vec3::Constant(nan);

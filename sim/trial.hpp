@@ -78,20 +78,25 @@ class Trial : public TrialBase {
   // The stages of Step, in order.
   void ApplyScriptAndFaults(double t_s);
   void SetReferences(double t_s);
-  void StepActorsAndContact(double t_s, const DroneState& s);
+  // Each state comes with its RingFrames (built once per state, not once per use).
+  void StepActorsAndContact(double t_s, const DroneState& s, const RingFrames& f);
   void ApplyActuators(const DroneState& s, const ControlOutput& u);
-  void SenseAndAdmit(const DroneState& s);
-  bool Guard(const DroneState& before, const DroneState& after);
-  void AfterStep(const DroneState& s);
-  void Log(const DroneState& s);
+  void SenseAndAdmit(const DroneState& s, const RingFrames& f);
+  bool Guard(const DroneState& before, const RingFrames& f_before, const DroneState& after,
+             const RingFrames& f_after);
+  void AfterStep(const DroneState& s, const RingFrames& f);
+  void Log(const DroneState& s, const RingFrames& f);
 
   // Divergence guard: every body, the contact wrench, then the runaway-energy bound.
-  void CheckDivergence(const DroneState& before, const DroneState& after);
+  void CheckDivergence(const DroneState& before, const RingFrames& f_before,
+                       const DroneState& after, const RingFrames& f_after);
   // Mechanical energy of the vehicle: kinetic plus m g z, J.
-  double MechanicalEnergy_J(const DroneState& s) const;
+  double MechanicalEnergy_J(const DroneState& s, const RingFrames& f) const;
   // Power of the rotors, servos and contact wrench applied this step, at state x, each term's
-  // sum over its sources, W (rotors, servos, contact).
-  std::array<double, 3> InputPower_W(const DroneState& x) const;
+  // sum over its sources, W (rotors, servos, contact); arm_W: the rotors' positions relative
+  // to the centre in x, world frame.
+  std::array<double, 3> InputPower_W(const DroneState& x, const RingFrames& f,
+                                     const std::array<Vec3, 4>& arm_W) const;
   void CheckCrash(const DroneState& s, const Vec3& v_before_W);
   // The final status of a trial that ran to its end: an unrecovered fault, else an envelope
   // violation, else ok.
@@ -129,6 +134,7 @@ class Trial : public TrialBase {
 
   // Divergence guard: what was applied this step (for the work), the energy bound.
   std::array<Vec3, 4> rotor_force_W_{}, rotor_torque_W_{};
+  std::array<Vec3, 4> rotor_arm_W_{};  // rotor positions relative to the centre, at the start
   double energy0_J_{0.0}, energy_in_J_{0.0};
   double energy_excess_max_J_{-std::numeric_limits<double>::infinity()};
   bool airborne_{false};  // the vehicle has left the floor
