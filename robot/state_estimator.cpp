@@ -37,10 +37,29 @@ void StateEstimator::Reset(double t_s, const Vec3& p_W, const Vec3& v_W) {
 }
 
 void StateEstimator::Step(std::array<Axis, 3>& axes, const Vec3& accel_W) const {
+  // x = F x + B a and P = F P Fᵀ + Q with F's known structure (unit diagonal, zeros below):
+  // the dense products were a third of the sensors' step. The terms kept are the dense
+  // products' nonzero ones, summed in the order Eigen sums them (F P left to right, (F P) Fᵀ
+  // the last two first), so the values are the dense ones to the bit; a term dropped is an
+  // exact 0 · x, and a factor dropped an exact 1.
+  const double f01 = F_(0, 1), f02 = F_(0, 2), f12 = F_(1, 2);
   for (int i = 0; i < 3; ++i) {
     Axis& a = axes[i];
-    a.x = F_ * a.x + B_ * accel_W[i];
-    a.P = F_ * a.P * F_.transpose() + Q_;
+    const Eigen::Vector3d x = a.x;
+    a.x[0] = ((x[0] + f01 * x[1]) + f02 * x[2]) + B_[0] * accel_W[i];
+    a.x[1] = (x[1] + f12 * x[2]) + B_[1] * accel_W[i];
+    a.x[2] = x[2] + B_[2] * accel_W[i];
+    Eigen::Matrix3d FP;
+    for (int j = 0; j < 3; ++j) {
+      FP(0, j) = (a.P(0, j) + f01 * a.P(1, j)) + f02 * a.P(2, j);
+      FP(1, j) = a.P(1, j) + f12 * a.P(2, j);
+      FP(2, j) = a.P(2, j);
+    }
+    for (int r = 0; r < 3; ++r) {
+      a.P(r, 0) = (FP(r, 0) + (FP(r, 1) * f01 + FP(r, 2) * f02)) + Q_(r, 0);
+      a.P(r, 1) = (FP(r, 1) + FP(r, 2) * f12) + Q_(r, 1);
+      a.P(r, 2) = FP(r, 2) + Q_(r, 2);
+    }
   }
 }
 

@@ -77,7 +77,7 @@ class StateEstimator {
 
   StateEstimatorSpec spec_;
   double dt_s_;
-  Eigen::Matrix3d F_, Q_;
+  Eigen::Matrix3d F_, Q_;  // F_: unit upper triangular, which Step relies on
   Eigen::Vector3d B_;
   double t_s_{0.0};
   std::array<Axis, 3> now_;
