@@ -21,6 +21,12 @@ FlightController::FlightController(const ControlSpec& spec, const DroneSpec& dro
       servo_model_{Servo(drone.servo1, 0.0), Servo(drone.servo2, 0.0)},
       rotors_(rotors) {
   lead_state_rad_s_.fill(rotors.omega_idle_rad_s());
+  // The filters' gains at the loops' fixed rates, once rather than an exp every tick.
+  tilt_gain_ = LowPassGain(spec_.position.tilt_filter_hz, dt_attitude_s_);
+  derivative_gain_ = LowPassGain(spec_.rate.derivative_cutoff_hz, dt_rate_s_);
+  if (spec_.motor_lag_compensation_s > 0.0) {
+    lead_gain_ = 1.0 - std::exp(-dt_rate_s_ / spec_.motor_lag_compensation_s);
+  }
 }
 
 const ControlOutput& FlightController::Tick(std::int64_t step, const References& ref,
@@ -82,7 +88,7 @@ void FlightController::PositionLoop(const References& ref, const Measurements& m
 
 void FlightController::AttitudeLoop(const References& ref, const Measurements& m) {
   if (ref.mode == FlightMode::kPosition || ref.mode == FlightMode::kEmulate) {
-    const double k = LowPassGain(spec_.position.tilt_filter_hz, dt_attitude_s_);
+    const double k = tilt_gain_;
     out_.attitude_ref.roll_rad += k * (out_.tilt_demand_rad[0] - out_.attitude_ref.roll_rad);
     out_.attitude_ref.pitch_rad += k * (out_.tilt_demand_rad[1] - out_.attitude_ref.pitch_rad);
   }
@@ -105,7 +111,7 @@ void FlightController::AttitudeLoop(const References& ref, const Measurements& m
 void FlightController::RateLoop(const References& ref, const Measurements& m) {
   const RateGainsSpec& g = spec_.rate;
   const double dt = dt_rate_s_;
-  const double lp = LowPassGain(g.derivative_cutoff_hz, dt);
+  const double lp = derivative_gain_;
 
   // Eq. (19): PID on e_ω = ω_d − ω, derivative low-passed, integral clamped and frozen while
   // the mixer saturates (conditional integration).
@@ -154,7 +160,7 @@ void FlightController::RateLoop(const References& ref, const Measurements& m) {
   const double tau = spec_.motor_lag_compensation_s;
   if (tau > 0.0) {
     // y = x + (T_m / τ)(u − x), x = u low-passed with τ: exactly (1 + T_m s)/(1 + τ s).
-    const double k = 1.0 - std::exp(-dt / tau);
+    const double k = lead_gain_;
     for (int i = 0; i < 4; ++i) {
       const double u = rotors_.SteadyOmega(out_.mix.throttle[i]);
       lead_state_rad_s_[i] += k * (u - lead_state_rad_s_[i]);

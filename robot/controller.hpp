@@ -197,6 +197,9 @@ class FlightController {
   double dt_rate_s_;
   double dt_attitude_s_;
   double dt_s_;
+  // Gains of the attitude loop's tilt filter, the rate loop's derivative filter and the motor
+  // lead's low-pass (LowPassGain at the loops' periods).
+  double tilt_gain_{0.0}, derivative_gain_{0.0}, lead_gain_{0.0};
   std::array<Servo, 2> servo_model_;  // the servos' own PID, as the feedforward estimate
   Vec3 integral_Nm_{Vec3::Zero()};
   double z_integral_m_s2_{0.0};

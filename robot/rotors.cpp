@@ -24,8 +24,9 @@ RotorSet::RotorSet(const RotorSpec& spec, double arm_length_m) : spec_(spec) {
 }
 
 double RotorSet::StepOmega(double omega_rad_s, double throttle, double dt_s) const {
-  const double target = SteadyOmega(throttle);
-  return target + (omega_rad_s - target) * std::exp(-dt_s / spec_.time_constant_s);
+  return StepOmegaWithDecay(omega_rad_s, throttle, OmegaDecay(dt_s));
 }
+
+double RotorSet::OmegaDecay(double dt_s) const { return std::exp(-dt_s / spec_.time_constant_s); }
 
 }  // namespace zerog

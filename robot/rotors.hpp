@@ -70,6 +70,13 @@ class RotorSet {
 
   // Advances one rotor speed over dt_s with the throttle held (exact solution of eq. 10).
   double StepOmega(double omega_rad_s, double throttle, double dt_s) const;
+  // The same with the step's decay exp(−dt_s / T_m) in hand (OmegaDecay): a caller with a fixed
+  // step need not take the exponential four times a step.
+  double OmegaDecay(double dt_s) const;
+  double StepOmegaWithDecay(double omega_rad_s, double throttle, double decay) const {
+    const double target = SteadyOmega(throttle);
+    return target + (omega_rad_s - target) * decay;
+  }
 
  private:
   RotorSpec spec_;

@@ -55,6 +55,17 @@ Sensors::Sensors(const SensorsSpec& spec, std::uint64_t seed, double dt_s, doubl
   if (spec.enabled && spec.estimator.enabled) {
     estimator_ = std::make_unique<StateEstimator>(EstimatorSpecOf(spec), imu_every_ * dt_s);
   }
+  // The per-sample constants, once rather than an exp or a sqrt of them on every sample.
+  const double dt_imu = imu_every_ * dt_s_;
+  const double dt_mocap = mocap_every_ * dt_s_;
+  gyro_noise_ = spec_.imu.gyro_noise_rad_s_rt_hz / std::sqrt(dt_imu);
+  accel_noise_ = spec_.imu.accel_noise_m_s2_rt_hz / std::sqrt(dt_imu);
+  gyro_walk_ = spec_.imu.gyro_bias_walk_rad_s2_rt_hz * std::sqrt(dt_imu);
+  attitude_decay_ = std::exp(-dt_imu / spec_.attitude.noise_correlation_s);
+  attitude_drive_rad_ =
+      std::sqrt(1.0 - attitude_decay_ * attitude_decay_) * DegToRad(spec_.attitude.noise_deg);
+  encoder_gain_ = LowPassGain(spec_.encoder.velocity_cutoff_hz, dt_imu);
+  mocap_gain_ = LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap);
 }
 
 Sensors::~Sensors() = default;
@@ -81,9 +92,14 @@ const Sensors::Sample& Sensors::Past(int delay) const {
 }
 
 void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W) {
+  Update(step, truth, EulerFromRotation(truth.R_WB), accel_W);
+}
+
+void Sensors::Update(std::int64_t step, const DroneState& truth, const Euler& truth_attitude,
+                     const Vec3& accel_W) {
   const size_t n = history_.size();
-  history_[static_cast<size_t>(history_count_ % static_cast<std::int64_t>(n))] = {
-      truth.p_W, EulerFromRotation(truth.R_WB)};
+  history_[static_cast<size_t>(history_count_ % static_cast<std::int64_t>(n))] = {truth.p_W,
+                                                                                  truth_attitude};
   ++history_count_;
   const auto fault = [&](SensorChannel c) { return fault_[static_cast<std::size_t>(c)]; };
   if (step % imu_every_ == 0) {
@@ -92,9 +108,13 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
     // Without fresh gyro samples (a dropout, or a freeze: a flight stack's stale-sample check
     // sees a noisy MEMS repeat itself) the fusion would integrate a stale rate: the controller
     // reads the estimate as it comes until the gyro is back, and the fusion restarts from it.
+    // The estimate's rotation, built once for the fusion and the estimator.
+    const bool fuse = fusing_ && fault(SensorChannel::kImu) == SensorFault::kNone;
+    const bool propagate = estimator_ && step > 0;
+    const Mat3 R_WB_raw = fuse || propagate ? RotationFromEuler(raw_attitude_) : Mat3::Identity();
     if (fusing_) {
-      if (fault(SensorChannel::kImu) == SensorFault::kNone) {
-        Fuse(raw_attitude_);
+      if (fuse) {
+        Fuse(R_WB_raw);
       } else {
         fused_started_ = false;
         m_.attitude = raw_attitude_;
@@ -105,9 +125,9 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
     // clock must keep the physics' for the mocap time stamps to find their states. The
     // accelerometer is rotated by the attitude estimate carried forward over its delay by the
     // gyro (constant rate over the delay).
-    if (estimator_ && step > 0) {
-      const Mat3 R_WB = RotationFromEuler(raw_attitude_) *
-                        RotationVector(m_.rate_B * (attitude_delay_steps_ * dt_s_)).matrix();
+    if (propagate) {
+      const Mat3 R_WB =
+          R_WB_raw * RotationVector(m_.rate_B * (attitude_delay_steps_ * dt_s_)).matrix();
       estimator_->Propagate(StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_));
     }
     // Servo encoders, read with the IMU.
@@ -126,14 +146,11 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Vec3& acc
 }
 
 void Sensors::SampleImu(const DroneState& truth, const Vec3& accel_W) {
-  const double dt_imu = imu_every_ * dt_s_;
   const Vec3 f_B = truth.R_WB.transpose() * (accel_W + Vec3(0, 0, gravity_));
   m_.gyro_B = truth.w_B;
   m_.accel_B = f_B;
   if (!spec_.enabled) return;
-  const double sg = spec_.imu.gyro_noise_rad_s_rt_hz / std::sqrt(dt_imu);
-  const double sa = spec_.imu.accel_noise_m_s2_rt_hz / std::sqrt(dt_imu);
-  const double walk = spec_.imu.gyro_bias_walk_rad_s2_rt_hz * std::sqrt(dt_imu);
+  const double sg = gyro_noise_, sa = accel_noise_, walk = gyro_walk_;
   for (int i = 0; i < 3; ++i) {
     gyro_bias_[i] += walk * gyro_rng_.Normal();
     m_.gyro_B[i] += gyro_bias_[i] + sg * gyro_rng_.Normal();
@@ -142,13 +159,10 @@ void Sensors::SampleImu(const DroneState& truth, const Vec3& accel_W) {
 }
 
 void Sensors::SampleAttitude() {
-  const double dt_imu = imu_every_ * dt_s_;
   Euler att = Past(attitude_delay_steps_).attitude;
   if (spec_.enabled) {
     // x ← a x + √(1 − a²) σ w keeps the stationary deviation at σ for any sample rate.
-    const double s = DegToRad(spec_.attitude.noise_deg);
-    const double a = std::exp(-dt_imu / spec_.attitude.noise_correlation_s);
-    const double b = std::sqrt(1.0 - a * a) * s;
+    const double a = attitude_decay_, b = attitude_drive_rad_;
     for (int i = 0; i < 3; ++i)
       attitude_error_rad_[i] = a * attitude_error_rad_[i] + b * att_rng_.Normal();
     att.roll_rad += attitude_error_rad_[0];
@@ -173,8 +187,7 @@ void Sensors::SampleEncoders(const DroneState& truth, bool frozen) {
         frozen ? frozen_encoder_[j] : Quantize(q[j], DegToRad(spec_.encoder.resolution_deg));
     if (have_encoder_) {
       const double raw = (meas - last_encoder_[j]) / dt_imu;
-      m_.servo_rate_rad_s[j] +=
-          LowPassGain(spec_.encoder.velocity_cutoff_hz, dt_imu) * (raw - m_.servo_rate_rad_s[j]);
+      m_.servo_rate_rad_s[j] += encoder_gain_ * (raw - m_.servo_rate_rad_s[j]);
     }
     last_encoder_[j] = meas;
     m_.servo_rad[j] = meas;
@@ -202,15 +215,15 @@ void Sensors::SampleMocap(std::int64_t step, const DroneState& truth, bool froze
   }
   if (have_mocap_) {
     const Vec3 raw = (p - last_mocap_p_) / dt_mocap;
-    m_.v_W += LowPassGain(spec_.mocap.velocity_cutoff_hz, dt_mocap) * (raw - m_.v_W);
+    m_.v_W += mocap_gain_ * (raw - m_.v_W);
   }
   last_mocap_p_ = p;
   have_mocap_ = true;
   m_.p_W = p;
 }
 
-void Sensors::Fuse(const Euler& estimate) {
-  const Quat q_est(RotationFromEuler(estimate));
+void Sensors::Fuse(const Mat3& R_WB_estimate) {
+  const Quat q_est(R_WB_estimate);
   const std::size_t n = fused_history_.size();
   if (!fused_started_) {
     fused_started_ = true;

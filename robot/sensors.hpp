@@ -174,6 +174,9 @@ class Sensors {
   // Called once per physics step, after the step, with the true state and the true linear
   // acceleration over the step. Sensors sample at their own rates.
   void Update(std::int64_t step, const DroneState& truth, const Vec3& accel_W);
+  // The same with the truth's attitude, EulerFromRotation(truth.R_WB), in hand.
+  void Update(std::int64_t step, const DroneState& truth, const Euler& truth_attitude,
+              const Vec3& accel_W);
   const Measurements& measured() const { return m_; }
   // From the next Update on (kForceTorque belongs to ForceTorqueSensor and is ignored here).
   void SetFault(SensorChannel channel, SensorFault fault);
@@ -209,7 +212,11 @@ class Sensors {
   std::vector<Quat> fused_history_;
   std::size_t fused_count_{0}, fused_delay_ticks_{0};
   Euler raw_attitude_;  // the estimate as it comes (held through its faults)
-  void Fuse(const Euler& estimate);
+  // Per-sample constants of the noise and filters (from the spec and the sample periods).
+  double gyro_noise_{0.0}, accel_noise_{0.0}, gyro_walk_{0.0};  // 1σ per sample
+  double attitude_decay_{0.0}, attitude_drive_rad_{0.0};        // Gauss–Markov a and b
+  double encoder_gain_{0.0}, mocap_gain_{0.0};                  // velocity low-passes
+  void Fuse(const Mat3& R_WB_estimate);  // the estimate as it comes, as a rotation
   // The stages of Update, each on its own channel's tick.
   void SampleImu(const DroneState& truth, const Vec3& accel_W);
   void SampleAttitude();

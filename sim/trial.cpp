@@ -45,7 +45,8 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
                 LimitsOf(scene, drone_->total_mass_kg()), scene.physics.dt_s),
       metrics_(scene.metrics, scene.drone.airframe.cage_radius_m, scene.physics.dt_s),
       faults_(scene.faults, scene.fault_recovery, scene.physics.dt_s),
-      fidelity_(scene.fidelity) {
+      fidelity_(scene.fidelity),
+      omega_decay_(rotors_.OmegaDecay(dt_s_)) {
   sink_ = Sink();
   // Motors armed at idle (δ = 0 gives Ω_m, eq. 10).
   omega_.fill(rotors_.omega_idle_rad_s());
@@ -154,7 +155,9 @@ void Trial::ApplyActuators(const DroneState& s, const ControlOutput& u) {
     if (faults_.servo_limp(j)) servo_torque_[j] = 0.0;
   }
   drone_->AddServoTorques(servo_torque_[0], servo_torque_[1]);
-  for (int i = 0; i < 4; ++i) omega_[i] = rotors_.StepOmega(omega_[i], u.throttle[i], dt_s_);
+  for (int i = 0; i < 4; ++i) {
+    omega_[i] = rotors_.StepOmegaWithDecay(omega_[i], u.throttle[i], omega_decay_);
+  }
 }
 
 void Trial::SenseAndAdmit(const DroneState& s, const RingFrames& f) {
@@ -180,9 +183,10 @@ void Trial::AfterStep(const DroneState& s1, const RingFrames& f1) {
   const EventSink& sink = sink_;
   const Vec3 accel_W = (s1.v_W - prev_v_W_) / dt_s_;
   prev_v_W_ = s1.v_W;
-  sensors_->Update(step_, s1, accel_W);
+  const Euler attitude = EulerFromRotation(s1.R_WB);  // for the sensors and the metrics
+  sensors_->Update(step_, s1, attitude, accel_W);
   if (!faults_.empty()) faults_.Track(time_s(), s1, refs_, emulator_.phantom_v_W(), sink);
-  metrics_.Update(time_s(), s1, control(), refs_,
+  metrics_.Update(time_s(), s1, attitude, control(), refs_,
                   {servos_[0].flags().any(), servos_[1].flags().any()},
                   script_->CageMoving(time_s()), omega_[0],
                   metrics_.sampling_thrust() ? total_thrust_N() : 0.0, sink);

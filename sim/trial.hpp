@@ -126,6 +126,7 @@ class Trial : public TrialBase {
   EventSink sink_;  // the parts' events, to events.jsonl
   References refs_;
   std::array<double, 4> omega_{};
+  double omega_decay_;  // the rotor speeds' decay over one step, exp(−dt / T_m)
   std::array<double, 2> servo_torque_{};
   Vec3 applied_force_W_{Vec3::Zero()}, applied_torque_W_{Vec3::Zero()};
   Vec3 prev_v_W_{Vec3::Zero()};

@@ -103,10 +103,10 @@ void TrialMetrics::Flag(double t_s, bool now, bool& was, const char* what, const
   }
 }
 
-void TrialMetrics::Update(double t, const DroneState& s, const ControlOutput& u,
-                          const References& refs, const std::array<bool, 2>& servo_saturated,
-                          bool cage_moving, double omega1_rad_s, double thrust_N,
-                          const EventSink& event) {
+void TrialMetrics::Update(double t, const DroneState& s, const Euler& attitude,
+                          const ControlOutput& u, const References& refs,
+                          const std::array<bool, 2>& servo_saturated, bool cage_moving,
+                          double omega1_rad_s, double thrust_N, const EventSink& event) {
   const bool closed_loop = refs.mode != FlightMode::kOpenLoop;
 
   const bool motor_sat = closed_loop && u.mix.saturated();
@@ -125,7 +125,7 @@ void TrialMetrics::Update(double t, const DroneState& s, const ControlOutput& u,
     segment_->thrust.push_back(thrust_N);
   }
 
-  const Euler e = EulerFromRotation(s.R_WB);
+  const Euler& e = attitude;
   if (closed_loop && t >= spec_.from_s) {
     const Euler& r = u.attitude_ref;
     att_err_sum_rad_[0] += std::abs(e.roll_rad - r.roll_rad);

@@ -105,10 +105,11 @@ class TrialMetrics {
   // New open-loop throttles (a thrust-stand segment starts; omega1: rotor 1's speed now).
   void OnThrottle(double t_s, const std::array<double, 4>& throttle, double omega1_rad_s);
 
-  // One step's sample at t. cage_moving: a scripted cage move is in progress (or just ended).
-  void Update(double t_s, const DroneState& s, const ControlOutput& u, const References& refs,
-              const std::array<bool, 2>& servo_saturated, bool cage_moving, double omega1_rad_s,
-              double thrust_N, const EventSink& event);
+  // One step's sample at t (attitude: s's fuselage attitude, EulerFromRotation(s.R_WB)).
+  // cage_moving: a scripted cage move is in progress (or just ended).
+  void Update(double t_s, const DroneState& s, const Euler& attitude, const ControlOutput& u,
+              const References& refs, const std::array<bool, 2>& servo_saturated, bool cage_moving,
+              double omega1_rad_s, double thrust_N, const EventSink& event);
   // An open-loop segment is sampling rotor 1's speed and the total thrust (Update's last two).
   bool sampling_thrust() const { return segment_.has_value(); }
   // Closes what is still open at the end (refs: the references in force).
