@@ -37,15 +37,24 @@ class AttitudeAllocator {
 
   Allocation Solve(const Mat3& R_WC, double roll_rad, double pitch_rad,
                    const Allocation& previous) const;
+  // The same with the tilt's frame A = TiltFrame(roll_rad, pitch_rad) in hand and, with
+  // `residual` false, without residual_rad (left 0: the orientation it leaves is a quarter of
+  // the solve's cost), for a caller that solves every step at one tilt for the angles alone.
+  Allocation Solve(const Mat3& R_WC, const Mat3& tilt_frame, double roll_rad, double pitch_rad,
+                   const Allocation& previous, bool residual) const;
+  // A = Ry(θ) Rx(φ).
+  static Mat3 TiltFrame(double roll_rad, double pitch_rad);
 
   // The cage orientation an allocation produces with the given tilt.
   static Mat3 CageFrom(double yaw, double roll, double pitch, double alpha, double beta);
 
  private:
-  bool InRange(const ServoSpec& s, double angle) const;
-  double Nearest(const ServoSpec& s, double angle, double previous) const;
+  // Servo j (0: servo 1, 1: servo 2).
+  bool InRange(int j, double angle) const;
+  double Nearest(int j, double angle, double previous) const;
   ServoSpec servo_[2];
   double lock_threshold_rad_;
+  double range_lo_rad_[2], range_hi_rad_[2];  // each servo's range in rad, widened by 1e-12
 };
 
 }  // namespace zerog

@@ -10,7 +10,8 @@ ZeroGEmulator::ZeroGEmulator(const EmulationSpec& spec, const ServoSpec& servo1,
     : spec_(spec),
       limits_(limits),
       dt_s_(dt_s),
-      allocator_(servo1, servo2, DegToRad(spec.lock_threshold_deg)) {}
+      allocator_(servo1, servo2, DegToRad(spec.lock_threshold_deg)),
+      level_frame_(AttitudeAllocator::TiltFrame(0.0, 0.0)) {}
 
 void ZeroGEmulator::Release(double t_s, const TargetSpec& target, const References& refs) {
   release_s_ = t_s;
@@ -33,13 +34,15 @@ void ZeroGEmulator::SetReferences(const Vec3& force_C, const Euler& tilt, Refere
   // robot): the rotors must supply only what the contact does not, m_v a_v − F = (m − m_v)/m_v F
   // per unit vehicle mass. Feeding a_v whole would count the contact twice.
   refs.a_W = virtual_->a_W() - virtual_->state().q_WC * force_C / limits_.vehicle_mass_kg;
-  alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), tilt.roll_rad, tilt.pitch_rad, alloc_);
+  const Mat3 R_WC = vb.q_WC.toRotationMatrix();
+  alloc_ = allocator_.Solve(R_WC, tilt.roll_rad, tilt.pitch_rad, alloc_);
   refs.yaw_rad = alloc_.yaw_rad;
   // The reference's rate over the last step (half a step late, 0.5 ms), from the level
   // solution, bounded by the vehicle's yaw rate so that a branch change of the allocator is not
   // fed forward as a spike.
   const double level_yaw_before = level_alloc_.yaw_rad;
-  level_alloc_ = allocator_.Solve(vb.q_WC.toRotationMatrix(), 0.0, 0.0, level_alloc_);
+  // Only its yaw is read (and its angles, as the next solve's start): no residual.
+  level_alloc_ = allocator_.Solve(R_WC, level_frame_, 0.0, 0.0, level_alloc_, false);
   const double max_yaw_rate = DegToRad(limits_.yaw_rate_deg_s);
   refs.yaw_rate_rad_s = std::clamp(WrapAngle(level_alloc_.yaw_rad - level_yaw_before) / dt_s_,
                                    -max_yaw_rate, max_yaw_rate);

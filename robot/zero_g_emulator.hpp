@@ -135,7 +135,8 @@ class ZeroGEmulator {
   // The allocation with the vehicle level, whose yaw is differentiated for the yaw-rate
   // feedforward: the measured tilt's noise, which the tilted solution carries, would come out
   // of the difference multiplied by the step rate.
-  Allocation level_alloc_;
+  Allocation level_alloc_;  // its residual_rad is not kept (never read)
+  Mat3 level_frame_;        // the level solve's tilt frame, TiltFrame(0, 0)
   std::array<double, 2> prev_servo_ref_{};
   double prev_yaw_ref_{0.0};
   double rotor_sat_run_s_{0.0};  // length of the current run of saturated steps
