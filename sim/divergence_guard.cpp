@@ -32,7 +32,8 @@ void DivergenceGuard::Vector(const char* body, const char* quantity, const Vec3&
                              const char* unit, double limit) {
   if (failed_) return;
   if (!v.allFinite()) return Fail(body, quantity, Num(v) + " " + unit, "is not finite");
-  if (v.norm() > limit) {
+  // No norm to take against an unbounded limit (a finite vector's norm never exceeds it).
+  if (limit != kUnbounded && v.norm() > limit) {
     std::ostringstream q;
     q << "|" << quantity << "|";
     Fail(body, q.str(), Num(v.norm()) + " " + unit, "exceeds " + Num(limit) + " " + unit);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace zerog {
@@ -58,6 +59,8 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
   prev_v_W_ = s0.v_W;
   sensors_->Update(0, s0, Vec3::Zero());
   const RingFrames f0(s0);
+  after_ = s0;
+  after_frames_ = f0;
   energy0_J_ = MechanicalEnergy_J(s0, f0);
   ApplyScriptAndFaults(0.0);
   Log(s0, f0);
@@ -80,7 +83,7 @@ bool Trial::Step() {
                                ? flight_law_->Tick(step_, refs_, sensors_->measured())
                                : controller_->Tick(step_, refs_, sensors_->measured());  // 3
   const DroneState s = drone_->State();
-  const RingFrames f(s);
+  const RingFrames f = FramesOf(s);
   StepActorsAndContact(t, s, f);  // 4
   ApplyActuators(s, u);           // 5
   world_->Step();                 // 6
@@ -88,6 +91,8 @@ bool Trial::Step() {
   SenseAndAdmit(s, f);  // 7
   const DroneState s1 = drone_->State();
   const RingFrames f1(s1);
+  after_ = s1;
+  after_frames_ = f1;
   if (!Guard(s, f, s1, f1)) {  // 8
     Log(s1, f1);
     return false;
@@ -96,6 +101,15 @@ bool Trial::Step() {
   const bool aborted = status_.outcome == Outcome::kAborted;
   if (step_ % log_every_ == 0 || aborted) Log(s1, f1);  // 10
   return !aborted && step_ < total_steps_;
+}
+
+RingFrames Trial::FramesOf(const DroneState& s) const {
+  // Bit for bit the state the last step ended in (nothing moved the multibody since): its
+  // frames are the ones that step built. A bitwise comparison, not ==, so that a NaN or a
+  // signed zero is the same state only as itself.
+  static_assert(sizeof(DroneState) == 25 * sizeof(double), "DroneState: doubles only");
+  if (after_frames_ && std::memcmp(&s, &after_, sizeof(DroneState)) == 0) return *after_frames_;
+  return RingFrames(s);
 }
 
 void Trial::ApplyScriptAndFaults(double t) {

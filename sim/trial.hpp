@@ -78,7 +78,9 @@ class Trial : public TrialBase {
   // The stages of Step, in order.
   void ApplyScriptAndFaults(double t_s);
   void SetReferences(double t_s);
-  // Each state comes with its RingFrames (built once per state, not once per use).
+  // Each state comes with its RingFrames (built once per state, not once per use); a step
+  // that starts from the state the last one ended in reuses that one's.
+  RingFrames FramesOf(const DroneState& s) const;
   void StepActorsAndContact(double t_s, const DroneState& s, const RingFrames& f);
   void ApplyActuators(const DroneState& s, const ControlOutput& u);
   void SenseAndAdmit(const DroneState& s, const RingFrames& f);
@@ -132,6 +134,8 @@ class Trial : public TrialBase {
   Vec3 prev_v_W_{Vec3::Zero()};
   std::optional<double> contact_rate_lag_max_rad_s_;  // cage.contact_rate_lag_max_deg_s
   Quat prev_q_log_{Quat::Identity()};
+  DroneState after_{};                      // the state the last step ended in ...
+  std::optional<RingFrames> after_frames_;  // ... and its frames (none before the first step)
 
   // Divergence guard: what was applied this step (for the work), the energy bound.
   std::array<Vec3, 4> rotor_force_W_{}, rotor_torque_W_{};
