@@ -43,7 +43,6 @@ ContactWorld::ContactWorld() : query_(std::make_unique<Query>()) { contacts_.res
 ContactWorld::~ContactWorld() = default;
 
 int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
-  pairs_dirty_ = true;
   shape->body = body;
   shape->index = static_cast<int>(shapes_.size());
   shape->object->setUserData(shape.get());
@@ -51,6 +50,7 @@ int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
   if (body >= static_cast<int>(by_body_.size())) by_body_.resize(body + 1);
   by_body_[body].push_back(shape.get());
   shapes_.push_back(std::move(shape));
+  ListPairs();
   return static_cast<int>(shapes_.size()) - 1;
 }
 
@@ -134,9 +134,23 @@ std::vector<ContactWorld::ShapeInfo> ContactWorld::Shapes() const {
 }
 
 void ContactWorld::SetGroup(int body, int group) {
-  pairs_dirty_ = true;
   if (body >= static_cast<int>(group_.size())) group_.resize(body + 1, -1);
   group_[body] = group;
+  ListPairs();
+}
+
+void ContactWorld::ListPairs() {
+  // The pairs that may touch (different bodies and groups), in shape-index order: fixed once the
+  // shapes and groups are set, so listed as they are (not in the step, which allocates nothing).
+  pairs_.clear();
+  for (std::size_t i = 0; i < shapes_.size(); ++i) {
+    const Shape* s1 = shapes_[i].get();
+    const int g1 = GroupOf(s1->body);
+    for (std::size_t j = i + 1; j < shapes_.size(); ++j) {
+      const Shape* s2 = shapes_[j].get();
+      if (s1->body != s2->body && g1 != GroupOf(s2->body)) pairs_.push_back({s1, s2});
+    }
+  }
 }
 
 int ContactWorld::GroupOf(int body) const {
@@ -240,20 +254,6 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
       contacts_.push_back(p);
     }
   };
-  if (pairs_dirty_) {
-    // The pairs that may touch (different bodies and groups), in shape-index order: fixed once
-    // the shapes and groups are set.
-    pairs_.clear();
-    for (std::size_t i = 0; i < shapes_.size(); ++i) {
-      const Shape* s1 = shapes_[i].get();
-      const int g1 = GroupOf(s1->body);
-      for (std::size_t j = i + 1; j < shapes_.size(); ++j) {
-        const Shape* s2 = shapes_[j].get();
-        if (s1->body != s2->body && g1 != GroupOf(s2->body)) pairs_.push_back({s1, s2});
-      }
-    }
-    pairs_dirty_ = false;
-  }
   for (const auto& [s1, s2] : pairs_) {
     if (s1->object->getAABB().overlap(s2->object->getAABB())) narrow(s1, s2);
   }

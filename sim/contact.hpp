@@ -146,7 +146,7 @@ class ContactWorld {
   std::vector<std::vector<Shape*>> by_body_;  // shapes of each body id
   std::vector<ContactPoint> contacts_;        // reserved: no allocation while a capture is held
   std::vector<std::pair<const Shape*, const Shape*>> pairs_;  // Collide's candidates
-  bool pairs_dirty_{true};
+  void ListPairs();
   std::unique_ptr<Query> query_;
 };
 
