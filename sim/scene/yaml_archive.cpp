@@ -2,8 +2,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
 
 namespace zerog {
 
@@ -67,24 +70,50 @@ bool IsUtf8(const std::string& text) {
   return true;
 }
 
-void CheckDuplicateKeys(const YAML::Node& node, const std::string& file) {
+namespace {
+
+// The walk of CheckDuplicateKeys, with the chain of nodes above this one: an alias may name a
+// node that contains it (`a: &x [1, *x]`), which yaml-cpp builds as a cycle that every walk of
+// the tree would follow until the stack overflows. Aliases also repeat a subtree at each use;
+// `budget` bounds the nodes visited, so that nested aliases cannot make the walk exponential.
+void CheckKeys(const YAML::Node& node, const std::string& file, std::vector<YAML::Node>& above,
+               std::int64_t& budget) {
+  const auto where = [&] { return file + ":" + std::to_string(node.Mark().line + 1) + ": "; };
+  if (!node.IsSequence() && !node.IsMap()) return;
+  for (const YAML::Node& a : above) {
+    if (node.is(a)) throw SceneError(where() + "a YAML alias names a node that contains it");
+  }
+  constexpr std::size_t kMaxDepth = 64;
+  if (above.size() >= kMaxDepth) {
+    throw SceneError(where() + "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+  }
+  if (--budget < 0) throw SceneError(file + ": more than a million YAML nodes (through aliases)");
+  above.push_back(node);
   if (node.IsSequence()) {
-    for (const YAML::Node& item : node) CheckDuplicateKeys(item, file);
-    return;
-  }
-  if (!node.IsMap()) return;
-  std::map<std::string, int> first_line;
-  for (const auto& kv : node) {
-    if (kv.first.IsScalar()) {
-      const int line = kv.first.Mark().line + 1;
-      const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), line);
-      if (!fresh) {
-        throw SceneError(file + ":" + std::to_string(line) + ": " + kv.first.Scalar() +
-                         ": duplicate key (first on line " + std::to_string(it->second) + ")");
+    for (const YAML::Node& item : node) CheckKeys(item, file, above, budget);
+  } else {
+    std::map<std::string, int> first_line;
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar()) {
+        const int line = kv.first.Mark().line + 1;
+        const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), line);
+        if (!fresh) {
+          throw SceneError(file + ":" + std::to_string(line) + ": " + kv.first.Scalar() +
+                           ": duplicate key (first on line " + std::to_string(it->second) + ")");
+        }
       }
+      CheckKeys(kv.second, file, above, budget);
     }
-    CheckDuplicateKeys(kv.second, file);
   }
+  above.pop_back();
+}
+
+}  // namespace
+
+void CheckDuplicateKeys(const YAML::Node& node, const std::string& file) {
+  std::vector<YAML::Node> above;
+  std::int64_t budget = 1'000'000;
+  CheckKeys(node, file, above, budget);
 }
 
 std::string YamlWriter::Num(double v) {
@@ -317,6 +346,7 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource* 
   } catch (const YAML::Exception& e) {
     throw SceneError(origin + ": value is not valid YAML: " + e.msg);
   }
+  CheckDuplicateKeys(value, origin);  // and no alias cycle
 
   std::vector<std::string> parts;
   for (std::size_t start = 0;;) {

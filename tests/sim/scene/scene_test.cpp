@@ -180,6 +180,22 @@ TEST(SceneExtends, ACycleIsAnErrorNotEndlessRecursion) {
   }
 }
 
+TEST(Scene, AYamlAliasCycleIsAnErrorNotAStackOverflow) {
+  // From the fuzz target tests/fuzz/scene_fuzz.cpp (corpus/scene/crash_alias_cycle.yaml): an
+  // alias inside the node it names is a cycle in yaml-cpp's tree, and the key check recursed
+  // around it until the stack overflowed. In a scene, in a --set value, and nested too deep.
+  EXPECT_EQ(ErrorOf("a: &x [1, *x]\nb: *x\n"),
+            "s.yaml:1: a YAML alias names a node that contains it");
+  EXPECT_NE(ErrorOf("", {"target=&y {a: *y}"}).find("a YAML alias names a node that contains it"),
+            std::string::npos)
+      << ErrorOf("", {"target=&y {a: *y}"});
+  EXPECT_NE(ErrorOf("a: " + std::string(70, '[') + std::string(70, ']') + "\n")
+                .find("nested deeper than 64 levels"),
+            std::string::npos);
+  // An alias that names another branch is still a plain repetition.
+  EXPECT_EQ(ErrorOf("a: &z [1, 2]\nb: *z\n").find("alias"), std::string::npos);
+}
+
 TEST(Scene, AFileThatIsNotARegularFileIsAnErrorNotAHang) {
   // /dev/zero never ends: reading it as a base scene, an arm's URDF or a scene filled memory.
   // Named through links with the extensions a base scene and a URDF must have.
