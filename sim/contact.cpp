@@ -278,36 +278,33 @@ double ContactWorld::BoundingRadius(int body) const {
   return r;
 }
 
+namespace {
+
+// Unsigned: FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin outside
+// of the polytope") and leaks on that path; depths come from Collide().
+fcl::DistanceResult<double> FclDistance(const fcl::CollisionObject<double>* a,
+                                        const fcl::CollisionObject<double>* b) {
+  fcl::DistanceRequest<double> request(true, false);
+  fcl::DistanceResult<double> result;
+  fcl::distance(a, b, request, result);
+  return result;
+}
+
+}  // namespace
+
 double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const {
+  if (!pa && !pb) return DistanceAtMost(body_a, body_b, std::numeric_limits<double>::infinity());
   double best = std::numeric_limits<double>::infinity();
-  auto fcl_distance = [&](const Shape* sa, const Shape* sb) {
-    // Unsigned: FCL 0.7's signed-distance EPA throws on shapes that exactly touch ("origin
-    // outside of the polytope") and leaks on that path; depths come from Collide().
-    fcl::DistanceRequest<double> request(true, false);
-    fcl::DistanceResult<double> result;
-    fcl::distance(sa->object.get(), sb->object.get(), request, result);
-    if (result.min_distance < best) {
-      best = result.min_distance;
-      if (pa) *pa = result.nearest_points[0];
-      if (pb) *pb = result.nearest_points[1];
-    }
-  };
   const int bodies = static_cast<int>(by_body_.size());
   if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
-  if (pa || pb) {
-    // The nearest points are asked for (to name a pair at a stop): FCL's for every pair.
-    for (const Shape* sa : by_body_[body_a]) {
-      for (const Shape* sb : by_body_[body_b]) fcl_distance(sa, sb);
-    }
-    return best;
-  }
+  // The nearest points are asked for (to name a pair at a stop): FCL's for every pair.
   for (const Shape* sa : by_body_[body_a]) {
     for (const Shape* sb : by_body_[body_b]) {
-      double closed = 0.0;
-      if (ClosedForm(sa, sb, nullptr, &closed) != PrimitiveAnswer::kUndecided) {
-        best = std::min(best, closed);
-      } else {
-        fcl_distance(sa, sb);
+      const fcl::DistanceResult<double> result = FclDistance(sa->object.get(), sb->object.get());
+      if (result.min_distance < best) {
+        best = result.min_distance;
+        if (pa) *pa = result.nearest_points[0];
+        if (pb) *pb = result.nearest_points[1];
       }
     }
   }
@@ -319,7 +316,8 @@ double ContactWorld::DistanceAtMost(int body_a, int body_b, double threshold_m) 
   const int bodies = static_cast<int>(by_body_.size());
   if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
   // A pair is skipped with a lower bound above the threshold: if the answer is at most the
-  // threshold it comes from a pair computed exactly, and no skipped pair is nearer.
+  // threshold it comes from a pair computed exactly, and no skipped pair is nearer. With no
+  // threshold every pair is computed: the closed form where it decides, else FCL.
   for (const Shape* sa : by_body_[body_a]) {
     for (const Shape* sb : by_body_[body_b]) {
       const double boxes = sa->object->getAABB().distance(sb->object->getAABB());
@@ -333,10 +331,7 @@ double ContactWorld::DistanceAtMost(int body_a, int body_b, double threshold_m) 
         best = std::min(best, closed);
         continue;
       }
-      fcl::DistanceRequest<double> request(true, false);
-      fcl::DistanceResult<double> result;
-      fcl::distance(sa->object.get(), sb->object.get(), request, result);
-      best = std::min(best, result.min_distance);
+      best = std::min(best, FclDistance(sa->object.get(), sb->object.get()).min_distance);
     }
   }
   return best;

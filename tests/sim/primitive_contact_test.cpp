@@ -143,6 +143,26 @@ double SearchedDepth(const Vec3& h, const Vec3& c, const Vec3& u, double l, doub
   return best;
 }
 
+// The box [−h, h] at the origin and the cylinder or capsule (radius r, half length l) as FCL
+// objects, the latter placed with its axis u through c.
+struct FclShapes {
+  FclShapes(const Vec3& h, double r, double l, bool capsule)
+      : box(std::make_shared<fcl::Box<double>>(2 * h.x(), 2 * h.y(), 2 * h.z())),
+        other(capsule ? std::shared_ptr<fcl::CollisionGeometry<double>>(
+                            std::make_shared<fcl::Capsule<double>>(r, 2 * l))
+                      : std::make_shared<fcl::Cylinder<double>>(r, 2 * l)) {}
+  void Place(const Vec3& c, const Vec3& u) {
+    Eigen::Isometry3d X_bo = Eigen::Isometry3d::Identity();
+    X_bo.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), u).toRotationMatrix();
+    X_bo.translation() = c;
+    box.setTransform(Eigen::Isometry3d::Identity());
+    other.setTransform(X_bo);
+    box.computeAABB();
+    other.computeAABB();
+  }
+  fcl::CollisionObject<double> box, other;
+};
+
 // Random poses of a finger's pad (a thin box) against a bar segment (a cylinder) or a stem (a
 // capsule), from 1 mm clear to 1 mm deep, the axis mostly along the pad's face as in a grasp.
 struct Stats {
@@ -154,14 +174,7 @@ Stats CheckOnRandomPoses(bool capsule, std::uint64_t seed, int n) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   const Vec3 h(0.012, 0.02, 0.003);
   const double r = 0.006, l = 0.0075;
-  auto box = std::make_shared<fcl::Box<double>>(2 * h.x(), 2 * h.y(), 2 * h.z());
-  std::shared_ptr<fcl::CollisionGeometry<double>> other;
-  if (capsule) {
-    other = std::make_shared<fcl::Capsule<double>>(r, 2 * l);
-  } else {
-    other = std::make_shared<fcl::Cylinder<double>>(r, 2 * l);
-  }
-  fcl::CollisionObject<double> ob(box), oo(other);
+  FclShapes fcl_shapes(h, r, l, capsule);
   Stats st;
   for (int k = 0; k < n; ++k) {
     Vec3 u = RandomUnit(rng);
@@ -170,16 +183,10 @@ Stats CheckOnRandomPoses(bool capsule, std::uint64_t seed, int n) {
     const double reach = l * std::abs(u.z()) + r * n_perp.z();
     const double z = h.z() + reach - 1e-3 * uni(rng);
     const Vec3 c(0.015 * uni(rng), 0.022 * uni(rng), (k % 2 ? 1.0 : -1.0) * z);
-    Eigen::Isometry3d X_bo = Eigen::Isometry3d::Identity();
-    X_bo.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), u).toRotationMatrix();
-    X_bo.translation() = c;
-    ob.setTransform(Eigen::Isometry3d::Identity());
-    oo.setTransform(X_bo);
-    ob.computeAABB();
-    oo.computeAABB();
+    fcl_shapes.Place(c, u);
     fcl::CollisionRequest<double> req(4, true);
     fcl::CollisionResult<double> res;
-    fcl::collide(&ob, &oo, req, res);
+    fcl::collide(&fcl_shapes.box, &fcl_shapes.other, req, res);
     PrimitiveContact pc;
     const PrimitiveAnswer a =
         capsule ? BoxCapsuleContact(h, c, u, l, r, &pc) : BoxCylinderContact(h, c, u, l, r, &pc);
@@ -236,14 +243,7 @@ TEST(PrimitiveContact, DistancesAreFclsWhereSeparated) {
   const Vec3 h(0.012, 0.02, 0.003);
   const double r = 0.006, l = 0.0075;
   for (const bool capsule : {false, true}) {
-    auto box = std::make_shared<fcl::Box<double>>(2 * h.x(), 2 * h.y(), 2 * h.z());
-    std::shared_ptr<fcl::CollisionGeometry<double>> other;
-    if (capsule) {
-      other = std::make_shared<fcl::Capsule<double>>(r, 2 * l);
-    } else {
-      other = std::make_shared<fcl::Cylinder<double>>(r, 2 * l);
-    }
-    fcl::CollisionObject<double> ob(box), oo(other);
+    FclShapes fcl_shapes(h, r, l, capsule);
     int decided = 0;
     double worst = 0.0;
     int close = 0;
@@ -255,14 +255,10 @@ TEST(PrimitiveContact, DistancesAreFclsWhereSeparated) {
           capsule ? BoxCapsuleDistance(h, c, u, l, r, &d) : BoxCylinderDistance(h, c, u, l, r, &d);
       if (a != PrimitiveAnswer::kSeparated) continue;
       ++decided;
-      Eigen::Isometry3d X_bo = Eigen::Isometry3d::Identity();
-      X_bo.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), u).toRotationMatrix();
-      X_bo.translation() = c;
-      ob.setTransform(Eigen::Isometry3d::Identity());
-      oo.setTransform(X_bo);
+      fcl_shapes.Place(c, u);
       fcl::DistanceRequest<double> req(true, false);
       fcl::DistanceResult<double> res;
-      fcl::distance(&ob, &oo, req, res);
+      fcl::distance(&fcl_shapes.box, &fcl_shapes.other, req, res);
       // Between two independent bounds: for separated convex shapes minus the overlap along any
       // direction is a lower bound on the distance (the searched direction's is the best found),
       // and GJK's distance, between two points of the shapes, an upper bound (libccd stops at a
