@@ -22,8 +22,8 @@ namespace zerog {
 struct ContactWorld::Shape {
   int body;
   int index;
-  // What the closed forms (sim/primitive_contact.hpp) need: a box's half extents, a cylinder's
-  // or capsule's radius and half length (axis along the shape's z).
+  // What the closed forms (sim/primitive_contact.hpp) need: a box's half extents, a sphere's
+  // radius, a cylinder's or capsule's radius and half length (axis along the shape's z).
   ShapeInfo::Kind kind{ShapeInfo::Kind::kSphere};
   Vec3 half{Vec3::Zero()};
   double radius_m{0.0}, half_length_m{0.0};
@@ -57,6 +57,7 @@ int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
 int ContactWorld::AddSphere(int body, double r, const Vec3& p) {
   auto s = std::make_unique<Shape>();
   s->X_body_shape = Isometry(p, Quat::Identity());
+  s->radius_m = r;
   s->object =
       std::make_unique<fcl::CollisionObject<double>>(std::make_shared<fcl::Sphere<double>>(r));
   return Add(body, std::move(s));
@@ -174,36 +175,72 @@ void ContactWorld::SetBodyPose(int body, const Eigen::Isometry3d& X_W_body) {
 PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, ContactPoint* contact,
                                          double* distance_m) const {
   using Kind = ShapeInfo::Kind;
-  const bool first_box = s1->kind == Kind::kBox;
-  const Shape* box = first_box ? s1 : s2;
-  const Shape* other = first_box ? s2 : s1;
-  if (box->kind != Kind::kBox ||
-      (other->kind != Kind::kCylinder && other->kind != Kind::kCapsule)) {
-    if (distance_m) *distance_m = -std::numeric_limits<double>::infinity();
-    return PrimitiveAnswer::kUndecided;
-  }
-  const Eigen::Isometry3d& X_Wb = box->object->getTransform();
-  const Eigen::Isometry3d& X_Wo = other->object->getTransform();
-  const Mat3 R_bW = X_Wb.linear().transpose();
-  const Vec3 c = R_bW * (X_Wo.translation() - X_Wb.translation());
-  const Vec3 u = R_bW * X_Wo.linear().col(2);
-  const double l = other->half_length_m, r = other->radius_m;
-  const bool cylinder = other->kind == Kind::kCylinder;
-  if (distance_m) {
-    return cylinder ? BoxCylinderDistance(box->half, c, u, l, r, distance_m)
-                    : BoxCapsuleDistance(box->half, c, u, l, r, distance_m);
-  }
+  auto round = [](const Shape* s) {
+    return s->kind == Kind::kCylinder || s->kind == Kind::kCapsule;
+  };
+  // Each case answers in a frame of its own (X_W_frame), with the normal from `from` into `into`.
   PrimitiveContact k;
-  const PrimitiveAnswer a = cylinder ? BoxCylinderContact(box->half, c, u, l, r, &k)
-                                     : BoxCapsuleContact(box->half, c, u, l, r, &k);
-  if (a != PrimitiveAnswer::kContact) return a;
-  contact->body_a = box->body;
-  contact->body_b = other->body;
-  contact->shape_a = box->index;
-  contact->shape_b = other->index;
-  contact->point_W = X_Wb * k.point;
-  contact->normal_W = X_Wb.linear() * k.normal;  // from the box into the other
-  contact->depth_m = k.depth_m;
+  PrimitiveContact* out = contact ? &k : nullptr;
+  PrimitiveAnswer a = PrimitiveAnswer::kUndecided;
+  const Shape* from = s1;
+  const Shape* into = s2;
+  Eigen::Isometry3d X_W_frame = Eigen::Isometry3d::Identity();
+  const bool sphere1 = s1->kind == Kind::kSphere, sphere2 = s2->kind == Kind::kSphere;
+  if (sphere1 != sphere2 && s1->kind != Kind::kConvex && s2->kind != Kind::kConvex) {
+    // A sphere against a box, a cylinder or a capsule, in the other shape's frame.
+    into = sphere1 ? s1 : s2;
+    from = sphere1 ? s2 : s1;
+    X_W_frame = from->object->getTransform();
+    const double r = into->radius_m;
+    const Vec3 p = X_W_frame.inverse() * into->object->getTransform().translation();
+    if (from->kind == Kind::kBox) {
+      a = SphereBoxContact(from->half, p, r, out, distance_m);
+    } else if (from->kind == Kind::kCylinder) {
+      a = SphereCylinderContact(from->half_length_m, from->radius_m, p, r, out, distance_m);
+    } else {
+      a = SphereCapsuleContact(from->half_length_m, from->radius_m, p, r, out, distance_m);
+    }
+  } else if (round(s1) && round(s2)) {
+    const Eigen::Isometry3d& X1 = s1->object->getTransform();
+    const Eigen::Isometry3d& X2 = s2->object->getTransform();
+    const bool capsules = s1->kind == Kind::kCapsule && s2->kind == Kind::kCapsule;
+    a = RoundRoundContact(X1.translation(), X1.linear().col(2), s1->half_length_m, s1->radius_m,
+                          s1->kind == Kind::kCapsule, X2.translation(), X2.linear().col(2),
+                          s2->half_length_m, s2->radius_m, s2->kind == Kind::kCapsule, out,
+                          distance_m);
+    // A distance is exact for two capsules only; for a cylinder the capsules' is a lower bound.
+    if (distance_m && !capsules) return PrimitiveAnswer::kUndecided;
+  } else {
+    const bool first_box = s1->kind == Kind::kBox;
+    from = first_box ? s1 : s2;
+    into = first_box ? s2 : s1;
+    if (from->kind != Kind::kBox || !round(into)) {
+      if (distance_m) *distance_m = -std::numeric_limits<double>::infinity();
+      return PrimitiveAnswer::kUndecided;
+    }
+    X_W_frame = from->object->getTransform();
+    const Eigen::Isometry3d& X_Wo = into->object->getTransform();
+    const Mat3 R_bW = X_W_frame.linear().transpose();
+    const Vec3 c = R_bW * (X_Wo.translation() - X_W_frame.translation());
+    const Vec3 u = R_bW * X_Wo.linear().col(2);
+    const double l = into->half_length_m, r = into->radius_m;
+    const bool cylinder = into->kind == Kind::kCylinder;
+    if (distance_m) {
+      return cylinder ? BoxCylinderDistance(from->half, c, u, l, r, distance_m)
+                      : BoxCapsuleDistance(from->half, c, u, l, r, distance_m);
+    }
+    a = cylinder ? BoxCylinderContact(from->half, c, u, l, r, &k)
+                 : BoxCapsuleContact(from->half, c, u, l, r, &k);
+  }
+  if (a == PrimitiveAnswer::kContact && contact) {
+    contact->body_a = from->body;
+    contact->body_b = into->body;
+    contact->shape_a = from->index;
+    contact->shape_b = into->index;
+    contact->point_W = X_W_frame * k.point;
+    contact->normal_W = X_W_frame.linear() * k.normal;
+    contact->depth_m = k.depth_m;
+  }
   return a;
 }
 

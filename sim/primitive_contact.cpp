@@ -214,4 +214,144 @@ PrimitiveAnswer BoxCapsuleDistance(const Vec3& h, const Vec3& c, const Vec3& u, 
   return *distance_m > 0.0 ? PrimitiveAnswer::kSeparated : PrimitiveAnswer::kContact;
 }
 
+SegmentSegmentClosest ClosestSegmentSegment(const Vec3& c1, const Vec3& u1, double l1,
+                                            const Vec3& c2, const Vec3& u2, double l2) {
+  // Minimise |d + s u1 − t u2|², d = c1 − c2.
+  const Vec3 d = c1 - c2;
+  const double b = u1.dot(u2), d1 = u1.dot(d), d2 = u2.dot(d);
+  const double det = 1.0 - b * b;  // |u1 × u2|²
+  SegmentSegmentClosest out;
+  double s = 0.0;
+  if (det > 1e-12) {
+    s = std::clamp((b * d2 - d1) / det, -l1, l1);
+  } else {
+    // Parallel: every s of the overlap is as near; its middle. The overlap, in s: where the
+    // second's projection −d1 + b t, t ∈ [−l2, l2], meets [−l1, l1].
+    const double lo = std::max(-l1, -d1 - l2), hi = std::min(l1, -d1 + l2);
+    s = lo <= hi ? 0.5 * (lo + hi) : std::clamp(-d1, -l1, l1);
+  }
+  // The second's nearest point to it; where that is clamped, the first's nearest to that.
+  double t = d2 + s * b;
+  if (t < -l2 || t > l2) {
+    t = std::clamp(t, -l2, l2);
+    s = std::clamp(t * b - d1, -l1, l1);
+  }
+  out.s = s;
+  out.t = t;
+  out.distance_m = (d + s * u1 - t * u2).norm();
+  return out;
+}
+
+PrimitiveAnswer RoundRoundContact(const Vec3& c1, const Vec3& u1, double l1, double r1,
+                                  bool capsule1, const Vec3& c2, const Vec3& u2, double l2,
+                                  double r2, bool capsule2, PrimitiveContact* out,
+                                  double* distance_m) {
+  const SegmentSegmentClosest k = ClosestSegmentSegment(c1, u1, l1, c2, u2, l2);
+  const double gap = k.distance_m - r1 - r2;
+  if (distance_m) {
+    *distance_m = gap;
+    if (!capsule1 || !capsule2) {
+      // A cylinder's flat ends lie inside its capsule's: planes square to the axes, and across
+      // the line between the axes' closest points, may part the two by more. Along a unit n the
+      // shapes are apart by at least n·(c2 − c1) less each one's reach along n (its support).
+      auto reach = [](const Vec3& u, double l, double r, bool capsule, const Vec3& n) {
+        const double un = std::abs(u.dot(n));
+        return l * un + (capsule ? r : r * std::sqrt(std::max(0.0, 1.0 - un * un)));
+      };
+      const Vec3 d = c2 - c1;
+      const Vec3 across = (c2 + k.t * u2) - (c1 + k.s * u1);
+      for (const Vec3& axis : {u1, u2, across}) {
+        const double norm = axis.norm();
+        if (norm < 1e-12) continue;
+        Vec3 n = axis / norm;
+        if (n.dot(d) < 0.0) n = -n;
+        *distance_m = std::max(*distance_m, n.dot(d) - reach(u1, l1, r1, capsule1, n) -
+                                                reach(u2, l2, r2, capsule2, n));
+      }
+    }
+  }
+  if (gap > 0.0) return PrimitiveAnswer::kSeparated;
+  if (!capsule1 || !capsule2 || k.distance_m <= 1e-9 * (r1 + r2)) {
+    return PrimitiveAnswer::kUndecided;
+  }
+  if (out) {
+    const Vec3 p1 = c1 + k.s * u1, p2 = c2 + k.t * u2;
+    out->normal = (p2 - p1) / k.distance_m;  // from the first into the second
+    out->depth_m = -gap;
+    out->point = p1 + (r1 - 0.5 * out->depth_m) * out->normal;
+  }
+  return PrimitiveAnswer::kContact;
+}
+
+namespace {
+
+// The answer for a sphere whose centre p lies `signed_m` from the shape's surface (negative
+// inside) along n (unit, out of the shape), the surface's nearest point being p − signed_m n.
+PrimitiveAnswer SphereAnswer(const Vec3& p, double r, double signed_m, const Vec3& n,
+                             PrimitiveContact* out, double* distance_m) {
+  const double gap = signed_m - r;
+  if (distance_m) *distance_m = gap;
+  if (gap > 0.0) return PrimitiveAnswer::kSeparated;
+  if (out) {
+    out->normal = n;
+    out->depth_m = -gap;
+    // Midway between the shape's surface point and the sphere's deepest point.
+    out->point = p - 0.5 * (signed_m + r) * n;
+  }
+  return PrimitiveAnswer::kContact;
+}
+
+}  // namespace
+
+PrimitiveAnswer SphereBoxContact(const Vec3& h, const Vec3& p, double r, PrimitiveContact* out,
+                                 double* distance_m) {
+  const Vec3 q = p.cwiseMax(-h).cwiseMin(h);
+  const double d = (p - q).norm();
+  if (d > 0.0) return SphereAnswer(p, r, d, (p - q) / d, out, distance_m);
+  // Inside: out of the nearest face.
+  int face = 0;
+  double inside = h[0] - std::abs(p[0]);
+  for (int i = 1; i < 3; ++i) {
+    if (h[i] - std::abs(p[i]) < inside) {
+      inside = h[i] - std::abs(p[i]);
+      face = i;
+    }
+  }
+  const Vec3 n = (p[face] < 0.0 ? -1.0 : 1.0) * Vec3::Unit(face);
+  return SphereAnswer(p, r, -inside, n, out, distance_m);
+}
+
+PrimitiveAnswer SphereCylinderContact(double l, double radius, const Vec3& p, double r,
+                                      PrimitiveContact* out, double* distance_m) {
+  const double rho = std::hypot(p.x(), p.y());
+  const double z = std::clamp(p.z(), -l, l);
+  // The nearest point: on the side where the centre is out of the radius, else square below it
+  // (the centre's own x and y, not rescaled, so that a centre inside is exactly inside).
+  const double scale = rho > radius ? radius / rho : 1.0;
+  const Vec3 q(p.x() * scale, p.y() * scale, z);
+  const double d = (p - q).norm();
+  if (d > 0.0) return SphereAnswer(p, r, d, (p - q) / d, out, distance_m);
+  // Inside: out through the nearer of the end and the side.
+  const double to_end = l - std::abs(p.z()), to_side = radius - rho;
+  if (to_end <= to_side) {
+    return SphereAnswer(p, r, -to_end, Vec3(0, 0, p.z() < 0.0 ? -1.0 : 1.0), out, distance_m);
+  }
+  if (rho <= 0.0) {
+    if (distance_m) *distance_m = -(r + to_side);
+    return PrimitiveAnswer::kUndecided;
+  }
+  return SphereAnswer(p, r, -to_side, Vec3(p.x() / rho, p.y() / rho, 0.0), out, distance_m);
+}
+
+PrimitiveAnswer SphereCapsuleContact(double l, double radius, const Vec3& p, double r,
+                                     PrimitiveContact* out, double* distance_m) {
+  const Vec3 axis(0.0, 0.0, std::clamp(p.z(), -l, l));
+  const double d = (p - axis).norm();
+  if (d <= 0.0) {
+    if (distance_m) *distance_m = -(r + radius);
+    return PrimitiveAnswer::kUndecided;
+  }
+  return SphereAnswer(p, r, d - radius, (p - axis) / d, out, distance_m);
+}
+
 }  // namespace zerog

@@ -64,4 +64,43 @@ PrimitiveAnswer BoxCylinderDistance(const Vec3& h, const Vec3& c, const Vec3& u,
 PrimitiveAnswer BoxCapsuleDistance(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    double* distance_m);
 
+// The closest points of two segments c1 + s u1, s ∈ [−l1, l1], and c2 + t u2, t ∈ [−l2, l2]
+// (u1, u2 unit): their parameters and distance. Exact: the unconstrained minimum of the squared
+// distance, clamped to the first segment, the second's nearest point to it clamped, and the
+// first's nearest point to that (a convex quadratic on a rectangle, minimised on its boundary
+// when not inside); parallel segments take the middle of their overlap.
+struct SegmentSegmentClosest {
+  double s{0.0}, t{0.0};
+  double distance_m{0.0};
+};
+SegmentSegmentClosest ClosestSegmentSegment(const Vec3& c1, const Vec3& u1, double l1,
+                                            const Vec3& c2, const Vec3& u2, double l2);
+
+// Two round shapes about axis segments — cylinders or capsules, radii r1, r2 — against each
+// other. Each lies inside the capsule of its axis and radius, so the two are apart by at least
+// the axes' distance less r1 + r2: separated where that is positive (kSeparated, the bound in
+// *distance_m). Two capsules are exact everywhere but crossing axes (the contact along the line
+// between the closest points, depth r1 + r2 less their distance); a cylinder in contact is left
+// to the caller (kUndecided, with the bound). Where a cylinder is one of them the bound in
+// *distance_m is also the gap along the axes and the line between their closest points, where
+// a plane square to one of those parts them by more.
+PrimitiveAnswer RoundRoundContact(const Vec3& c1, const Vec3& u1, double l1, double r1,
+                                  bool capsule1, const Vec3& c2, const Vec3& u2, double l2,
+                                  double r2, bool capsule2, PrimitiveContact* out,
+                                  double* distance_m);
+
+// A sphere (centre p in the other shape's frame, radius r) against a box [−h, h], a cylinder or
+// a capsule (axis z, half length l, radius `radius`). Exact in every configuration: a sphere is
+// its centre grown by r, so the distance is the centre's less r, and the depth r plus how deep
+// the centre lies (r less its distance where it is outside), along the line from the shape's
+// nearest point, or out of the nearest face where the centre is inside. kUndecided only where
+// that direction is not defined (a centre on a cylinder's or capsule's axis, nearest the side).
+// The normal points from the shape into the sphere; *distance_m, if asked, is ≤ 0 in contact.
+PrimitiveAnswer SphereBoxContact(const Vec3& h, const Vec3& p, double r, PrimitiveContact* out,
+                                 double* distance_m);
+PrimitiveAnswer SphereCylinderContact(double l, double radius, const Vec3& p, double r,
+                                      PrimitiveContact* out, double* distance_m);
+PrimitiveAnswer SphereCapsuleContact(double l, double radius, const Vec3& p, double r,
+                                     PrimitiveContact* out, double* distance_m);
+
 }  // namespace zerog

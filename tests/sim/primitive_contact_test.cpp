@@ -3,6 +3,7 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
@@ -274,6 +275,203 @@ TEST(PrimitiveContact, DistancesAreFclsWhereSeparated) {
     // GJK's distance stops early on some poses (by up to a millimetre here; 81–85 % of these
     // poses agree to 1e-6 m, measured), always above the closed form, as the bounds require.
     EXPECT_GT(close, decided * 3 / 4);
+  }
+}
+
+// The distance between two segments by an independent route: a golden-section search over the
+// first's parameter of the distance to the second (convex in s), that distance a golden-section
+// search over the second's.
+double SearchedSegmentDistance(const Vec3& c1, const Vec3& u1, double l1, const Vec3& c2,
+                               const Vec3& u2, double l2) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  auto golden = [g](double a, double b, auto f) {
+    for (int i = 0; i < 120; ++i) {
+      const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+      if (f(x1) < f(x2)) {
+        b = x2;
+      } else {
+        a = x1;
+      }
+    }
+    return f(0.5 * (a + b));
+  };
+  auto to_second = [&](double s) {
+    const Vec3 p = c1 + s * u1;
+    return golden(-l2, l2, [&](double t) { return (p - c2 - t * u2).norm(); });
+  };
+  return golden(-l1, l1, to_second);
+}
+
+TEST(PrimitiveContact, SegmentSegmentClosestIsTheNearestPair) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int k = 0; k < 3000; ++k) {
+    const Vec3 u1 = RandomUnit(rng);
+    // A third of the pairs parallel (or nearly), where the closest pair is not unique.
+    Vec3 u2 = RandomUnit(rng);
+    if (k % 3 == 0) u2 = (k % 2 ? 1.0 : -1.0) * (u1 + 1e-9 * u2).normalized();
+    const Vec3 c1(0.05 * uni(rng), 0.05 * uni(rng), 0.05 * uni(rng));
+    const Vec3 c2(0.05 * uni(rng), 0.05 * uni(rng), 0.05 * uni(rng));
+    const double l1 = 0.04 * (1.0 + uni(rng)) + 1e-3, l2 = 0.04 * (1.0 + uni(rng)) + 1e-3;
+    const SegmentSegmentClosest got = ClosestSegmentSegment(c1, u1, l1, c2, u2, l2);
+    ASSERT_LE(std::abs(got.s), l1);
+    ASSERT_LE(std::abs(got.t), l2);
+    // The distance of the pair it names, and no pair nearer (the search only finds more).
+    // Golden-section search on 1e-2 m segments: 1e-10.
+    EXPECT_NEAR(got.distance_m, (c1 + got.s * u1 - c2 - got.t * u2).norm(), 1e-15) << k;
+    EXPECT_NEAR(got.distance_m, SearchedSegmentDistance(c1, u1, l1, c2, u2, l2), 1e-10) << k;
+  }
+}
+
+// Two round shapes (cylinders or capsules) as FCL objects placed with axes u1, u2 through c1, c2.
+struct FclRound {
+  static std::shared_ptr<fcl::CollisionGeometry<double>> Make(bool capsule, double r, double l) {
+    if (capsule) return std::make_shared<fcl::Capsule<double>>(r, 2 * l);
+    return std::make_shared<fcl::Cylinder<double>>(r, 2 * l);
+  }
+  static Eigen::Isometry3d Pose(const Vec3& c, const Vec3& u) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), u).toRotationMatrix();
+    X.translation() = c;
+    return X;
+  }
+};
+
+TEST(PrimitiveContact, RoundShapesApartAreApartAndTheBoundIsBelowTheDistance) {
+  std::mt19937_64 rng(22);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const double r1 = 0.03, l1 = 0.06, r2 = 0.025, l2 = 0.04;  // arm links, as in the shipped arms
+  for (const bool capsules : {false, true}) {
+    fcl::CollisionObject<double> a(FclRound::Make(capsules, r1, l1));
+    fcl::CollisionObject<double> b(FclRound::Make(capsules, r2, l2));
+    int separated = 0, contacts = 0, bounded = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const Vec3 u1 = RandomUnit(rng), u2 = RandomUnit(rng);
+      const Vec3 c1 = Vec3::Zero(), c2(0.12 * uni(rng), 0.12 * uni(rng), 0.12 * uni(rng));
+      a.setTransform(FclRound::Pose(c1, u1));
+      b.setTransform(FclRound::Pose(c2, u2));
+      a.computeAABB();
+      b.computeAABB();
+      PrimitiveContact pc;
+      double bound = 0.0;
+      const PrimitiveAnswer got =
+          RoundRoundContact(c1, u1, l1, r1, capsules, c2, u2, l2, r2, capsules, &pc, &bound);
+      fcl::CollisionRequest<double> creq(4, true);
+      fcl::CollisionResult<double> cres;
+      fcl::collide(&a, &b, creq, cres);
+      if (got == PrimitiveAnswer::kSeparated) {
+        ++separated;
+        EXPECT_EQ(cres.numContacts(), 0u) << "FCL finds a contact where none can be, " << k;
+        // A lower bound on the distance: at most FCL's (GJK stops above the distance, within
+        // its tolerance; the capsules' distance is exact, FCL's capsule pair too).
+        fcl::DistanceRequest<double> dreq(true, false);
+        fcl::DistanceResult<double> dres;
+        fcl::distance(&a, &b, dreq, dres);
+        EXPECT_LE(bound, dres.min_distance + 1e-9) << k;
+        if (capsules) {
+          EXPECT_NEAR(bound, dres.min_distance, 1e-9) << k;
+        }
+        if (!capsules && bound > ClosestSegmentSegment(c1, u1, l1, c2, u2, l2).distance_m - r1 - r2)
+          ++bounded;  // a plane parted them by more than the capsules do
+      } else if (got == PrimitiveAnswer::kContact) {
+        ASSERT_TRUE(capsules);
+        ++contacts;
+        ASSERT_GT(cres.numContacts(), 0u) << k;
+        // Two capsules: exact. FCL's depth (MPR's, along the portal it settles on) is never
+        // less; moving the second along the normal by the depth leaves them just touching.
+        EXPECT_LE(pc.depth_m, cres.getContact(0).penetration_depth + 1e-6) << k;  // its tolerance
+        const SegmentSegmentClosest moved =
+            ClosestSegmentSegment(c1, u1, l1, c2 + pc.depth_m * pc.normal, u2, l2);
+        EXPECT_NEAR(moved.distance_m, r1 + r2, 1e-12) << k;
+      }
+    }
+    EXPECT_GT(separated, 1000) << capsules;
+    if (capsules) {
+      EXPECT_GT(contacts, 100);
+    } else {
+      EXPECT_GT(bounded, 100);  // the planes do serve
+    }
+    std::printf("%s: %d separated, %d contacts, the planes' bound above the capsules' on %d\n",
+                capsules ? "capsule-capsule" : "cylinder-cylinder", separated, contacts, bounded);
+  }
+}
+
+// The overlap of a sphere (centre p, radius r) with a box, a cylinder or a capsule along n, from
+// the support functions; the depth is its minimum over directions.
+double SphereOverlap(int kind, const Vec3& h, double l, double radius, const Vec3& p, double r,
+                     const Vec3& n) {
+  const double nz = std::abs(n.z());
+  const double support = kind == 0   ? h.dot(n.cwiseAbs())
+                         : kind == 1 ? l * nz + radius * std::sqrt(std::max(0.0, 1.0 - nz * nz))
+                                     : l * nz + radius;
+  return support - (n.dot(p) - r);
+}
+
+TEST(PrimitiveContact, SphereAgainstBoxCylinderAndCapsuleIsFclsAndTheMinimumTranslation) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const Vec3 h(0.02, 0.03, 0.01);
+  const double l = 0.03, radius = 0.02, r = 0.015;
+  for (int kind = 0; kind < 3; ++kind) {
+    std::shared_ptr<fcl::CollisionGeometry<double>> g;
+    if (kind == 0) g = std::make_shared<fcl::Box<double>>(2 * h.x(), 2 * h.y(), 2 * h.z());
+    if (kind == 1) g = std::make_shared<fcl::Cylinder<double>>(radius, 2 * l);
+    if (kind == 2) g = std::make_shared<fcl::Capsule<double>>(radius, 2 * l);
+    fcl::CollisionObject<double> shape(g);
+    fcl::CollisionObject<double> ball(std::make_shared<fcl::Sphere<double>>(r));
+    shape.computeAABB();
+    int contacts = 0, separated = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const Vec3 p(0.06 * uni(rng), 0.06 * uni(rng), 0.06 * uni(rng));
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = p;
+      ball.setTransform(X);
+      ball.computeAABB();
+      PrimitiveContact pc;
+      double d = 0.0;
+      const PrimitiveAnswer got = kind == 0   ? SphereBoxContact(h, p, r, &pc, &d)
+                                  : kind == 1 ? SphereCylinderContact(l, radius, p, r, &pc, &d)
+                                              : SphereCapsuleContact(l, radius, p, r, &pc, &d);
+      ASSERT_NE(got, PrimitiveAnswer::kUndecided) << k;  // never on an axis at random
+      if (got == PrimitiveAnswer::kSeparated) {
+        ++separated;
+        fcl::DistanceRequest<double> req(true, false);
+        fcl::DistanceResult<double> res;
+        fcl::distance(&shape, &ball, req, res);
+        // The sphere's distance is its centre's less r: against FCL's (GJK within its 1e-6
+        // tolerance where it has no closed form of its own).
+        EXPECT_NEAR(d, res.min_distance, 1e-6) << kind << " " << k;
+        EXPECT_GT(d, 0.0);
+        continue;
+      }
+      ++contacts;
+      EXPECT_NEAR(d, -pc.depth_m, 1e-15);
+      // Moving the sphere along the normal by the depth frees it exactly, and no direction of
+      // a dense search frees it sooner.
+      EXPECT_NEAR(SphereOverlap(kind, h, l, radius, p, r, pc.normal), pc.depth_m, 1e-12)
+          << kind << " " << k;
+      double searched = std::numeric_limits<double>::infinity();
+      const int grid = 20000;
+      for (int i = 0; i < grid; ++i) {
+        const double z = 1.0 - 2.0 * (i + 0.5) / grid;
+        const double phi = i * M_PI * (3.0 - std::sqrt(5.0));
+        const Vec3 n(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+        searched = std::min(searched, SphereOverlap(kind, h, l, radius, p, r, n));
+      }
+      for (int i = 0; i < 3; ++i) {
+        for (const double sgn : {1.0, -1.0}) {
+          searched =
+              std::min(searched, SphereOverlap(kind, h, l, radius, p, r, sgn * Vec3::Unit(i)));
+        }
+      }
+      EXPECT_GE(searched, pc.depth_m - 1e-12) << kind << " " << k;
+      fcl::CollisionRequest<double> req(1, true);
+      fcl::CollisionResult<double> res;
+      fcl::collide(&shape, &ball, req, res);
+      EXPECT_GT(res.numContacts(), 0u) << kind << " " << k;
+    }
+    EXPECT_GT(contacts, 300) << kind;
+    EXPECT_GT(separated, 300) << kind;
   }
 }
 
