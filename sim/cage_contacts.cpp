@@ -34,6 +34,7 @@ CageContacts::CageContacts(const SceneSpec& scene)
     for (int i = 0; i < kBarSegments; ++i) {
       const Vec3 centre = X_CF_.translation() + z_F * (-0.5 * f.length_m + (i + 0.5) * segment_m);
       const int shape = world_.AddCylinder(kFixture, f.radius_m, segment_m, centre, q_CF);
+      world_.SetOpenEnds(shape, i > 0, i + 1 < kBarSegments);
       if (static_cast<int>(share_.size()) <= shape) share_.resize(shape + 1, 1.0);
       share_[shape] = segment_m / covered_m;
     }

@@ -27,6 +27,7 @@ struct ContactWorld::Shape {
   ShapeInfo::Kind kind{ShapeInfo::Kind::kSphere};
   Vec3 half{Vec3::Zero()};
   double radius_m{0.0}, half_length_m{0.0};
+  bool open_lo{false}, open_hi{false};  // a cylinder slice's ends that continue (SetOpenEnds)
   Eigen::Isometry3d X_body_shape;
   std::unique_ptr<fcl::CollisionObject<double>> object;
   std::shared_ptr<const std::vector<Vec3>> vertices;  // a convex shape's, for Shapes()
@@ -134,6 +135,11 @@ std::vector<ContactWorld::ShapeInfo> ContactWorld::Shapes() const {
   return out;
 }
 
+void ContactWorld::SetOpenEnds(int shape, bool open_lo, bool open_hi) {
+  shapes_.at(static_cast<std::size_t>(shape))->open_lo = open_lo;
+  shapes_.at(static_cast<std::size_t>(shape))->open_hi = open_hi;
+}
+
 void ContactWorld::SetGroup(int body, int group) {
   if (body >= static_cast<int>(group_.size())) group_.resize(body + 1, -1);
   group_[body] = group;
@@ -229,7 +235,7 @@ PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, Conta
       return cylinder ? BoxCylinderDistance(from->half, c, u, l, r, distance_m)
                       : BoxCapsuleDistance(from->half, c, u, l, r, distance_m);
     }
-    a = cylinder ? BoxCylinderContact(from->half, c, u, l, r, &k)
+    a = cylinder ? BoxBarSliceContact(from->half, c, u, l, r, into->open_lo, into->open_hi, &k)
                  : BoxCapsuleContact(from->half, c, u, l, r, &k);
   }
   if (a == PrimitiveAnswer::kContact && contact) {

@@ -4,11 +4,11 @@
 // Geometry is convex only (spheres, boxes, capsules, cylinders, and convex polytopes: the hulls
 // of arm meshes): FCL's mesh–mesh penetration depth is not meaningful. Broadphase: every pair of
 // shapes of different bodies and groups, in shape-index order, whose world AABBs overlap goes to
-// the narrowphase (libccd GJK/EPA, or FCL's closed forms for sphere pairs), which gives point,
-// normal and depth. A scene has a few dozen shapes, and only target–other pairs survive the groups:
-// a pair loop over cached boxes costs less than refitting and rebalancing FCL's dynamic AABB tree
-// every step (a third of a capture trial's time went there), and its order is fixed by
-// construction.
+// the narrowphase, which gives point, normal and depth: the project's closed forms for the pairs
+// a capture meets (sim/primitive_contact.hpp), FCL (libccd GJK/MPR) for the rest. A scene has a few
+// dozen shapes, and only target–other pairs survive the groups: a pair loop over cached boxes costs
+// less than refitting and rebalancing FCL's dynamic AABB tree every step (a third of a capture
+// trial's time went there), and its order is fixed by construction.
 //
 // Contact law, per contact, with penetration δ ≥ 0 and its rate δ̇:
 //   F_n = max(0, k δ + c s(δ) δ̇),  s(δ) = min(1, δ / δ_ramp)
@@ -96,6 +96,9 @@ class ContactWorld {
   int AddConvex(int body, std::shared_ptr<const std::vector<Vec3>> vertices, int face_count,
                 std::shared_ptr<const std::vector<int>> faces, const Vec3& p_body = Vec3::Zero(),
                 const Quat& q_body = Quat::Identity());
+  // A cylinder that is a slice of a longer one: its ends at −length/2 (lo) and +length/2 (hi)
+  // along its axis continue into the next slice (sim/primitive_contact.hpp, BoxBarSliceContact).
+  void SetOpenEnds(int shape, bool open_lo, bool open_hi);
   // Bodies of the same group never touch each other (the links of one arm; a cage and the
   // fixture bolted to it). By default every body is its own group.
   void SetGroup(int body, int group);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace zerog {
@@ -85,6 +86,122 @@ bool FacePlaneParts(const Vec3& h, const Vec3& c, const Vec3& u, double l, Acros
 
 }  // namespace
 
+namespace {
+
+// How far the cylinder must move along the unit n to be clear of the box: the box's support
+// along n plus the cylinder's along −n (both shapes' extents, read from their support functions).
+double CylinderOverlap(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                       const Vec3& n) {
+  const double un = u.dot(n);
+  return h.dot(n.cwiseAbs()) - n.dot(c) + l * std::abs(un) +
+         r * std::sqrt(std::max(0.0, 1.0 - un * un));
+}
+
+// The smallest of the translations along the directions where the penetration depth of a box and
+// a cylinder is found (docs/contact.md): the box's face normals, the axis, the line between the
+// closest points and square to the axis, square to the axis towards each vertex of the box (a
+// vertex against the side), square to the axis and to each edge (an edge against the side), and
+// the best on each circle of directions square to an edge (an edge against the rim, searched).
+// Each frees the two, so the smallest is an upper bound on the depth, and the depth itself where
+// the search finds that family's minimum (tests/sim/primitive_contact_test.cpp: on every one of
+// its random poses). Point: the cylinder's deepest point along the normal moved half the depth
+// back, as the proven answers place it.
+PrimitiveAnswer SmallestCandidate(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                                  const SegmentBoxClosest& s, PrimitiveContact* out) {
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_n = Vec3::UnitX();
+  auto offer = [&](const Vec3& v) {
+    const double norm = v.norm();
+    if (norm < 1e-9) return;
+    for (const double sign : {1.0, -1.0}) {
+      const Vec3 n = (sign / norm) * v;
+      const double o = CylinderOverlap(h, c, u, l, r, n);
+      if (o < best) {
+        best = o;
+        best_n = n;
+      }
+    }
+  };
+  for (int i = 0; i < 3; ++i) offer(Vec3::Unit(i));
+  offer(u);
+  const Vec3 across = c + s.t * u - s.x_box;
+  offer(across);
+  offer(across - across.dot(u) * u);
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 v((k & 1 ? 1.0 : -1.0) * h.x(), (k & 2 ? 1.0 : -1.0) * h.y(),
+                 (k & 4 ? 1.0 : -1.0) * h.z());
+    const Vec3 to_axis = c - v;
+    offer(to_axis - to_axis.dot(u) * u);
+  }
+  for (int i = 0; i < 3; ++i) offer(Vec3::Unit(i).cross(u));
+  // An edge of the box against the rim: the normal lies square to the edge, where the overlap is
+  // the support function of the two shapes' shadows along it, minimised over that circle of
+  // directions (sampled, then a golden-section search about the best sample).
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 p = Vec3::Unit((i + 1) % 3), q = Vec3::Unit((i + 2) % 3);
+    auto along = [&](double phi) {
+      return CylinderOverlap(h, c, u, l, r, std::cos(phi) * p + std::sin(phi) * q);
+    };
+    constexpr int kSamples = 24;
+    constexpr double kStep = 2.0 * M_PI / kSamples;
+    int m = 0;
+    double m_o = along(0.0);
+    for (int k = 1; k < kSamples; ++k) {
+      const double o = along(k * kStep);
+      if (o < m_o) m_o = o, m = k;
+    }
+    double a = (m - 1) * kStep, b = (m + 1) * kStep;
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = along(x1), f2 = along(x2);
+    for (int it = 0; it < 40 && b - a > 1e-9; ++it) {
+      if (f1 < f2) {
+        b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = along(x1);
+      } else {
+        a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = along(x2);
+      }
+    }
+    const double phi = 0.5 * (a + b);
+    offer(std::cos(phi) * p + std::sin(phi) * q);
+  }
+  if (best <= 0.0) return PrimitiveAnswer::kSeparated;  // a direction that parts them
+  // The point: the cylinder's deepest point along −n moved half the depth back. Where the
+  // deepest feature is a whole cap or a whole line of the side (n along or square to the axis)
+  // the point is taken continuously in n, so that it does not jump between the ends of a line or
+  // around a rim as n turns by round-off: within kFlat of the degenerate direction it slides to
+  // the cap's point nearest the box's centre, or to the axis's point nearest the box.
+  constexpr double kFlat = 0.05;  // |sin| of the angle: about 3 degrees
+  const Vec3& n = best_n;
+  const double un = u.dot(n);
+  const double along = std::min(1.0, std::abs(un) / kFlat);  // 0: side, 1: an end leads
+  const double t_end = (un > 0.0 ? -l : l);
+  // Along a line of the side: the middle of the stretch of the axis that the box's extent along
+  // it covers (the overlap of the two along the axis).
+  const double t_box = -c.dot(u), reach = h.dot(u.cwiseAbs());
+  const double lo = std::max(-l, t_box - reach), hi = std::min(l, t_box + reach);
+  const double t_mid = lo <= hi ? 0.5 * (lo + hi) : s.t;
+  const Vec3 end = c + (t_mid + along * (t_end - t_mid)) * u;
+  const Vec3 w = n - un * u;
+  const double w_norm = w.norm();
+  const Vec3 toward = -end + end.dot(u) * u;  // the box centre's foot on the cap's plane
+  const double toward_norm = toward.norm();
+  const Vec3 on_cap = toward_norm > r ? Vec3(end + (r / toward_norm) * toward) : Vec3(end + toward);
+  const double rim = std::min(1.0, w_norm / kFlat);  // 0: the cap flat, 1: its rim leads
+  const Vec3 y =
+      w_norm > 0.0 ? Vec3((1.0 - rim) * on_cap + rim * (end - (r / w_norm) * w)) : on_cap;
+  out->normal = n;
+  out->depth_m = best;
+  out->point = y + 0.5 * best * n;
+  out->exact = false;
+  return PrimitiveAnswer::kContact;
+}
+
+// The answers that can be proven the minimum translation (BoxCylinderContact's comment), else
+// kUndecided.
+PrimitiveAnswer ProvenBoxCylinder(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                                  const SegmentBoxClosest& s, PrimitiveContact* out);
+
+}  // namespace
+
 PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    PrimitiveContact* out) {
   // The cylinder's reach across a plane of normal e_i from its axis: r √(1 − u_i²).
@@ -94,6 +211,15 @@ PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, 
   }
   const SegmentBoxClosest s = ClosestSegmentBox(h, c, u, l);
   if (s.distance_m >= r) return PrimitiveAnswer::kSeparated;  // the capsule holds the cylinder
+  const PrimitiveAnswer proven = ProvenBoxCylinder(h, c, u, l, r, s, out);
+  if (proven != PrimitiveAnswer::kUndecided) return proven;
+  return SmallestCandidate(h, c, u, l, r, s, out);
+}
+
+namespace {
+
+PrimitiveAnswer ProvenBoxCylinder(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                                  const SegmentBoxClosest& s, PrimitiveContact* out) {
   if (s.distance_m <= 1e-9 * r) return PrimitiveAnswer::kUndecided;  // the axis meets the box
   const Vec3 p = c + s.t * u;
   Vec3 n = (p - s.x_box) / s.distance_m;
@@ -112,6 +238,8 @@ PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, 
     if (std::abs(s.t) <= l - r) {
       out->normal = n;
       out->depth_m = depth;
+      out->exact = true;
+      out->exact = true;
       out->point = y + 0.5 * depth * n;
       return PrimitiveAnswer::kContact;
     }
@@ -143,7 +271,54 @@ PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, 
   if (inside < depth * (1.0 - 1e-9)) return PrimitiveAnswer::kUndecided;
   out->normal = n;
   out->depth_m = depth;
+  out->exact = true;
   out->point = y + 0.5 * depth * n;
+  return PrimitiveAnswer::kContact;
+}
+
+}  // namespace
+
+PrimitiveAnswer BoxBarSliceContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                                   bool open_lo, bool open_hi, PrimitiveContact* out) {
+  if (!open_lo || !open_hi) return BoxCylinderContact(h, c, u, l, r, out);
+  if (FacePlaneParts(h, c, u, l,
+                     [r](double ui) { return r * std::sqrt(std::max(0.0, 1.0 - ui * ui)); })) {
+    return PrimitiveAnswer::kSeparated;
+  }
+  // The stretch of the slice's axis that the box's extent along the bar covers, and the bar's
+  // radial overlap with the box at its middle: the box's distance from that point of the axis,
+  // square to the axis (a pad along the bar, pressed by d, overlaps it by r − d there).
+  const double t_box = -c.dot(u), reach = h.dot(u.cwiseAbs());
+  const double lo = std::max(-l, t_box - reach), hi = std::min(l, t_box + reach);
+  if (hi <= lo) return PrimitiveAnswer::kSeparated;
+  const Vec3 p = c + 0.5 * (lo + hi) * u;
+  const Vec3 q = p.cwiseMax(-h).cwiseMin(h);
+  const double d = (p - q).norm();
+  if (d >= r) return PrimitiveAnswer::kSeparated;
+  double overlap = r - d;
+  Vec3 radial = (p - q) - (p - q).dot(u) * u;
+  const double radial_norm = radial.norm();
+  if (radial_norm > 1e-9 * r) {
+    radial /= radial_norm;
+  } else {
+    // The axis inside the box there: out along the smallest of the radial translations.
+    overlap = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = Vec3::Unit(i) - u[i] * u;
+      const double e_norm = e.norm();
+      if (e_norm < 1e-9) continue;
+      for (const double sign : {1.0, -1.0}) {
+        const Vec3 n = (sign / e_norm) * e;
+        const double o = CylinderOverlap(h, c, u, l, r, n);
+        if (o < overlap) overlap = o, radial = n;
+      }
+    }
+  }
+  const double depth = overlap * (hi - lo) / (2.0 * l);
+  out->normal = radial;
+  out->depth_m = depth;
+  out->point = p - r * radial + 0.5 * depth * radial;
+  out->exact = false;
   return PrimitiveAnswer::kContact;
 }
 
@@ -168,7 +343,8 @@ PrimitiveAnswer BoxCylinderDistance(const Vec3& h, const Vec3& c, const Vec3& u,
   *distance_m = s.distance_m - r;  // the capsule's: a lower bound, where undecided
   if (s.distance_m < r) {
     PrimitiveContact contact;
-    if (BoxCylinderContact(h, c, u, l, r, &contact) != PrimitiveAnswer::kContact) {
+    if (BoxCylinderContact(h, c, u, l, r, &contact) != PrimitiveAnswer::kContact ||
+        !contact.exact) {
       return PrimitiveAnswer::kUndecided;
     }
     *distance_m = -contact.depth_m;

@@ -1,10 +1,11 @@
-// Closed-form narrowphase for the primitive pairs a capture meets most: a finger's box against
-// the fixture's bar (a cylinder) and stem (a capsule), and the gripper's enclosure box against
-// the bar's axis (docs/contact.md, "Closed-form contacts"). Each answer is exact where it is
-// given; where a configuration is not one this code can prove exact it says so, and the caller
-// asks FCL (libccd's GJK/MPR), which it replaces otherwise.
+// Closed-form narrowphase for the primitive pairs a capture meets: a finger's box against the
+// fixture's bar (cylinder slices) and stem (a capsule), the gripper's enclosure box against the
+// bar's axis, the cage's sphere against boxes, cylinders and capsules, and the arm's round links
+// against each other (docs/contact.md, "Closed-form contacts"). Each answer says whether it is
+// the exact minimum translation; where a pair has no complete answer here it says kUndecided,
+// and the caller asks FCL (libccd's GJK/MPR).
 //
-// Everything is computed in the box's frame. A cylinder or capsule is its axis segment
+// Everything is computed in one shape's frame. A cylinder or capsule is its axis segment
 // c + t u, t ∈ [−l, l] (u unit, l half the length) and its radius r.
 #pragma once
 
@@ -35,19 +36,35 @@ struct PrimitiveContact {
   Vec3 point{Vec3::Zero()};
   Vec3 normal{Vec3::UnitX()};
   double depth_m{0.0};
+  bool exact{true};  // proven the minimum translation (else the smallest candidate's)
 };
 
-// Box [−h, h] against the cylinder (c, u, l, r). Decided here:
+// Box [−h, h] against the cylinder (c, u, l, r), answered in every configuration:
 // - separated when the axis is farther than r from the box (the cylinder lies in the capsule of
-//   the same axis and radius), or a box face's plane separates the two;
-// - a contact where the cylinder's deepest point y (its rim point or, with the axis parallel to
-//   a face, a point of its side) lies inside the box, nearer to the face it crossed than to any
-//   other face. Then the depth is exact: a translation shorter than y's distance to the box's
-//   boundary leaves y inside, and the translation along the normal by the depth separates them.
-// Everything else (edges and corners of the box against the side, a cap flat on a face, the
-// axis inside the box) is kUndecided.
+//   the same axis and radius), or a box face's plane, or one of the candidate directions below,
+//   separates the two;
+// - exact (out->exact) where the cylinder's deepest point y (its rim point or, with the axis
+//   parallel to a face, a point of its side) lies inside the box, nearer to the face it crossed
+//   than to any other face: a translation shorter than y's distance to the box's boundary leaves
+//   y inside, and the translation along the normal by the depth separates them; or where the
+//   closest point of the axis lies on the axis of the capsule the cylinder holds;
+// - else the smallest translation along the directions the penetration depth takes (the box's
+//   face normals, the axis, square to the axis towards the box's vertices and its edges, the
+//   line between the closest points in closed form; an edge of the box against the rim by a
+//   search over the circle of directions square to the edge): an upper bound on the depth, and
+//   the depth on every random pose of tests/sim/primitive_contact_test.cpp.
 PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    PrimitiveContact* out);
+
+// Box [−h, h] against a slice of a longer cylinder: the cylinder (c, u, l, r) whose ends at
+// t = −l (open_lo) or t = l (open_hi) continue into the next slice rather than end. An open end
+// pushes nothing along the axis: a slice with both ends open answers along directions square
+// to the axis only (the smallest of those candidates), with the depth scaled by the share of the
+// slice's length that the box's extent along the axis covers, so that a box sliding along a bar
+// of slices meets a force that grows with the length it covers, not one that jumps as its edge
+// crosses a slice's end (docs/contact.md). A slice with a closed end is BoxCylinderContact's.
+PrimitiveAnswer BoxBarSliceContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
+                                   bool open_lo, bool open_hi, PrimitiveContact* out);
 
 // Box [−h, h] against the capsule (c, u, l, r): exact in every configuration but the axis
 // meeting the box. A capsule is its axis grown by r, so the distance is the axis's less r and

@@ -168,6 +168,8 @@ struct FclShapes {
 // capsule), from 1 mm clear to 1 mm deep, the axis mostly along the pad's face as in a grasp.
 struct Stats {
   int total = 0, decided = 0, contacts = 0, fcl_agrees = 0;
+  int candidates = 0, candidate_minimal = 0, false_contacts = 0;
+  double worst_excess_m = 0.0, worst_false_depth_m = 0.0;
 };
 
 Stats CheckOnRandomPoses(bool capsule, std::uint64_t seed, int n) {
@@ -201,13 +203,31 @@ Stats CheckOnRandomPoses(bool capsule, std::uint64_t seed, int n) {
       EXPECT_LT(fcl_depth, 1e-6) << "FCL finds a contact where the closed form proves none, " << k;
       continue;
     }
+    // Moving along the normal by the depth frees the shapes, to round-off (the support
+    // functions say so), exact or not.
+    EXPECT_NEAR(Overlap(h, c, u, l, r, capsule, pc.normal), pc.depth_m, 1e-15) << k;
+    const double searched = SearchedDepth(h, c, u, l, r, capsule);
+    if (!pc.exact) {
+      // The smallest candidate: an upper bound on the depth, measured against the searched
+      // minimum where FCL finds the two touching; where FCL finds them apart, a direction the
+      // candidates missed parts them (a false contact).
+      ++st.candidates;
+      if (res.numContacts() == 0) {
+        ++st.false_contacts;
+        st.worst_false_depth_m = std::max(st.worst_false_depth_m, pc.depth_m);
+        continue;
+      }
+      const double excess = pc.depth_m - searched;
+      st.worst_excess_m = std::max(st.worst_excess_m, excess);
+      if (excess < 1e-9) ++st.candidate_minimal;
+      ++st.contacts;
+      continue;
+    }
     ++st.contacts;
     EXPECT_GT(res.numContacts(), 0u) << "FCL finds no contact at " << pc.depth_m << " m, " << k;
-    // The depth is the minimum translation: moving along the normal by it frees the shapes
-    // (the support functions say so to round-off), and no direction frees them sooner (an
-    // independent search over directions, which can only find more).
-    EXPECT_NEAR(Overlap(h, c, u, l, r, capsule, pc.normal), pc.depth_m, 1e-15) << k;
-    EXPECT_GE(SearchedDepth(h, c, u, l, r, capsule), pc.depth_m - 1e-12) << k;
+    // The exact depth is the minimum translation: no direction of an independent search frees
+    // them sooner (the search can only find more).
+    EXPECT_GE(searched, pc.depth_m - 1e-12) << k;
     // FCL's MPR gives the penetration along the direction its portal settles on, never less than
     // the minimum; on most poses it settles on the minimum's.
     EXPECT_LE(pc.depth_m, fcl_depth + 1e-6) << k;
@@ -220,12 +240,21 @@ TEST(PrimitiveContact, BoxCylinderIsTheMinimumTranslationAndFclAgrees) {
   const Stats s = CheckOnRandomPoses(false, 11, 3000);
   std::printf(
       "box-cylinder: %d poses, %d decided here, %d contacts, FCL's depth within 1e-6 m on "
-      "%d\n",
-      s.total, s.decided, s.contacts, s.fcl_agrees);
-  // Most of these poses are a face against the side or the rim, which is decided here; edges
-  // and corners against the side go to FCL.
-  EXPECT_GT(s.decided, s.total * 3 / 4);
-  EXPECT_GT(s.fcl_agrees, s.contacts * 9 / 10);
+      "%d; %d by the smallest candidate, %d of them the searched minimum, at most %.3g m above "
+      "it; %d false contacts, at most %.3g m deep\n",
+      s.total, s.decided, s.contacts, s.fcl_agrees, s.candidates, s.candidate_minimal,
+      s.worst_excess_m, s.false_contacts, s.worst_false_depth_m);
+  EXPECT_EQ(s.decided, s.total);  // complete: FCL is never asked
+  // Most of these poses are a face against the side or the rim, proven exact; edges and corners
+  // against the side take the smallest candidate.
+  EXPECT_GT(s.contacts - s.candidates, s.contacts / 2);
+  EXPECT_GT(s.fcl_agrees, (s.contacts - s.candidates) * 9 / 10);
+  // The candidates, the edge-against-rim family searched along its circle of directions, are
+  // the searched minimum on every one of these poses (measured: 360 of 360, at most 5e-18 m
+  // above it), and no pose the candidates call touching is apart.
+  EXPECT_EQ(s.candidate_minimal, s.candidates);
+  EXPECT_LT(s.worst_excess_m, 1e-12);
+  EXPECT_EQ(s.false_contacts, 0);
 }
 
 TEST(PrimitiveContact, BoxCapsuleIsTheMinimumTranslationAndFclAgrees) {
@@ -473,6 +502,82 @@ TEST(PrimitiveContact, SphereAgainstBoxCylinderAndCapsuleIsFclsAndTheMinimumTran
     EXPECT_GT(contacts, 300) << kind;
     EXPECT_GT(separated, 300) << kind;
   }
+}
+
+// A pad pressed flat on a bar of slices, slid along it: the slices' depths, each weighted by its
+// length, add up to the pad's depth times the length of bar it covers, whatever the pad's place
+// against the slices' ends, and every normal is square to the bar.
+TEST(PrimitiveContact, ABarOfSlicesPressesAsOneBarWhereverAPadLies) {
+  const Vec3 h(0.00625, 0.006, 0.035);  // a finger pad's box: 12.5 mm along the bar
+  const double r = 0.01, l = 0.00625;   // the bar's slices, each 12.5 mm long
+  const int slices = 8;
+  const double depth = 2e-3;
+  const Vec3 u = Vec3::UnitX();
+  double previous = -1.0;
+  for (int k = 0; k <= 400; ++k) {
+    // The pad's centre moves 25 mm along the bar in 0.0625 mm steps, over slice ends and
+    // beyond the bar's last slice.
+    const double slide = -0.0125 + 0.025 * k / 400.0;
+    double weighted = 0.0;  // Σ depth × slice length
+    for (int i = 0; i < slices; ++i) {
+      const double x = -0.05 + (i + 0.5) * 2 * l - slide;  // the slice's centre, pad frame
+      const Vec3 c(x, -(h.y() + r - depth), 0.0);
+      PrimitiveContact pc;
+      const PrimitiveAnswer a = BoxBarSliceContact(h, c, u, l, r, true, true, &pc);
+      if (a != PrimitiveAnswer::kContact) continue;
+      EXPECT_LT(std::abs(pc.normal.dot(u)), 1e-12) << k << " " << i;  // square to the bar
+      EXPECT_LT((pc.normal + Vec3::UnitY()).norm(), 1e-12) << k << " " << i;
+      weighted += pc.depth_m * 2 * l;
+    }
+    // The length of bar the pad covers: its 12.5 mm, less what lies past the bar's end (at
+    // +0.05 m in the bar's frame, the pad's centre at slide).
+    const double covered =
+        std::max(0.0, std::min(h.x(), 0.05 - slide) - std::max(-h.x(), -0.05 - slide));
+    EXPECT_NEAR(weighted, depth * covered, 1e-15) << k;
+    // No step of the force as the pad's edge crosses a slice's end: at most the change of the
+    // covered length, 0.0625 mm, times the depth.
+    if (previous >= 0.0) {
+      EXPECT_LE(std::abs(weighted - previous), depth * 0.0625e-3 + 1e-15) << k;
+    }
+    previous = weighted;
+  }
+}
+
+TEST(PrimitiveContact, AnOpenSliceNeverPushesAlongTheBarAndAClosedOneIsTheCylinder) {
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const Vec3 h(0.00625, 0.006, 0.035);
+  const double r = 0.01, l = 0.00625;
+  int contacts = 0, beyond = 0;
+  double beyond_depth = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec3 u = RandomUnit(rng);
+    const Vec3 c(0.02 * uni(rng), 0.02 * uni(rng), 0.04 * uni(rng));
+    PrimitiveContact open, closed, cylinder;
+    const PrimitiveAnswer a = BoxBarSliceContact(h, c, u, l, r, true, true, &open);
+    const PrimitiveAnswer b = BoxBarSliceContact(h, c, u, l, r, false, false, &closed);
+    EXPECT_EQ(b, BoxCylinderContact(h, c, u, l, r, &cylinder)) << k;
+    if (b == PrimitiveAnswer::kContact) {
+      EXPECT_EQ(closed.depth_m, cylinder.depth_m) << k;
+    }
+    if (a != PrimitiveAnswer::kContact) continue;
+    ++contacts;
+    EXPECT_LT(std::abs(open.normal.dot(u)), 1e-12) << k;
+    // No deeper than the box's overlap with the bar along the normal.
+    EXPECT_LE(open.depth_m, Overlap(h, c, u, l, r, false, open.normal) + 1e-15) << k;
+    // The slice answers for the box's reach along the whole bar's radius within its stretch of
+    // the axis: a box tilted across the bar whose penetrating corner lies over the next slice is
+    // counted here too (the slice's own cylinder is clear of it).
+    if (b != PrimitiveAnswer::kContact) {
+      ++beyond;
+      beyond_depth = std::max(beyond_depth, open.depth_m);
+    }
+  }
+  std::printf(
+      "open slice: %d contacts, %d of them where the slice's own cylinder is clear (at "
+      "most %.3g m deep)\n",
+      contacts, beyond, beyond_depth);
+  EXPECT_GT(contacts, 300);
 }
 
 }  // namespace
