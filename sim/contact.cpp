@@ -172,10 +172,28 @@ void ContactWorld::SetBodyPose(int body, const Vec3& p_W, const Quat& q_W) {
 
 void ContactWorld::SetBodyPose(int body, const Eigen::Isometry3d& X_W_body) {
   if (body < 0 || body >= static_cast<int>(by_body_.size())) return;
-  for (Shape* s : by_body_[body]) {
-    s->object->setTransform(X_W_body * s->X_body_shape);
-    s->object->computeAABB();  // the world box the broadphase tests
+  // Kept, and placed on the shapes when a query next needs them: a capture moves a dozen arm
+  // bodies every step, and most steps ask nothing of them (the arm far from the target).
+  if (pose_.size() < by_body_.size()) {
+    pose_.resize(by_body_.size(), Eigen::Isometry3d::Identity());
+    stale_.resize(by_body_.size(), 0);
   }
+  pose_[body] = X_W_body;
+  stale_[body] = 1;
+  any_stale_ = true;
+}
+
+void ContactWorld::PlaceShapes() const {
+  if (!any_stale_) return;
+  for (std::size_t body = 0; body < stale_.size(); ++body) {
+    if (!stale_[body]) continue;
+    stale_[body] = 0;
+    for (Shape* s : by_body_[body]) {
+      s->object->setTransform(pose_[body] * s->X_body_shape);
+      s->object->computeAABB();  // the world box the broadphase tests
+    }
+  }
+  any_stale_ = false;
 }
 
 PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, ContactPoint* contact,
@@ -251,6 +269,7 @@ PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, Conta
 }
 
 const std::vector<ContactPoint>& ContactWorld::Collide() {
+  PlaceShapes();
   contacts_.clear();
   // The narrowphase in a fixed order (lower shape index first): GJK/EPA are not exactly
   // symmetric, so the order must not depend on anything but the shapes.
@@ -337,6 +356,7 @@ fcl::DistanceResult<double> FclDistance(const fcl::CollisionObject<double>* a,
 
 double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const {
   if (!pa && !pb) return DistanceAtMost(body_a, body_b, std::numeric_limits<double>::infinity());
+  PlaceShapes();
   double best = std::numeric_limits<double>::infinity();
   const int bodies = static_cast<int>(by_body_.size());
   if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
@@ -355,6 +375,7 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
 }
 
 double ContactWorld::DistanceAtMost(int body_a, int body_b, double threshold_m) const {
+  PlaceShapes();
   double best = std::numeric_limits<double>::infinity();
   const int bodies = static_cast<int>(by_body_.size());
   if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;

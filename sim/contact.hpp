@@ -103,7 +103,7 @@ class ContactWorld {
   // fixture bolted to it). By default every body is its own group.
   void SetGroup(int body, int group);
 
-  // Moves every shape of `body` with the body's pose.
+  // Moves every shape of `body` with the body's pose (placed on the shapes by the next query).
   void SetBodyPose(int body, const Vec3& p_W, const Quat& q_W);
   void SetBodyPose(int body, const Eigen::Isometry3d& X_W_body);  // as given: no quaternion
 
@@ -150,6 +150,11 @@ class ContactWorld {
   std::vector<ContactPoint> contacts_;        // reserved: no allocation while a capture is held
   std::vector<std::pair<const Shape*, const Shape*>> pairs_;  // Collide's candidates
   void ListPairs();
+  // The poses SetBodyPose was given, placed on the bodies' shapes by the next query.
+  void PlaceShapes() const;
+  std::vector<Eigen::Isometry3d> pose_;
+  mutable std::vector<char> stale_;
+  mutable bool any_stale_{false};
   std::unique_ptr<Query> query_;
 };
 
