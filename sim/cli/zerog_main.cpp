@@ -36,6 +36,21 @@
 
 namespace {
 
+// A figure as the console shows it: six significant digits (summary.json keeps every digit).
+std::string Brief(const zerog::Json& v) {
+  if (v.is_number_float()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+    return buf;
+  }
+  if (v.is_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + Brief(v[i]);
+    return out + "]";
+  }
+  return v.dump();
+}
+
 void PrintHeadline(const zerog::Json& s, const std::string& out) {
   const bool both = s["mode"] == "both";
   std::printf("zerog: %s (%s) -> %s/%s\n", s["scene"].get<std::string>().c_str(),
@@ -46,7 +61,7 @@ void PrintHeadline(const zerog::Json& s, const std::string& out) {
   std::printf("  status %s | %.1f s simulated in %.2f s wall (%.0fx real time, %lld steps)\n",
               s["status"].get<std::string>().c_str(), sim, wall, wall > 0 ? sim / wall : 0.0,
               static_cast<long long>(s["steps"].get<std::int64_t>()));
-  // Every figure the scene produced (nulls are figures that do not apply).
+  // Every figure the scene produced (nulls are figures that do not apply), to six digits.
   for (const char* group : {"tracking", "thrust", "saturation", "cage", "envelope", "contact",
                             "capture", "passivity", "fidelity", "ideal"}) {
     if (!s.contains(group) || !s[group].is_object()) continue;
@@ -55,7 +70,7 @@ void PrintHeadline(const zerog::Json& s, const std::string& out) {
     for (const auto& [key, value] : s[group].items()) {
       if (value.is_null() || key.find("_each") != std::string::npos) continue;
       if (key == "reasons") continue;  // one line each, below
-      line += "  " + key + "=" + value.dump();
+      line += "  " + key + "=" + Brief(value);
     }
     if (!line.empty()) std::printf("  %s:%s\n", group, line.c_str());
   }
