@@ -81,11 +81,48 @@ std::optional<double> If(bool ok, double v) {
   return std::nullopt;
 }
 
+// How the two runs met their first contact: the emulated cage against the ideal body at the
+// first touch of either (the vehicle's tracking before contact), the ideal touch's peak, and
+// whether the first pushes (over CageContacts::kTouchWindow_s) point the same way.
+struct FirstTouch {
+  bool valid{false};
+  double pos_off_m{0.0}, vel_off_m_s{0.0};
+  double ideal_peak_N{0.0};
+  bool same_push{true};
+};
+
+FirstTouch CompareFirstTouch(const TrialBase& emulated, const TrialBase& ideal) {
+  FirstTouch o;
+  const auto& ee = emulated.contacts().episodes();
+  const auto& ei = ideal.contacts().episodes();
+  if (ee.empty() || ei.empty()) return o;
+  const double t = std::min(ee.front().start_s, ei.front().start_s);
+  // The last logged state at or before the touch, in each run (the logs share their times).
+  auto at = [t](const std::vector<CageSample>& log) -> const CageSample* {
+    const CageSample* last = nullptr;
+    for (const CageSample& s : log) {
+      if (s.t_s > t + 1e-9) break;
+      last = &s;
+    }
+    return last;
+  };
+  const CageSample* a = at(emulated.cage_log());
+  const CageSample* b = at(ideal.cage_log());
+  if (!a || !b) return o;
+  o.valid = true;
+  o.pos_off_m = (a->p_W - b->p_W).norm();
+  o.vel_off_m_s = (a->v_W - b->v_W).norm();
+  o.ideal_peak_N = ei.front().peak_N;
+  o.same_push = ee.front().touch_impulse_Ns.dot(ei.front().touch_impulse_Ns) >= 0.0;
+  return o;
+}
+
 // The comparison's part of the verdict: the emulated run against the ideal one, each figure
 // against its tolerance (fidelity.* of the scene). t_contact: the first contact of either run.
 std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
                                            const TrialSummary& emulated, const IdealSummary& ideal,
-                                           const SceneSpec& scene, double t_contact, double t_end) {
+                                           const SceneSpec& scene, const FirstTouch& touch,
+                                           double t_contact, double t_end) {
   const FidelitySpec& tol = scene.fidelity;
   std::vector<FidelityReason> out;
   auto check = [&](const char* key, const std::optional<double>& value, double limit,
@@ -96,6 +133,14 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
       out.push_back(
           {key, v, limit, unit, t, std::string(what) + " " + FormatExceeds(v, limit, unit)});
   };
+  // What the grasp met: where the emulated cage was when the pads first touched it. A gentle
+  // touch is decided by fractions of a millimetre and millimetres per second of it, which is the
+  // vehicle's tracking before contact, not the emulation of the contact.
+  const std::string met =
+      touch.valid ? "the emulated cage met the gripper " + FormatNumber(1e3 * touch.pos_off_m, 2) +
+                        " mm and " + FormatNumber(1e3 * touch.vel_off_m_s, 2) +
+                        " mm/s off the ideal body (the vehicle's tracking before contact)"
+                  : std::string();
   check("pre_contact_pos_err_rms_m", f.pre_contact_pos_err_rms_m, tol.max_pre_contact_pos_err_m,
         "m", t_contact, "cage off the ideal body before contact by");
   check("pre_contact_att_err_rms_deg", f.pre_contact_att_err_rms_deg,
@@ -106,8 +151,17 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
   check("post_contact_att_err_rms_deg", f.post_contact_att_err_rms_deg,
         tol.max_tracking_att_err_deg, "deg", t_end,
         "cage attitude off the ideal body after contact by");
+  if (touch.valid && !touch.same_push && !out.empty() &&
+      out.back().what == "post_contact_att_err_rms_deg") {
+    out.back().text += " — the other pad touched first: " + met +
+                       ", and the grip closed on the bar the other way round";
+  }
   check("peak_force_err_rel", f.peak_force_err_rel, tol.max_peak_force_err_rel, "", t_contact,
         "peak contact force off the ideal's by a fraction");
+  if (touch.valid && !out.empty() && out.back().what == "peak_force_err_rel") {
+    out.back().text +=
+        " — " + met + ", against an ideal peak of " + FormatNumber(touch.ideal_peak_N, 2) + " N";
+  }
   check("impulse_err_Ns", f.impulse_err_Ns, tol.max_impulse_err_Ns, "N s", t_end,
         "contact impulse off the ideal's by");
   check("restitution_err", f.restitution_err, tol.max_restitution_err, "", t_end,
@@ -298,7 +352,8 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   const bool emulated_any = trial.emulator().released();
   const std::vector<FidelityReason> compared =
       emulated_any ? CompareVerdict(f, trial.summary(), ideal.summary(), scene,
-                                    std::min(to, trial.time_s()), trial.time_s())
+                                    CompareFirstTouch(trial, ideal), std::min(to, trial.time_s()),
+                                    trial.time_s())
                    : std::vector<FidelityReason>();
   FidelityVerdict verdict = trial.verdict();
   for (const FidelityReason& x : compared) verdict.reasons.push_back(x);

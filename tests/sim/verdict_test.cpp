@@ -173,6 +173,33 @@ TEST(Verdict, ASpinUpTheServosCannotFollowNamesTheServos) {
             lag.get<double>());
 }
 
+// A grasp is decided at its first touch. Where the emulated cage met the gripper away from where
+// the ideal body met it, the reasons say by how much, measured from the two runs' cage logs: a
+// gentle touch's peak (capture_static seed 4: 0.13 N ideal), and a grip that closed the other
+// way round because the other pad touched first (capture_drift seed 4, the only one of the
+// twenty capture runs of seeds 1–5 whose first pushes point apart).
+TEST(Verdict, AGraspMissSaysWhereTheCageMetTheGripper) {
+  auto reason = [](const std::string& scene, const std::string& what) {
+    const RunResult r =
+        RunScene(LoadScene(test::ScenePath(scene + ".yaml"), {"seed=4"}), RunMode::kBoth);
+    for (const Json& x : r.summary["fidelity"]["reasons"]) {
+      if (x["what"] == what) return x["reason"].get<std::string>();
+    }
+    return std::string("(no " + what + " reason: ") + r.summary["fidelity"]["reasons"].dump() + ")";
+  };
+  const std::string peak = reason("capture_static", "peak_force_err_rel");
+  EXPECT_NE(peak.find("the emulated cage met the gripper"), std::string::npos) << peak;
+  EXPECT_NE(peak.find("against an ideal peak of"), std::string::npos) << peak;
+  const std::string turned = reason("capture_drift", "post_contact_att_err_rms_deg");
+  EXPECT_NE(turned.find("the other pad touched first"), std::string::npos) << turned;
+  // A miss where the first pushes agree says nothing of the sort (capture_tumble seed 1).
+  const RunResult same =
+      RunScene(LoadScene(test::ScenePath("capture_tumble.yaml")), RunMode::kBoth);
+  for (const Json& x : same.summary["fidelity"]["reasons"]) {
+    EXPECT_EQ(x["reason"].get<std::string>().find("the other pad"), std::string::npos) << x;
+  }
+}
+
 TEST(Feasibility, TargetsOutsideTheValidatedMassRangeAreFlaggedWithNumbers) {
   auto mass_note = [](const std::string& mass) {
     const SceneSpec s =
