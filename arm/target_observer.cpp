@@ -35,10 +35,47 @@ void TargetObserver::Sense(double t, const Vec3& p_W, const Mat3& R_WF) {
   while (!pending_.empty() && pending_.front().t_s + latency <= t + 1e-12) {
     window_.push_back(pending_.front());
     pending_.pop_front();
+    fit_due_ = true;
   }
   while (!window_.empty() && window_.front().t_s < window_.back().t_s - spec_.window_s) {
     window_.pop_front();
+    fit_due_ = true;
   }
+}
+
+void TargetObserver::Refit() const {
+  // Linear fits x(τ) = x̄ + ẋ (τ − τ̄) of position and of the rotation vector relative to the
+  // newest sample (small over the window).
+  const Sample& newest = window_.back();
+  const double n = static_cast<double>(window_.size());
+  Fit f;
+  std::vector<Vec3>& r = r_;
+  r.clear();
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    const Sample& s = window_[i];
+    const Eigen::AngleAxisd aa(s.q_WF * newest.q_WF.conjugate());
+    r.push_back(aa.angle() * aa.axis());
+    f.tm += s.t_s;
+    f.pm += s.p_W;
+    f.rm += r.back();
+  }
+  f.tm /= n;
+  f.pm /= n;
+  f.rm /= n;
+  double stt = 0.0;
+  Vec3 stp = Vec3::Zero(), str = Vec3::Zero();
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    const double dt = window_[i].t_s - f.tm;
+    stt += dt * dt;
+    stp += dt * (window_[i].p_W - f.pm);
+    str += dt * (r[i] - f.rm);
+  }
+  if (stt > 1e-12) {
+    f.v_W = stp / stt;
+    f.w_W = str / stt;
+  }
+  fit_ = f;
+  fit_due_ = false;
 }
 
 FixtureEstimate TargetObserver::Estimate(double t) const {
@@ -47,39 +84,13 @@ FixtureEstimate TargetObserver::Estimate(double t) const {
   const Sample& newest = window_.back();
   e.age_s = t - newest.t_s;
   e.valid = e.age_s <= spec_.lost_after_s;
-  // Linear fits x(τ) = x̄ + ẋ (τ − τ̄) of position and of the rotation vector relative to the
-  // newest sample (small over the window).
-  const double n = static_cast<double>(window_.size());
-  double tm = 0.0;
-  Vec3 pm = Vec3::Zero(), rm = Vec3::Zero();
-  std::vector<Vec3>& r = r_;
-  r.clear();
-  for (std::size_t i = 0; i < window_.size(); ++i) {
-    const Sample& s = window_[i];
-    const Eigen::AngleAxisd aa(s.q_WF * newest.q_WF.conjugate());
-    r.push_back(aa.angle() * aa.axis());
-    tm += s.t_s;
-    pm += s.p_W;
-    rm += r.back();
-  }
-  tm /= n;
-  pm /= n;
-  rm /= n;
-  double stt = 0.0;
-  Vec3 stp = Vec3::Zero(), str = Vec3::Zero();
-  for (std::size_t i = 0; i < window_.size(); ++i) {
-    const double dt = window_[i].t_s - tm;
-    stt += dt * dt;
-    stp += dt * (window_[i].p_W - pm);
-    str += dt * (r[i] - rm);
-  }
-  if (stt > 1e-12) {
-    e.v_W = stp / stt;
-    e.w_W = str / stt;
-  }
-  const double ahead = t - tm;
-  e.p_W = pm + e.v_W * ahead;
-  const Vec3 rot = rm + e.w_W * ahead;
+  if (fit_due_) Refit();
+  const Fit& f = fit_;
+  e.v_W = f.v_W;
+  e.w_W = f.w_W;
+  const double ahead = t - f.tm;
+  e.p_W = f.pm + e.v_W * ahead;
+  const Vec3 rot = f.rm + e.w_W * ahead;
   const Quat dq =
       rot.norm() > 0.0 ? Quat(Eigen::AngleAxisd(rot.norm(), rot.normalized())) : Quat::Identity();
   e.R_WF = (dq * newest.q_WF).normalized().toRotationMatrix();

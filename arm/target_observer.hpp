@@ -47,6 +47,15 @@ class TargetObserver {
   RingBuffer<Sample> pending_;   // taken, not yet delivered (latency)
   RingBuffer<Sample> window_;    // delivered, within window_s of the newest
   mutable std::vector<Vec3> r_;  // Estimate's rotation vectors, one per window sample
+  // The window's fit, made once per change of the window (samples arrive at rate_hz, estimates
+  // are asked at the arm's control rate): mean time, position and rotation vector, and rates.
+  struct Fit {
+    double tm{0.0};
+    Vec3 pm{Vec3::Zero()}, rm{Vec3::Zero()}, v_W{Vec3::Zero()}, w_W{Vec3::Zero()};
+  };
+  mutable Fit fit_;
+  mutable bool fit_due_{true};
+  void Refit() const;
 };
 
 }  // namespace zerog
