@@ -48,7 +48,11 @@ int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
   shape->index = static_cast<int>(shapes_.size());
   shape->object->setUserData(shape.get());
   shape->object->computeAABB();
-  if (body >= static_cast<int>(by_body_.size())) by_body_.resize(body + 1);
+  if (body >= static_cast<int>(by_body_.size())) {
+    by_body_.resize(body + 1);
+    pose_.resize(body + 1, Eigen::Isometry3d::Identity());  // here, not in the step
+    stale_.resize(body + 1, 0);
+  }
   by_body_[body].push_back(shape.get());
   shapes_.push_back(std::move(shape));
   ListPairs();
@@ -174,10 +178,6 @@ void ContactWorld::SetBodyPose(int body, const Eigen::Isometry3d& X_W_body) {
   if (body < 0 || body >= static_cast<int>(by_body_.size())) return;
   // Kept, and placed on the shapes when a query next needs them: a capture moves a dozen arm
   // bodies every step, and most steps ask nothing of them (the arm far from the target).
-  if (pose_.size() < by_body_.size()) {
-    pose_.resize(by_body_.size(), Eigen::Isometry3d::Identity());
-    stale_.resize(by_body_.size(), 0);
-  }
   pose_[body] = X_W_body;
   stale_[body] = 1;
   any_stale_ = true;
