@@ -55,7 +55,8 @@ add_library(zerog_render
   render/gl_context.cpp
   render/mesh.cpp
   render/render_run.cpp
-  render/renderer.cpp)
+  render/renderer.cpp
+  render/shaders.cpp)
 add_library(zerog::render ALIAS zerog_render)
 target_link_libraries(zerog_render PUBLIC zerog::sim PRIVATE PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS})
 zerog_warnings(zerog_render)
