@@ -32,6 +32,15 @@ std::string WhereDotted(const YAML::Node& root, const std::string& dotted,
   return source.file + ":" + std::to_string(n.Mark().line + 1);
 }
 
+// A path a scene names, as the program reads it: relative to the folder of the file that names
+// it, made absolute; normalised; empty stays empty (no file).
+std::string Anchored(const std::string& p, const std::filesystem::path& dir) {
+  if (p.empty()) return p;
+  std::filesystem::path path(p);
+  if (path.is_relative()) path = std::filesystem::absolute(dir / path);
+  return path.lexically_normal().string();
+}
+
 // The arm's URDF must load, and the initial joints must fit it: checked at load time so that
 // a bad arm is a scene error, not a failure in the middle of a batch.
 void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source,
@@ -40,10 +49,8 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
   if (!arm.enabled) return;
   std::string xml = ShippedArmUrdf();
   if (!arm.urdf.empty()) {
-    std::filesystem::path p(arm.urdf);
-    if (p.is_relative()) p = std::filesystem::absolute(scene_dir / p);
-    arm.urdf = p.lexically_normal().string();
-    const std::string kind = p.extension().string();
+    arm.urdf = Anchored(arm.urdf, scene_dir);
+    const std::string kind = std::filesystem::path(arm.urdf).extension().string();
     if (kind == ".xacro") {
       throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
                        "' is a xacro macro file: expand it first (xacro FILE > arm.urdf) and "
@@ -53,11 +60,7 @@ void CheckArm(const YAML::Node& root, SceneSpec& scene, const YamlSource& source
       throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
                        "' is not a URDF file (it ends in .urdf or .xml)");
     }
-    for (std::string& d : arm.package_path) {
-      std::filesystem::path dir(d);
-      if (!d.empty() && dir.is_relative()) dir = std::filesystem::absolute(scene_dir / dir);
-      if (!d.empty()) d = dir.lexically_normal().string();
-    }
+    for (std::string& d : arm.package_path) d = Anchored(d, scene_dir);
     std::string why;
     if (!ReadTextFile(arm.urdf, &xml, &why)) {
       throw SceneError(WhereDotted(root, "arm.urdf", source) + ": arm.urdf: '" + arm.urdf +
@@ -197,17 +200,11 @@ SceneSpec LoadSceneText(const std::string& yaml, const std::string& name,
 void AnchorPaths(YAML::Node root, const std::filesystem::path& dir) {
   if (!root.IsMap() || !root["arm"] || !root["arm"].IsMap()) return;
   YAML::Node arm = root["arm"];
-  const auto anchored = [&](const std::string& p) {
-    const std::filesystem::path path(p);
-    return p.empty() || path.is_absolute()
-               ? p
-               : std::filesystem::absolute(dir / path).lexically_normal().string();
-  };
-  if (arm["urdf"] && arm["urdf"].IsScalar()) arm["urdf"] = anchored(arm["urdf"].Scalar());
+  if (arm["urdf"] && arm["urdf"].IsScalar()) arm["urdf"] = Anchored(arm["urdf"].Scalar(), dir);
   if (arm["package_path"] && arm["package_path"].IsSequence()) {
     for (std::size_t i = 0; i < arm["package_path"].size(); ++i) {
       YAML::Node entry = arm["package_path"][i];
-      if (entry.IsScalar()) arm["package_path"][i] = anchored(entry.Scalar());
+      if (entry.IsScalar()) arm["package_path"][i] = Anchored(entry.Scalar(), dir);
     }
   }
 }
