@@ -57,12 +57,14 @@ PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, 
                                    PrimitiveContact* out);
 
 // Box [−h, h] against a slice of a longer cylinder: the cylinder (c, u, l, r) whose ends at
-// t = −l (open_lo) or t = l (open_hi) continue into the next slice rather than end. An open end
-// pushes nothing along the axis: a slice with both ends open answers along directions square
-// to the axis only (the smallest of those candidates), with the depth scaled by the share of the
-// slice's length that the box's extent along the axis covers, so that a box sliding along a bar
-// of slices meets a force that grows with the length it covers, not one that jumps as its edge
-// crosses a slice's end (docs/contact.md). A slice with a closed end is BoxCylinderContact's.
+// t = −l (open_lo) or t = l (open_hi) continue into the next slice rather than end. A slice with
+// both ends open is answered as part of one bar, a Winkler foundation of slices: the normal square
+// to the axis (an open end pushes nothing along it), the depth the bar's overlap with the box at
+// the middle of the stretch of the slice that the box's extent along the axis covers (r less the
+// box's distance from that axis point), times that stretch's share of the slice's length. A box
+// sliding along a bar of slices then meets a force that grows with the length it covers, not one
+// that jumps as its edge crosses a slice's end (docs/contact.md). Not a minimum translation
+// (out->exact false). A slice with a closed end is BoxCylinderContact's.
 PrimitiveAnswer BoxBarSliceContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    bool open_lo, bool open_hi, PrimitiveContact* out);
 
