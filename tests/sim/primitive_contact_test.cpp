@@ -578,6 +578,9 @@ TEST(PrimitiveContact, AnOpenSliceNeverPushesAlongTheBarAndAClosedOneIsTheCylind
       "most %.3g m deep)\n",
       contacts, beyond, beyond_depth);
   EXPECT_GT(contacts, 300);
+  // Measured: 24 of 1,769, at most 2.2 mm (a box 70 mm long tilted across the bar).
+  EXPECT_LE(beyond, contacts / 40);
+  EXPECT_LT(beyond_depth, 3e-3);
 }
 
 }  // namespace
