@@ -74,6 +74,18 @@ SegmentBoxClosest ClosestSegmentBox(const Vec3& h, const Vec3& c, const Vec3& u,
 
 namespace {
 
+// A cylinder's reach across a plane of normal e_i from its axis: r √(1 − u_i²).
+auto CylinderAcross(double r) {
+  return [r](double ui) { return r * std::sqrt(std::max(0.0, 1.0 - ui * ui)); };
+}
+
+// The stretch [lo, hi] of the axis t ∈ [−l, l] that the box's extent along the axis covers (the
+// overlap of the two along it; empty where lo > hi).
+std::pair<double, double> CoveredStretch(const Vec3& h, const Vec3& c, const Vec3& u, double l) {
+  const double t_box = -c.dot(u), reach = h.dot(u.cwiseAbs());
+  return {std::max(-l, t_box - reach), std::min(l, t_box + reach)};
+}
+
 // A box face's plane that parts the box from the shape around the axis (c, u, l) whose extent
 // across the plane at a point of the axis is `across(u_i)`: the cheap test first.
 template <class Across>
@@ -176,8 +188,7 @@ PrimitiveAnswer SmallestCandidate(const Vec3& h, const Vec3& c, const Vec3& u, d
   const double t_end = (un > 0.0 ? -l : l);
   // Along a line of the side: the middle of the stretch of the axis that the box's extent along
   // it covers (the overlap of the two along the axis).
-  const double t_box = -c.dot(u), reach = h.dot(u.cwiseAbs());
-  const double lo = std::max(-l, t_box - reach), hi = std::min(l, t_box + reach);
+  const auto [lo, hi] = CoveredStretch(h, c, u, l);
   const double t_mid = lo <= hi ? 0.5 * (lo + hi) : s.t;
   const Vec3 end = c + (t_mid + along * (t_end - t_mid)) * u;
   const Vec3 w = n - un * u;
@@ -204,9 +215,7 @@ PrimitiveAnswer ProvenBoxCylinder(const Vec3& h, const Vec3& c, const Vec3& u, d
 
 PrimitiveAnswer BoxCylinderContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    PrimitiveContact* out) {
-  // The cylinder's reach across a plane of normal e_i from its axis: r √(1 − u_i²).
-  if (FacePlaneParts(h, c, u, l,
-                     [r](double ui) { return r * std::sqrt(std::max(0.0, 1.0 - ui * ui)); })) {
+  if (FacePlaneParts(h, c, u, l, CylinderAcross(r))) {
     return PrimitiveAnswer::kSeparated;
   }
   const SegmentBoxClosest s = ClosestSegmentBox(h, c, u, l);
@@ -281,15 +290,13 @@ PrimitiveAnswer ProvenBoxCylinder(const Vec3& h, const Vec3& c, const Vec3& u, d
 PrimitiveAnswer BoxBarSliceContact(const Vec3& h, const Vec3& c, const Vec3& u, double l, double r,
                                    bool open_lo, bool open_hi, PrimitiveContact* out) {
   if (!open_lo || !open_hi) return BoxCylinderContact(h, c, u, l, r, out);
-  if (FacePlaneParts(h, c, u, l,
-                     [r](double ui) { return r * std::sqrt(std::max(0.0, 1.0 - ui * ui)); })) {
+  if (FacePlaneParts(h, c, u, l, CylinderAcross(r))) {
     return PrimitiveAnswer::kSeparated;
   }
   // The stretch of the slice's axis that the box's extent along the bar covers, and the bar's
   // radial overlap with the box at its middle: the box's distance from that point of the axis,
   // square to the axis (a pad along the bar, pressed by d, overlaps it by r − d there).
-  const double t_box = -c.dot(u), reach = h.dot(u.cwiseAbs());
-  const double lo = std::max(-l, t_box - reach), hi = std::min(l, t_box + reach);
+  const auto [lo, hi] = CoveredStretch(h, c, u, l);
   if (hi <= lo) return PrimitiveAnswer::kSeparated;
   const Vec3 p = c + 0.5 * (lo + hi) * u;
   const Vec3 q = p.cwiseMax(-h).cwiseMin(h);

@@ -82,12 +82,11 @@ std::optional<double> If(bool ok, double v) {
 }
 
 // How the two runs met their first contact: the emulated cage against the ideal body at the
-// first touch of either (the vehicle's tracking before contact), the ideal touch's peak, and
-// whether the first pushes (over CageContacts::kTouchWindow_s) point the same way.
+// first touch of either (the vehicle's tracking before contact), and whether the first pushes
+// (over CageContacts::kTouchWindow_s) point the same way.
 struct FirstTouch {
   bool valid{false};
   double pos_off_m{0.0}, vel_off_m_s{0.0};
-  double ideal_peak_N{0.0};
   bool same_push{true};
 };
 
@@ -112,7 +111,6 @@ FirstTouch CompareFirstTouch(const TrialBase& emulated, const TrialBase& ideal) 
   o.valid = true;
   o.pos_off_m = (a->p_W - b->p_W).norm();
   o.vel_off_m_s = (a->v_W - b->v_W).norm();
-  o.ideal_peak_N = ei.front().peak_N;
   o.same_push = ee.front().touch_impulse_Ns.dot(ei.front().touch_impulse_Ns) >= 0.0;
   return o;
 }
@@ -158,9 +156,10 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
   }
   check("peak_force_err_rel", f.peak_force_err_rel, tol.max_peak_force_err_rel, "", t_contact,
         "peak contact force off the ideal's by a fraction");
-  if (touch.valid && !out.empty() && out.back().what == "peak_force_err_rel") {
+  if (touch.valid && f.peak_force_ideal_N && !out.empty() &&
+      out.back().what == "peak_force_err_rel") {
     out.back().text +=
-        " — " + met + ", against an ideal peak of " + FormatNumber(touch.ideal_peak_N, 2) + " N";
+        " — " + met + ", against an ideal peak of " + FormatNumber(*f.peak_force_ideal_N, 2) + " N";
   }
   check("impulse_err_Ns", f.impulse_err_Ns, tol.max_impulse_err_Ns, "N s", t_end,
         "contact impulse off the ideal's by");

@@ -1,5 +1,7 @@
 #include "sim/render/shaders.hpp"
 
+#include <array>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -7,7 +9,7 @@ namespace zerog::render {
 
 namespace {
 
-const char* kMeshVs = R"(#version 330 core
+constexpr const char* kMeshVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 uniform mat4 u_view_proj;
@@ -25,7 +27,7 @@ void main() {
 
 // Key light from above and behind the default view, a weaker fill from the other side, sky and
 // ground ambient by the normal's z, Blinn-Phong highlights. Both faces are lit (open ducts).
-const char* kMeshFs = R"(#version 330 core
+constexpr const char* kMeshFs = R"(#version 330 core
 in vec3 v_pos;
 in vec3 v_normal;
 uniform vec4 u_color;
@@ -47,14 +49,14 @@ void main() {
 }
 )";
 
-const char* kShadowFs = R"(#version 330 core
+constexpr const char* kShadowFs = R"(#version 330 core
 out vec4 o_color;
 void main() { o_color = vec4(0.0, 0.0, 0.0, 0.32); }
 )";
 
 // The floor: a light grey square with lines every 0.5 m (heavier every 1 m), anti-aliased by
 // their screen-space width, fading into the background with distance.
-const char* kFloorFs = R"(#version 330 core
+constexpr const char* kFloorFs = R"(#version 330 core
 in vec3 v_pos;
 in vec3 v_normal;
 uniform vec3 u_eye;
@@ -76,19 +78,19 @@ void main() {
 }
 )";
 
-const char* kLineVs = R"(#version 330 core
+constexpr const char* kLineVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 uniform mat4 u_view_proj;
 void main() { gl_Position = u_view_proj * vec4(a_pos, 1.0); }
 )";
-const char* kLineFs = R"(#version 330 core
+constexpr const char* kLineFs = R"(#version 330 core
 uniform vec4 u_color;
 out vec4 o_color;
 void main() { o_color = u_color; }
 )";
 
 // 2-D layer: x, y in pixels (top-left origin), u, v in the glyph atlas; u_solid draws panels.
-const char* kHudVs = R"(#version 330 core
+constexpr const char* kHudVs = R"(#version 330 core
 layout(location = 0) in vec4 a_xyuv;
 uniform vec2 u_size;
 out vec2 v_uv;
@@ -97,7 +99,7 @@ void main() {
   gl_Position = vec4(2.0 * a_xyuv.x / u_size.x - 1.0, 1.0 - 2.0 * a_xyuv.y / u_size.y, 0.0, 1.0);
 }
 )";
-const char* kHudFs = R"(#version 330 core
+constexpr const char* kHudFs = R"(#version 330 core
 in vec2 v_uv;
 uniform sampler2D u_atlas;
 uniform vec4 u_color;
@@ -155,24 +157,17 @@ void Link(const Gl& gl, GlProgram& p, const char* vs, const char* fs) {
 }  // namespace
 
 GlProgram MakeProgram(const Gl& gl, Program which) {
+  // Vertex and fragment source of each Program, in the enum's order.
+  static constexpr std::array<std::array<const char*, 2>, 5> kSources = {{
+      {kMeshVs, kMeshFs},
+      {kMeshVs, kShadowFs},
+      {kMeshVs, kFloorFs},
+      {kLineVs, kLineFs},
+      {kHudVs, kHudFs},
+  }};
+  const auto& [vs, fs] = kSources[static_cast<std::size_t>(which)];
   GlProgram p;
-  switch (which) {
-    case Program::kMesh:
-      Link(gl, p, kMeshVs, kMeshFs);
-      break;
-    case Program::kShadow:
-      Link(gl, p, kMeshVs, kShadowFs);
-      break;
-    case Program::kFloor:
-      Link(gl, p, kMeshVs, kFloorFs);
-      break;
-    case Program::kLine:
-      Link(gl, p, kLineVs, kLineFs);
-      break;
-    case Program::kHud:
-      Link(gl, p, kHudVs, kHudFs);
-      break;
-  }
+  Link(gl, p, vs, fs);
   return p;
 }
 
