@@ -60,6 +60,8 @@ class FreeBody {
   void ApplyImpulse(const Vec3& linear_Ns_W, const Vec3& angular_Nms_W);
 
   const FreeBodyState& state() const { return x_; }
+  // Puts the body in state `x` (a twin that follows another body's path).
+  void set_state(const FreeBodyState& x) { x_ = x; }
   Vec3 a_W() const { return last_force_W_ / mass_kg_; }  // acceleration over the last step
   Vec3 w_W() const { return x_.q_WC * x_.w_C; }
   Vec3 AngularMomentum_W() const { return x_.q_WC * (J_.asDiagonal() * x_.w_C); }

@@ -17,6 +17,7 @@ add_library(zerog_sim
   batch/batch_results.cpp
   batch/trial_pool.cpp
   cage_contacts.cpp
+  cage_shadow.cpp
   contact.cpp
   primitive_contact.cpp
   divergence_guard.cpp

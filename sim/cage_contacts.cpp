@@ -154,14 +154,13 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
 void CageContacts::Account(double t, double dt, std::vector<ContactRecord>& events) {
   const char* with = actors_->has_probe() ? "probe" : "arm";
   if (in_contact_ && !was_in_contact_) {
-    episodes_.push_back({t - dt, -1.0, 0.0, Vec3::Zero(), Vec3::Zero()});
+    episodes_.push_back({t - dt, -1.0, 0.0, Vec3::Zero()});
     events.push_back(ContactEvent{t - dt, ContactEventType::kStart, with, 0.0, 0.0, 0.0});
   }
   if (in_contact_) {
     Episode& e = episodes_.back();
     e.peak_N = std::max(e.peak_N, force_W_.norm());
     e.impulse_Ns += force_W_ * dt;
-    if (t - dt - e.start_s < kTouchWindow_s - 0.5 * dt) e.touch_impulse_Ns += force_W_ * dt;
   }
   if (!in_contact_ && was_in_contact_) {
     Episode& e = episodes_.back();

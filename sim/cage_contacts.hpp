@@ -105,9 +105,7 @@ class CageContacts {
     double start_s{0.0}, end_s{-1.0};
     double peak_N{0.0};
     Vec3 impulse_Ns{Vec3::Zero()};
-    Vec3 touch_impulse_Ns{Vec3::Zero()};  // over its first kTouchWindow_s: which way it pushed
   };
-  static constexpr double kTouchWindow_s = 0.01;
   const std::vector<Episode>& episodes() const { return episodes_; }
   // contact.* of the summary (nulls where no contact happened), without the energy figures.
   ContactSummary Summary() const;

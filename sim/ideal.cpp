@@ -59,6 +59,12 @@ bool IdealTrial::Step() {
     T0_J_ = KineticEnergy_J();
     Record(ReleaseEvent{time_s()});
   }
+  if (following()) {
+    // The contact twin: where the emulated cage was at the start of this step. From the last
+    // sample (the first touch's step) on, the body answers with its own mass and inertia.
+    const CageShadowSample& c = path_[static_cast<std::size_t>(step_)];
+    body_.set_state({c.p_W, c.v_W, c.q_WC, c.q_WC.conjugate() * c.w_W});
+  }
   {
     // The arm runs on the same clock as in the emulated trial; before the release the body
     // waits at its initial pose and contact does not move it.
@@ -110,7 +116,7 @@ bool IdealTrial::Step() {
     Log();
     return false;
   }
-  if (released_ && contacts_.episodes().empty()) {
+  if (released_ && contacts_.episodes().empty() && !following()) {
     const double h = H0_W_.norm();
     if (h > 0) max_h_drift_ = std::max(max_h_drift_, (AngularMomentum_W() - H0_W_).norm() / h);
     if (T0_J_ > 0) max_t_drift_ = std::max(max_t_drift_, std::abs(KineticEnergy_J() / T0_J_ - 1));

@@ -15,10 +15,12 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "robot/free_body.hpp"
 #include "sim/cage_contacts.hpp"
+#include "sim/cage_shadow.hpp"
 #include "sim/run_writer.hpp"
 #include "sim/scene/scene.hpp"
 #include "sim/trial_base.hpp"
@@ -33,6 +35,11 @@ class IdealTrial : public TrialBase {
 
   // RK4 sub-steps of the torque-free motion per physics step (measured in sim/ideal.cpp).
   static constexpr int kSubsteps = 4;
+
+  // The contact twin (sim/cage_shadow.hpp): the body moves along `path`, one state a step from
+  // step 0, and is free from its last state on (before Run; the path outlives the trial).
+  void Follow(std::span<const CageShadowSample> path) { path_ = path; }
+  bool following() const { return step_ < static_cast<std::int64_t>(path_.size()); }
 
   bool Step() override;
   Json Run() override;
@@ -52,8 +59,9 @@ class IdealTrial : public TrialBase {
 
   double release_s_{0.0};
   bool released_{false};
-  double energy_J_{0.0};  // work of the contact on the body
-  FreeBody body_;         // at rest at the initial pose until the release
+  double energy_J_{0.0};                    // work of the contact on the body
+  FreeBody body_;                           // at rest at the initial pose until the release
+  std::span<const CageShadowSample> path_;  // the contact twin's path to the first touch
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};

@@ -136,8 +136,10 @@ void Trial::StepActorsAndContact(double t, const DroneState& s, const RingFrames
   const EnvelopeViolation* active = emulator_.active_violation();
   actors.SetEnvelope(active == nullptr,
                      active ? std::string_view(active->what) : std::string_view());
+  if (shadow_ != nullptr) shadow_->Push({s.p_W, q_WC, s.v_W, f.w_cage_W});
   actors.Step(t, dt_s_, contacts_.X_WF(s.p_W, q_WC));
   contacts_.Compute(s.p_W, q_WC, s.v_W, f.w_cage_W, [this, &s] { return drone_->CageMobility(s); });
+  if (shadow_ != nullptr && contacts_.in_contact()) shadow_->Close(true);
   applied_force_W_ = contacts_.force_W();
   applied_torque_W_ = contacts_.torque_W();
 }
@@ -463,6 +465,7 @@ void Trial::FinalStatus() {
 Json Trial::Run() {
   while (Step()) {
   }
+  if (shadow_ != nullptr) shadow_->Close(false);
   // Close what is still open at the end.
   metrics_.Close(time_s(), drone_->State(), refs_);
   FinalStatus();

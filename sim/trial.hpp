@@ -32,6 +32,7 @@
 #include "robot/sensors.hpp"
 #include "robot/servo.hpp"
 #include "robot/zero_g_emulator.hpp"
+#include "sim/cage_shadow.hpp"
 #include "sim/fault_injector.hpp"
 #include "sim/feasibility.hpp"
 #include "sim/script_runner.hpp"
@@ -72,6 +73,9 @@ class Trial : public TrialBase {
   const FidelityVerdict& verdict() const { return verdict_; }
   const FreeBody* virtual_body() const override { return emulator_.virtual_body(); }
   const std::array<double, 4>& omega_rad_s() const { return omega_; }
+  // Hands the cage's state of every step to `shadow` until the first contact (before Run;
+  // --mode both's contact twin follows it). Closed at the first contact or at the end.
+  void ShadowInto(CageShadow* shadow) { shadow_ = shadow; }
 
  private:
   bool emulating() const { return refs_.mode == FlightMode::kEmulate && emulator_.released(); }
@@ -131,6 +135,7 @@ class Trial : public TrialBase {
   double omega_decay_;  // the rotor speeds' decay over one step, exp(−dt / T_m)
   std::array<double, 2> servo_torque_{};
   Vec3 applied_force_W_{Vec3::Zero()}, applied_torque_W_{Vec3::Zero()};
+  CageShadow* shadow_{nullptr};
   Vec3 prev_v_W_{Vec3::Zero()};
   std::optional<double> contact_rate_lag_max_rad_s_;  // cage.contact_rate_lag_max_deg_s
   Quat prev_q_log_{Quat::Identity()};

@@ -53,6 +53,7 @@ class TrialBase {
   const TrialStatus& outcome() const { return status_; }
   std::string status() const { return status_.Text(); }
   bool diverged() const { return status_.outcome == Outcome::kDiverged; }
+  std::int64_t total_steps() const { return total_steps_; }
   const std::vector<CageSample>& cage_log() const { return cage_log_; }
   const CageContacts& contacts() const { return contacts_; }
   const Actors& actors() const { return contacts_.actors(); }

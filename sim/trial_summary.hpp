@@ -201,6 +201,33 @@ void Visit(A& a, IdealSummary& s) {
 
 // fidelity.* of --mode both: the emulated run against the ideal one (sim/run.cpp; null where a
 // figure has no data), the capture's figures with an arm, and the verdict of both.
+// The contact's figures against the free reference, the ideal body that followed nobody: what
+// it says of the contact includes the vehicle's tracking before it, which the contact twin's
+// figures leave out (sim/cage_shadow.hpp). Kept so that both can be read.
+struct FreeReferenceContact {
+  std::optional<double> post_contact_pos_err_rms_m, post_contact_att_err_rms_deg;
+  std::optional<double> peak_force_ideal_N, peak_force_err_rel;
+  std::optional<double> impulse_ideal_Ns, impulse_err_Ns;
+  std::optional<double> delta_v_ideal_m_s, delta_v_err_rel;
+  std::optional<double> delta_w_ideal_deg_s, delta_w_err_rel;
+  std::optional<double> restitution_err;
+};
+
+template <class A>
+void Visit(A& a, FreeReferenceContact& f) {
+  a.Field("post_contact_pos_err_rms_m", f.post_contact_pos_err_rms_m);
+  a.Field("post_contact_att_err_rms_deg", f.post_contact_att_err_rms_deg);
+  a.Field("peak_force_ideal_N", f.peak_force_ideal_N);
+  a.Field("peak_force_err_rel", f.peak_force_err_rel);
+  a.Field("impulse_ideal_Ns", f.impulse_ideal_Ns);
+  a.Field("impulse_err_Ns", f.impulse_err_Ns);
+  a.Field("delta_v_ideal_m_s", f.delta_v_ideal_m_s);
+  a.Field("delta_v_err_rel", f.delta_v_err_rel);
+  a.Field("delta_w_ideal_deg_s", f.delta_w_ideal_deg_s);
+  a.Field("delta_w_err_rel", f.delta_w_err_rel);
+  a.Field("restitution_err", f.restitution_err);
+}
+
 struct ComparisonFidelity {
   std::array<double, 2> window_s{0.0, 0.0};  // before contact: from the release to the first
   int samples{0};
@@ -222,7 +249,12 @@ struct ComparisonFidelity {
   std::optional<double> trajectory_pos_err_max_m, trajectory_att_err_max_deg;
   std::optional<double> peak_force_emulated_N, peak_force_ideal_N;
   std::optional<bool> outcomes_agree;
-  std::optional<bool> faithful;  // null when nothing was emulated
+  // The contact's figures (Δv to peak force) are the contact twin's, an ideal body free from
+  // the emulated cage's state at its first touch, this instant on; null where nothing touched,
+  // and then there are none.
+  std::optional<double> contact_twin_from_s;
+  std::optional<FreeReferenceContact> free_reference;  // the same figures, free reference
+  std::optional<bool> faithful;                        // null when nothing was emulated
   std::vector<FidelityReason> reasons;
 };
 
@@ -270,6 +302,8 @@ void Visit(A& a, ComparisonFidelity& f) {
   a.Field("contacts_ideal", f.contacts_ideal);
   if (f.arm) VisitCapture(a, f);
   a.Field("outcomes_agree", f.outcomes_agree);
+  a.Field("contact_twin_from_s", f.contact_twin_from_s);
+  a.Section("free_reference", f.free_reference);
   a.Field("faithful", f.faithful);
   a.List("reasons", f.reasons);
 }
@@ -282,6 +316,7 @@ struct BothSummary {
   std::vector<FaultSummary> faults;  // faults act on the emulated trial only
   TrialSummary emulated;
   IdealSummary ideal;
+  std::optional<IdealSummary> contact_twin;  // where the emulated cage was touched
 };
 
 template <class A>
@@ -292,6 +327,7 @@ void Visit(A& a, BothSummary& s) {
   a.List("faults", s.faults);
   a.Section("emulated", s.emulated);
   a.Section("ideal", s.ideal);
+  a.Section("contact_twin", s.contact_twin);
 }
 
 // The summary of a run in any mode.

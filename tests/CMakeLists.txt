@@ -39,6 +39,7 @@ zerog_test_executable(sim_tests
   sim/batch/batch_test.cpp
   sim/batch/reliability_test.cpp
   sim/capture_test.cpp
+  sim/cage_shadow_test.cpp
   sim/contact_test.cpp
   sim/primitive_contact_test.cpp
   sim/determinism_test.cpp

@@ -53,10 +53,12 @@ std::string Brief(const zerog::Json& v) {
 
 void PrintHeadline(const zerog::Json& s, const std::string& out) {
   const bool both = s["mode"] == "both";
+  const bool twin = both && s.contains("contact_twin") && !s["contact_twin"].is_null();
   std::printf("zerog: %s (%s) -> %s/%s\n", s["scene"].get<std::string>().c_str(),
               s["mode"].get<std::string>().c_str(), out.c_str(),
-              both ? "{summary.json,emulated/,ideal/}"
-                   : "{summary.json,timeseries.csv,events.jsonl,scene.yaml}");
+              twin   ? "{summary.json,emulated/,ideal/,contact_twin/}"
+              : both ? "{summary.json,emulated/,ideal/}"
+                     : "{summary.json,timeseries.csv,events.jsonl,scene.yaml}");
   const double sim = s["sim_time_s"].get<double>(), wall = s["wall_time_s"].get<double>();
   std::printf("  status %s | %.1f s simulated in %.2f s wall (%.0fx real time, %lld steps)\n",
               s["status"].get<std::string>().c_str(), sim, wall, wall > 0 ? sim / wall : 0.0,

@@ -248,11 +248,21 @@ class ProbeScenes : public ::testing::Test {
 TEST_F(ProbeScenes, IdealBodyTakesTheContactImpulse) {
   const Json s = Both("probe_impact.yaml");
   const Json& f = s["fidelity"];
-  // Momentum balance of the free body: m Δv = ∫F dt (to the averaging windows' noise, 1 %).
-  EXPECT_NEAR(0.9 * f["delta_v_ideal_m_s"].get<double>(), f["impulse_ideal_Ns"].get<double>(),
-              0.01 * f["impulse_ideal_Ns"].get<double>());
-  // A central strike does not spin the ideal body.
-  EXPECT_LT(f["delta_w_ideal_deg_s"].get<double>(), 1e-6);
+  const Json& free = f["free_reference"];
+  // Momentum balance of both free bodies, the contact twin (the headline figures) and the free
+  // reference: m Δv = ∫F dt (to the averaging windows' noise, 1 %).
+  for (const Json* x : {&f, &free}) {
+    EXPECT_NEAR(0.9 * (*x)["delta_v_ideal_m_s"].get<double>(),
+                (*x)["impulse_ideal_Ns"].get<double>(),
+                0.01 * (*x)["impulse_ideal_Ns"].get<double>());
+  }
+  // A central strike does not spin the free reference. The contact twin is struck where the
+  // emulated cage was, off centre by its tracking (1–2 mm): a spin-up, but below 1°/s, the
+  // floor under which the spin-up is not judged (sim/run.cpp).
+  EXPECT_LT(free["delta_w_ideal_deg_s"].get<double>(), 1e-6);
+  EXPECT_GT(f["delta_w_ideal_deg_s"].get<double>(), 1e-3);
+  EXPECT_LT(f["delta_w_ideal_deg_s"].get<double>(), 1.0);
+  EXPECT_TRUE(f["delta_w_err_rel"].is_null());
   EXPECT_EQ(f["outcomes_agree"], true);
 }
 

@@ -133,19 +133,20 @@ TEST(Verdict, FreeDriftIsFaithfulAndANonEmulatingSceneHasNoVerdict) {
 }
 
 TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
-  // probe_offset alone looks faithful (its own figures are inside their tolerances); against the
-  // ideal body its spin-up is 10 % short, and the attitude it leaves drifts 2° RMS off the ideal
-  // body's after the strike, outside the 0.5° tolerance: a reason only the comparison can give.
-  const SceneSpec scene = LoadScene(test::ScenePath("probe_offset.yaml"));
+  // probe_offset at 1e4 N/m alone looks faithful (its own figures are inside their tolerances);
+  // against the ideal body its spin-up is 35–45 % short, outside the 30 % tolerance: a reason
+  // only the comparison can give.
+  const SceneSpec scene =
+      LoadScene(test::ScenePath("probe_offset.yaml"), {"contact.stiffness_N_m=1e4"});
   const RunResult alone = RunScene(scene, RunMode::kEmulated);
   EXPECT_TRUE(alone.summary["fidelity"]["faithful"].get<bool>()) << alone.status;
   const RunResult both = RunScene(scene, RunMode::kBoth);
   EXPECT_EQ(both.outcome.outcome, Outcome::kUnfaithful) << both.status;
-  bool attitude = false;
+  bool spin_up = false;
   for (const Json& x : both.summary["fidelity"]["reasons"]) {
-    attitude |= x["what"] == "post_contact_att_err_rms_deg";
+    spin_up |= x["what"] == "delta_w_err_rel";
   }
-  EXPECT_TRUE(attitude) << both.summary["fidelity"]["reasons"].dump();
+  EXPECT_TRUE(spin_up) << both.summary["fidelity"]["reasons"].dump();
 }
 
 // The same strike at 1e4 N/m lasts 30 ms, shorter than the cage servos' response (about 40 ms):
@@ -173,31 +174,34 @@ TEST(Verdict, ASpinUpTheServosCannotFollowNamesTheServos) {
             lag.get<double>());
 }
 
-// A grasp is decided at its first touch. Where the emulated cage met the gripper away from where
-// the ideal body met it, the reasons say by how much, measured from the two runs' cage logs: a
-// gentle touch's peak (capture_static seed 4: 0.13 N ideal), and a grip that closed the other
-// way round because the other pad touched first (capture_drift seed 4, the only one of the
-// twenty capture runs of seeds 1–5 whose first pushes point apart).
-TEST(Verdict, AGraspMissSaysWhereTheCageMetTheGripper) {
-  auto reason = [](const std::string& scene, const std::string& what) {
-    const RunResult r =
-        RunScene(LoadScene(test::ScenePath(scene + ".yaml"), {"seed=4"}), RunMode::kBoth);
-    for (const Json& x : r.summary["fidelity"]["reasons"]) {
-      if (x["what"] == what) return x["reason"].get<std::string>();
-    }
-    return std::string("(no " + what + " reason: ") + r.summary["fidelity"]["reasons"].dump() + ")";
-  };
-  const std::string peak = reason("capture_static", "peak_force_err_rel");
-  EXPECT_NE(peak.find("the emulated cage met the gripper"), std::string::npos) << peak;
-  EXPECT_NE(peak.find("against an ideal peak of"), std::string::npos) << peak;
-  const std::string turned = reason("capture_drift", "post_contact_att_err_rms_deg");
-  EXPECT_NE(turned.find("the other pad touched first"), std::string::npos) << turned;
-  // A miss where the first pushes agree says nothing of the sort (capture_tumble seed 1).
-  const RunResult same =
-      RunScene(LoadScene(test::ScenePath("capture_tumble.yaml")), RunMode::kBoth);
-  for (const Json& x : same.summary["fidelity"]["reasons"]) {
-    EXPECT_EQ(x["reason"].get<std::string>().find("the other pad"), std::string::npos) << x;
+// The contact's figures come from the contact twin: an ideal body that moved as the emulated
+// cage did until its first touch and is free from that step on, so the arm meets both in the same
+// state. capture_static seed 4 met the gripper 0.95 mm off the free reference (within the 2 mm
+// the tracking before contact is allowed): one pad touched first, and the free reference's peak
+// force is 3.1 times the emulated one's. Against the twin the same touch is within 30 %. The
+// twin is no free pass: an emulation that drops the held target's small forces (the F/T
+// deadband left on in contact) is 2.7° off it after contact.
+TEST(Verdict, TheContactTwinJudgesTheContactFromTheSameTouch) {
+  const RunResult r =
+      RunScene(LoadScene(test::ScenePath("capture_static.yaml"), {"seed=4"}), RunMode::kBoth);
+  const Json& f = r.summary["fidelity"];
+  const double touch_s = r.summary["emulated"]["contact"]["first_s"].get<double>();
+  ASSERT_TRUE(f["contact_twin_from_s"].is_number()) << f.dump();
+  EXPECT_DOUBLE_EQ(f["contact_twin_from_s"].get<double>(), touch_s);
+  // Same state, same arm: the twin is touched in the same step as the emulated cage.
+  EXPECT_DOUBLE_EQ(r.summary["contact_twin"]["contact"]["first_s"].get<double>(), touch_s);
+  EXPECT_GT(f["free_reference"]["peak_force_err_rel"].get<double>(), 0.3) << f.dump();
+  EXPECT_LT(f["peak_force_err_rel"].get<double>(), 0.3) << f.dump();
+  EXPECT_TRUE(f["faithful"].get<bool>()) << r.status;
+
+  const RunResult deaf = RunScene(LoadScene(test::ScenePath("capture_tumble.yaml"),
+                                            {"sensors.force_torque.open_in_contact=false"}),
+                                  RunMode::kBoth);
+  bool after = false;
+  for (const Json& x : deaf.summary["fidelity"]["reasons"]) {
+    after |= x["what"] == "post_contact_att_err_rms_deg";
   }
+  EXPECT_TRUE(after) << deaf.summary["fidelity"]["reasons"].dump();
 }
 
 TEST(Feasibility, TargetsOutsideTheValidatedMassRangeAreFlaggedWithNumbers) {

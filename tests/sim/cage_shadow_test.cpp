@@ -1,0 +1,77 @@
+#include "sim/cage_shadow.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "sim/ideal.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/trial.hpp"
+#include "test_util.hpp"
+
+namespace zerog {
+namespace {
+
+CageShadowSample At(double x) {
+  return {Vec3(x, 0, 0), Quat::Identity(), Vec3::Zero(), Vec3::Zero()};
+}
+
+TEST(CageShadow, TheReaderSeesThePathTheWriterClosedAndNothingAfter) {
+  CageShadow shadow(8);
+  std::thread writer([&] {
+    for (int k = 0; k < 5; ++k) shadow.Push(At(k));
+    shadow.Close(true);
+    shadow.Push(At(99));  // after the close: ignored
+    shadow.Close(false);  // a second close changes nothing
+  });
+  const auto path = shadow.Wait();
+  writer.join();
+  ASSERT_EQ(path.size(), 5u);
+  EXPECT_EQ(path.back().p_W.x(), 4.0);
+}
+
+TEST(CageShadow, AnUntouchedPathIsEmptyAndAFullOneStopsGrowing) {
+  CageShadow untouched(4);
+  untouched.Push(At(0));
+  untouched.Close(false);
+  EXPECT_TRUE(untouched.Wait().empty());
+  CageShadow full(2);
+  for (int k = 0; k < 5; ++k) full.Push(At(k));
+  full.Close(true);
+  EXPECT_EQ(full.Wait().size(), 2u);
+}
+
+// The twin against the emulated trial it follows: until the touch the arm sees the same cage in
+// both, so its joints are the same to the last bit at the touch, and the touch comes in the same
+// step; after it the twin is free (its own contacts and motion).
+TEST(CageShadow, TheTwinsArmMeetsTheCageInTheEmulatedArmsState) {
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_static.yaml"));
+  Trial trial(scene);
+  CageShadow shadow(static_cast<std::size_t>(trial.total_steps()) + 1);
+  trial.ShadowInto(&shadow);
+  while (trial.Step() && trial.contacts().episodes().empty()) {
+  }
+  ASSERT_FALSE(trial.contacts().episodes().empty());
+  const auto path = shadow.Wait();
+  ASSERT_FALSE(path.empty());
+  IdealTrial twin(scene);
+  twin.Follow(path);
+  while (twin.following() && twin.Step()) {
+  }
+  ASSERT_FALSE(twin.contacts().episodes().empty());
+  EXPECT_EQ(twin.contacts().episodes().front().start_s,
+            trial.contacts().episodes().front().start_s);
+  ASSERT_NE(trial.arm(), nullptr);
+  ASSERT_NE(twin.arm(), nullptr);
+  EXPECT_EQ(twin.arm()->q(), trial.arm()->q());
+  // The contact of that step meets the same points of the same pose. Its force is each body's
+  // own: the damper is stepped implicitly with the mobility of the body it pushes (the vehicle's
+  // cage, the free body).
+  const auto& pe = trial.contacts().points();
+  const auto& pt = twin.contacts().points();
+  ASSERT_EQ(pe.size(), pt.size());
+  for (std::size_t i = 0; i < pe.size(); ++i) EXPECT_EQ(pe[i].point_W, pt[i].point_W) << i;
+}
+
+}  // namespace
+}  // namespace zerog
