@@ -106,6 +106,9 @@ class CageContacts {
     double peak_N{0.0};
     Vec3 impulse_Ns{Vec3::Zero()};
   };
+  // The first touch: the strike of a probe or a closing pad, about 30 ms (capture_tumble with
+  // the drift across the arm's approach), and what its figures are taken over.
+  static constexpr double kTouchWindow_s = 0.05;
   const std::vector<Episode>& episodes() const { return episodes_; }
   // contact.* of the summary (nulls where no contact happened), without the energy figures.
   ContactSummary Summary() const;

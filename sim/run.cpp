@@ -20,7 +20,8 @@ namespace {
 // Cage velocity change across the contacts of a run: mean velocity over a window before the
 // first contact and over one after the last, from the logged cage states.
 struct ContactOutcome {
-  bool valid{false};
+  bool valid{false};    // the velocity changes: every contact ended, windows clear of them
+  bool touched{false};  // the impulse
   Vec3 dv_W{Vec3::Zero()}, dw_W{Vec3::Zero()};
   Vec3 impulse_Ns{Vec3::Zero()};
   double restitution{0.0};
@@ -32,7 +33,12 @@ ContactOutcome ContactChange(const std::vector<CageSample>& log, const CageConta
   ContactOutcome o;
   const auto& ep = contacts.episodes();
   o.episodes = static_cast<int>(ep.size());
-  if (ep.empty() || ep.back().end_s < 0) return o;
+  if (ep.empty()) return o;
+  // The impulse of every contact to the end of the run, a grip still closed at the end included
+  // (a capture's: the momentum the grasp and the detumbling took out).
+  for (const auto& e : ep) o.impulse_Ns += e.impulse_Ns;
+  o.touched = true;
+  if (ep.back().end_s < 0) return o;
   const double t0 = ep.front().start_s, t1 = ep.back().end_s;
   auto mean = [&](double a, double b, Vec3& v, Vec3& w) {
     v.setZero();
@@ -58,7 +64,6 @@ ContactOutcome ContactChange(const std::vector<CageSample>& log, const CageConta
   o.valid = true;
   o.dv_W = v1 - v0;
   o.dw_W = w1 - w0;
-  for (const auto& e : ep) o.impulse_Ns += e.impulse_Ns;
   if (!scene.probe.enabled) return o;
   // Restitution along the probe's line: relative normal speed after over before.
   Probe probe(scene.probe);
@@ -79,6 +84,17 @@ std::optional<double> RelErr(bool ok, const Vec3& a, const Vec3& b, double floor
 
 std::optional<double> If(bool ok, double v) {
   if (ok) return v;
+  return std::nullopt;
+}
+
+// How a logged body's angular velocity changed from the last sample at or before t0 to the first
+// at or after t1, °/s, world frame; null where the log does not cover both.
+std::optional<Vec3> RateChange_Wdeg_s(const std::vector<CageSample>& log, double t0, double t1) {
+  const CageSample* a = nullptr;
+  for (const CageSample& s : log) {
+    if (s.t_s <= t0 + 1e-9) a = &s;
+    if (a && s.t_s >= t1 - 1e-9) return RadToDeg(1.0) * (s.w_W - a->w_W);
+  }
   return std::nullopt;
 }
 
@@ -131,6 +147,29 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
                        " deg/s off its virtual body (against an ideal spin-up of " +
                        FormatNumber(*f.delta_w_ideal_deg_s, 3) +
                        " deg/s): the cage servos' response is too slow for this contact";
+  }
+  // A grasp's contact figures that miss say what its first touch was, the strike of a closing
+  // pad (CageContacts::kTouchWindow_s): how the cage spun up against the ideal body, and how far
+  // its rate fell behind its virtual body's. The servos are named where the touch's spin-up
+  // missed by the spin-up's tolerance and that lag was that large a share of it, the rule of the
+  // probe's spin-up above.
+  const std::optional<double>& spin = f.touch_spin_up_ideal_deg_s;
+  const std::optional<double>& touch_lag = emulated.cage.touch_rate_lag_max_deg_s;
+  const double tol_w = tol.max_delta_w_err_rel;
+  if (scene.arm.enabled && touch_lag && spin && f.touch_spin_up_emulated_deg_s) {
+    const bool servos =
+        f.touch_spin_up_err_rel && *f.touch_spin_up_err_rel > tol_w && *touch_lag > tol_w * *spin;
+    const std::string touch =
+        " — at the first touch the cage spun up by " +
+        FormatNumber(*f.touch_spin_up_emulated_deg_s, 3) + " deg/s against the ideal body's " +
+        FormatNumber(*spin, 3) + " deg/s, up to " + FormatNumber(*touch_lag, 3) +
+        " deg/s off its virtual body" +
+        (servos ? ": the cage servos' response is too slow for this touch" : "");
+    for (FidelityReason& x : out) {
+      if (x.what == "post_contact_att_err_rms_deg" || x.what == "post_contact_pos_err_rms_m" ||
+          x.what == "peak_force_err_rel")
+        x.text += touch;
+    }
   }
   if (f.outcomes_agree.has_value() && !*f.outcomes_agree) {
     out.push_back({"outcomes_agree", 0.0, 1.0, "", t_end,
@@ -210,13 +249,27 @@ ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const Ide
   // at 1e3 N/m, seed 1), so a head-on strike's spin-up of a few tenths of a degree per second
   // (the cage met off centre by its tracking) is within that wander, not a contact figure.
   f.delta_w_err_rel = RelErr(after, oe.dw_W, oi.dw_W, DegToRad(1.0));
-  f.impulse_emulated_Ns = If(after, oe.impulse_Ns.norm());
-  f.impulse_ideal_Ns = If(after, oi.impulse_Ns.norm());
-  f.impulse_err_rel = RelErr(after, oe.impulse_Ns, oi.impulse_Ns, 1e-9);
-  f.impulse_err_Ns = If(after, (oe.impulse_Ns - oi.impulse_Ns).norm());
+  const bool touched = oe.touched && oi.touched;
+  f.impulse_emulated_Ns = If(touched, oe.impulse_Ns.norm());
+  f.impulse_ideal_Ns = If(touched, oi.impulse_Ns.norm());
+  f.impulse_err_rel = RelErr(touched, oe.impulse_Ns, oi.impulse_Ns, 1e-9);
+  f.impulse_err_Ns = If(touched, (oe.impulse_Ns - oi.impulse_Ns).norm());
   f.restitution_emulated = If(after, oe.restitution);
   f.restitution_ideal = If(after, oi.restitution);
   f.restitution_err = If(after && scene.probe.enabled, std::abs(oe.restitution - oi.restitution));
+  if (oi.touched && oe.touched) {
+    // The first touch's spin-up in both, over the same window from the ideal body's touch.
+    const double t1 = ideal.contacts().episodes().front().start_s;
+    const double t2 = t1 + CageContacts::kTouchWindow_s;
+    const std::optional<Vec3> wi = RateChange_Wdeg_s(ideal.cage_log(), t1, t2);
+    const std::optional<Vec3> we = RateChange_Wdeg_s(trial.cage_log(), t1, t2);
+    if (wi && we) {
+      f.touch_spin_up_ideal_deg_s = wi->norm();
+      f.touch_spin_up_emulated_deg_s = we->norm();
+      // Relative above the same 1°/s floor as the spin-up's.
+      if (wi->norm() > 1.0) f.touch_spin_up_err_rel = (*we - *wi).norm() / wi->norm();
+    }
+  }
   // From the first contact of either run to the end: the contact, the grasp and after.
   const double end = std::min(trial.time_s(), ideal.time_s()) + 1e-9;
   const PoseComparison post = CompareCageLogs(trial.cage_log(), ideal.cage_log(), to_s, end);
@@ -262,6 +315,9 @@ void TakeContactFigures(const ComparisonFidelity& from, ComparisonFidelity& to) 
   to.post_contact_att_err_max_deg = from.post_contact_att_err_max_deg;
   to.peak_force_err_rel = from.peak_force_err_rel;
   to.peak_force_ideal_N = from.peak_force_ideal_N;
+  to.touch_spin_up_emulated_deg_s = from.touch_spin_up_emulated_deg_s;
+  to.touch_spin_up_ideal_deg_s = from.touch_spin_up_ideal_deg_s;
+  to.touch_spin_up_err_rel = from.touch_spin_up_err_rel;
 }
 
 std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::path>& dir,

@@ -213,6 +213,10 @@ void Trial::AfterStep(const DroneState& s1, const RingFrames& f1) {
       const FreeBodyState& vb = emulator_.virtual_body()->state();
       const double lag = (f1.w_cage_W - vb.q_WC * vb.w_C).norm();
       contact_rate_lag_max_rad_s_ = std::max(contact_rate_lag_max_rad_s_.value_or(0.0), lag);
+      const double since_touch_s = time_s() - contacts_.episodes().front().start_s;
+      if (since_touch_s <= CageContacts::kTouchWindow_s + 1e-9) {
+        touch_rate_lag_max_rad_s_ = std::max(touch_rate_lag_max_rad_s_.value_or(0.0), lag);
+      }
     }
     EnvelopeEvents();
     const double from_s =
@@ -508,7 +512,9 @@ TrialSummary Trial::Summary() const {
   s.cage = {emulator_.cage_pos_err_rms_m(), emulator_.cage_att_err_rms_deg(),
             contact_rate_lag_max_rad_s_
                 ? std::optional<double>(RadToDeg(*contact_rate_lag_max_rad_s_))
-                : std::nullopt};
+                : std::nullopt,
+            touch_rate_lag_max_rad_s_ ? std::optional<double>(RadToDeg(*touch_rate_lag_max_rad_s_))
+                                      : std::nullopt};
   s.contact = ContactFigures();
   s.passivity = Passivity();
   s.capture = actors().Capture();

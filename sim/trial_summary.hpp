@@ -61,6 +61,8 @@ struct CageTracking {
   // the rotors' response leaves of the body's answer to a contact (nullopt: no contact after
   // the release).
   std::optional<double> contact_rate_lag_max_deg_s;
+  // The same over the first touch (CageContacts::kTouchWindow_s from the first contact).
+  std::optional<double> touch_rate_lag_max_deg_s;
 };
 
 template <class A>
@@ -68,6 +70,7 @@ void Visit(A& a, CageTracking& s) {
   a.Field("pos_err_rms_m", s.pos_err_rms_m);
   a.Field("att_err_rms_deg", s.att_err_rms_deg);
   a.Field("contact_rate_lag_max_deg_s", s.contact_rate_lag_max_deg_s);
+  a.Field("touch_rate_lag_max_deg_s", s.touch_rate_lag_max_deg_s);
 }
 
 // passivity.*: the passivity observer's books (written only after a release, with a contact).
@@ -240,6 +243,10 @@ struct ComparisonFidelity {
   std::optional<double> post_contact_pos_err_rms_m, post_contact_att_err_rms_deg;
   std::optional<double> post_contact_pos_err_max_m, post_contact_att_err_max_deg;
   std::optional<double> peak_force_err_rel;
+  // The change of angular velocity over the first touch (CageContacts::kTouchWindow_s from the
+  // ideal body's), °/s, and the relative error of the vectors (where the ideal's exceeds 1°/s).
+  std::optional<double> touch_spin_up_emulated_deg_s, touch_spin_up_ideal_deg_s;
+  std::optional<double> touch_spin_up_err_rel;
   std::optional<double> energy_injected_J;
   int contacts_emulated{0}, contacts_ideal{0};
   bool arm{false};  // the capture's figures below are written
@@ -297,6 +304,9 @@ void Visit(A& a, ComparisonFidelity& f) {
   a.Field("post_contact_pos_err_max_m", f.post_contact_pos_err_max_m);
   a.Field("post_contact_att_err_max_deg", f.post_contact_att_err_max_deg);
   a.Field("peak_force_err_rel", f.peak_force_err_rel);
+  a.Field("touch_spin_up_emulated_deg_s", f.touch_spin_up_emulated_deg_s);
+  a.Field("touch_spin_up_ideal_deg_s", f.touch_spin_up_ideal_deg_s);
+  a.Field("touch_spin_up_err_rel", f.touch_spin_up_err_rel);
   a.Field("energy_injected_J", f.energy_injected_J);
   a.Field("contacts_emulated", f.contacts_emulated);
   a.Field("contacts_ideal", f.contacts_ideal);

@@ -174,6 +174,27 @@ TEST(Verdict, ASpinUpTheServosCannotFollowNamesTheServos) {
             lag.get<double>());
 }
 
+// A grasp's first touch, said in its reasons. capture_tumble with its drift turned across the
+// arm's approach (3 cm/s along y) is met by one pad in a 30 ms strike that spins the ideal body up
+// by 19 °/s; the cage, 5 °/s behind its virtual body in it, spins up 23 % less (inside the
+// spin-up's 30 %, so the servos are not named), and the held target ends 5.5° off the ideal
+// body's attitude: the reason carries the touch's figures.
+TEST(Verdict, AGraspMissSaysWhatItsFirstTouchWas) {
+  const RunResult r = RunScene(
+      LoadScene(test::ScenePath("capture_tumble.yaml"), {"target.velocity_m_s=[0, 0.03, 0]"}),
+      RunMode::kBoth);
+  const Json& f = r.summary["fidelity"];
+  EXPECT_GT(f["touch_spin_up_ideal_deg_s"].get<double>(), 10.0) << f.dump();
+  EXPECT_GT(r.summary["emulated"]["cage"]["touch_rate_lag_max_deg_s"].get<double>(), 3.0);
+  bool said = false;
+  for (const Json& x : f["reasons"]) {
+    if (x["what"] != "post_contact_att_err_rms_deg") continue;
+    said = x["reason"].get<std::string>().find("at the first touch the cage spun up by") !=
+           std::string::npos;
+  }
+  EXPECT_TRUE(said) << f["reasons"].dump();
+}
+
 // The contact's figures come from the contact twin: an ideal body that moved as the emulated
 // cage did until its first touch and is free from that step on, so the arm meets both in the same
 // state. capture_static seed 4 met the gripper 0.95 mm off the free reference (within the 2 mm
