@@ -245,9 +245,10 @@ ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const Ide
   f.delta_w_emulated_deg_s = If(after, RadToDeg(oe.dw_W.norm()));
   f.delta_w_ideal_deg_s = If(after, RadToDeg(oi.dw_W.norm()));
   // Relative only where the ideal body spins up by more than 1°/s: the emulated cage's rate
-  // wanders off its virtual body's by 0.21°/s RMS, 0.47°/s at most, before contact (probe_impact
-  // at 1e3 N/m, seed 1), so a head-on strike's spin-up of a few tenths of a degree per second
-  // (the cage met off centre by its tracking) is within that wander, not a contact figure.
+  // wanders off the free reference's by 0.21°/s RMS, 0.47°/s at most, before contact
+  // (probe_impact at 1e3 N/m, seed 1), so a head-on strike's spin-up of a few tenths of a degree
+  // per second (the cage met off centre by its tracking) is within that wander, not a contact
+  // figure.
   f.delta_w_err_rel = RelErr(after, oe.dw_W, oi.dw_W, DegToRad(1.0));
   const bool touched = oe.touched && oi.touched;
   f.impulse_emulated_Ns = If(touched, oe.impulse_Ns.norm());
