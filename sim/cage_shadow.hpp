@@ -38,7 +38,6 @@ class CageShadow {
   // The first contact began in the step of the last sample pushed (`touched`), or the trial
   // ended without one. Wakes the reader; later calls do nothing.
   void Close(bool touched);
-  bool open() const { return open_; }  // the writer's view
 
   // Blocks until the path is closed. The samples from step 0 to the first touch's step; empty
   // when the emulated cage was never touched.

@@ -87,6 +87,10 @@ std::optional<double> If(bool ok, double v) {
   return std::nullopt;
 }
 
+// The spin-up, of a contact or of its first touch, is judged relatively only above this (the
+// reason at delta_w_err_rel in Compare).
+constexpr double kSpinUpFloor_deg_s = 1.0;
+
 // How a logged body's angular velocity changed from the last sample at or before t0 to the first
 // at or after t1, °/s, world frame; null where the log does not cover both.
 std::optional<Vec3> RateChange_Wdeg_s(const std::vector<CageSample>& log, double t0, double t1) {
@@ -200,8 +204,8 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
 // The capture's part of the comparison: both outcomes, and how far apart the two cage
 // trajectories run from the release to the end (through approach, contact, grasp and
 // detumbling).
-void CompareCapture(const Trial& trial, const IdealTrial& ideal, double from_s,
-                    ComparisonFidelity& f) {
+void CompareCapture(const Trial& trial, const IdealTrial& ideal, const IdealTrial& contact,
+                    double from_s, ComparisonFidelity& f) {
   const CaptureSummary& ce = trial.summary().capture;
   const CaptureSummary& ci = ideal.summary().capture;
   f.arm = true;
@@ -218,18 +222,20 @@ void CompareCapture(const Trial& trial, const IdealTrial& ideal, double from_s,
   f.trajectory_pos_err_max_m = If(any, whole.pos_err_max_m);
   f.trajectory_att_err_max_deg = If(any, whole.att_err_max_deg);
   f.peak_force_emulated_N = trial.summary().contact.peak_force_N;
-  f.peak_force_ideal_N = ideal.summary().contact.peak_force_N;
+  f.peak_force_ideal_N = contact.summary().contact.peak_force_N;
   f.outcomes_agree = ce.captured == ci.captured && ce.phase == ci.phase;
 }
 
 // The comparison's figures (fidelity.* of --mode both, but the verdict): before contact, from
-// `from_s` (after the release) to `to_s`, the first contact of either run; the contacts'
-// velocity changes and impulses; after contact, to the end.
+// `from_s` (after the release) to `to_s`, the first contact of either run, against the free
+// reference `ideal`; the contacts' velocity changes, impulses and peaks, and the path from
+// `touch_s` to the end, against `contact` (the contact twin, or `ideal` itself); the outcomes
+// against `ideal`.
 ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const IdealTrial& ideal,
-                           double from_s, double to_s) {
+                           const IdealTrial& contact, double from_s, double to_s, double touch_s) {
   const PoseComparison c = CompareCageLogs(trial.cage_log(), ideal.cage_log(), from_s, to_s);
   const ContactOutcome oe = ContactChange(trial.cage_log(), trial.contacts(), scene);
-  const ContactOutcome oi = ContactChange(ideal.cage_log(), ideal.contacts(), scene);
+  const ContactOutcome oi = ContactChange(contact.cage_log(), contact.contacts(), scene);
   const bool after = oe.valid && oi.valid;
   ComparisonFidelity f;
   f.window_s = {from_s, std::min(to_s, trial.time_s())};
@@ -249,7 +255,7 @@ ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const Ide
   // (probe_impact at 1e3 N/m, seed 1), so a head-on strike's spin-up of a few tenths of a degree
   // per second (the cage met off centre by its tracking) is within that wander, not a contact
   // figure.
-  f.delta_w_err_rel = RelErr(after, oe.dw_W, oi.dw_W, DegToRad(1.0));
+  f.delta_w_err_rel = RelErr(after, oe.dw_W, oi.dw_W, DegToRad(kSpinUpFloor_deg_s));
   const bool touched = oe.touched && oi.touched;
   f.impulse_emulated_Ns = If(touched, oe.impulse_Ns.norm());
   f.impulse_ideal_Ns = If(touched, oi.impulse_Ns.norm());
@@ -258,67 +264,55 @@ ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const Ide
   f.restitution_emulated = If(after, oe.restitution);
   f.restitution_ideal = If(after, oi.restitution);
   f.restitution_err = If(after && scene.probe.enabled, std::abs(oe.restitution - oi.restitution));
-  if (oi.touched && oe.touched) {
+  if (touched) {
     // The first touch's spin-up in both, over the same window from the ideal body's touch.
-    const double t1 = ideal.contacts().episodes().front().start_s;
+    const double t1 = contact.contacts().episodes().front().start_s;
     const double t2 = t1 + CageContacts::kTouchWindow_s;
-    const std::optional<Vec3> wi = RateChange_Wdeg_s(ideal.cage_log(), t1, t2);
+    const std::optional<Vec3> wi = RateChange_Wdeg_s(contact.cage_log(), t1, t2);
     const std::optional<Vec3> we = RateChange_Wdeg_s(trial.cage_log(), t1, t2);
     if (wi && we) {
       f.touch_spin_up_ideal_deg_s = wi->norm();
       f.touch_spin_up_emulated_deg_s = we->norm();
-      // Relative above the same 1°/s floor as the spin-up's.
-      if (wi->norm() > 1.0) f.touch_spin_up_err_rel = (*we - *wi).norm() / wi->norm();
+      if (wi->norm() > kSpinUpFloor_deg_s)
+        f.touch_spin_up_err_rel = (*we - *wi).norm() / wi->norm();
     }
   }
-  // From the first contact of either run to the end: the contact, the grasp and after.
-  const double end = std::min(trial.time_s(), ideal.time_s()) + 1e-9;
-  const PoseComparison post = CompareCageLogs(trial.cage_log(), ideal.cage_log(), to_s, end);
-  const bool any = to_s < end && post.samples > 0;
+  // From the first touch to the end: the contact, the grasp and after.
+  const double end = std::min(trial.time_s(), contact.time_s()) + 1e-9;
+  const PoseComparison post = CompareCageLogs(trial.cage_log(), contact.cage_log(), touch_s, end);
+  const bool any = touch_s < end && post.samples > 0;
   f.post_contact_pos_err_rms_m = If(any, post.pos_err_rms_m);
   f.post_contact_att_err_rms_deg = If(any, post.att_err_rms_deg);
   f.post_contact_pos_err_max_m = If(any, post.pos_err_max_m);
   f.post_contact_att_err_max_deg = If(any, post.att_err_max_deg);
   const ContactSummary& ce = trial.summary().contact;
   const std::optional<double>& pe = ce.peak_force_N;
-  const std::optional<double>& pi = ideal.summary().contact.peak_force_N;
+  const std::optional<double>& pi = contact.summary().contact.peak_force_N;
   if (pe && pi && *pi > 1e-9) f.peak_force_err_rel = std::abs(*pe - *pi) / *pi;
   if (ce.emulated_energy) f.energy_injected_J = ce.energy_injected_J;
   f.contacts_emulated = oe.episodes;
-  f.contacts_ideal = oi.episodes;
+  f.contacts_ideal = static_cast<int>(ideal.contacts().episodes().size());
   if (scene.arm.enabled) {
-    CompareCapture(trial, ideal, from_s, f);
-  } else if (oe.episodes || oi.episodes) {
-    f.outcomes_agree = oe.episodes == oi.episodes;
+    CompareCapture(trial, ideal, contact, from_s, f);
+  } else if (f.contacts_emulated || f.contacts_ideal) {
+    f.outcomes_agree = f.contacts_emulated == f.contacts_ideal;
   }
   return f;
 }
 
-// The figures of the contact and after it, from `from` into `to` (the contact twin's
-// comparison into the headline one, whose figures before contact stay the free reference's).
-void TakeContactFigures(const ComparisonFidelity& from, ComparisonFidelity& to) {
-  to.delta_v_emulated_m_s = from.delta_v_emulated_m_s;
-  to.delta_v_ideal_m_s = from.delta_v_ideal_m_s;
-  to.delta_v_err_rel = from.delta_v_err_rel;
-  to.delta_w_emulated_deg_s = from.delta_w_emulated_deg_s;
-  to.delta_w_ideal_deg_s = from.delta_w_ideal_deg_s;
-  to.delta_w_err_rel = from.delta_w_err_rel;
-  to.impulse_emulated_Ns = from.impulse_emulated_Ns;
-  to.impulse_ideal_Ns = from.impulse_ideal_Ns;
-  to.impulse_err_rel = from.impulse_err_rel;
-  to.impulse_err_Ns = from.impulse_err_Ns;
-  to.restitution_emulated = from.restitution_emulated;
-  to.restitution_ideal = from.restitution_ideal;
-  to.restitution_err = from.restitution_err;
-  to.post_contact_pos_err_rms_m = from.post_contact_pos_err_rms_m;
-  to.post_contact_att_err_rms_deg = from.post_contact_att_err_rms_deg;
-  to.post_contact_pos_err_max_m = from.post_contact_pos_err_max_m;
-  to.post_contact_att_err_max_deg = from.post_contact_att_err_max_deg;
-  to.peak_force_err_rel = from.peak_force_err_rel;
-  to.peak_force_ideal_N = from.peak_force_ideal_N;
-  to.touch_spin_up_emulated_deg_s = from.touch_spin_up_emulated_deg_s;
-  to.touch_spin_up_ideal_deg_s = from.touch_spin_up_ideal_deg_s;
-  to.touch_spin_up_err_rel = from.touch_spin_up_err_rel;
+// The contact's figures of a comparison against the free reference (fidelity.free_reference).
+FreeReferenceContact FreeReferenceOf(const ComparisonFidelity& f) {
+  return {f.post_contact_pos_err_rms_m,
+          f.post_contact_att_err_rms_deg,
+          f.peak_force_ideal_N,
+          f.peak_force_err_rel,
+          f.impulse_ideal_Ns,
+          f.impulse_err_Ns,
+          f.delta_v_ideal_m_s,
+          f.delta_v_err_rel,
+          f.delta_w_ideal_deg_s,
+          f.delta_w_err_rel,
+          f.restitution_err};
 }
 
 std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::path>& dir,
@@ -392,26 +386,15 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   }
   BothSummary j;
   ComparisonFidelity& f = j.fidelity;
-  f = Compare(scene, trial, ideal, from, to);
-  if (twin) {
-    // The contact's figures against the contact twin, from the emulated cage's first touch;
-    // the free reference's stay beside them.
-    const double touch_s = trial.contacts().episodes().front().start_s;
-    f.free_reference = FreeReferenceContact{f.post_contact_pos_err_rms_m,
-                                            f.post_contact_att_err_rms_deg,
-                                            f.peak_force_ideal_N,
-                                            f.peak_force_err_rel,
-                                            f.impulse_ideal_Ns,
-                                            f.impulse_err_Ns,
-                                            f.delta_v_ideal_m_s,
-                                            f.delta_v_err_rel,
-                                            f.delta_w_ideal_deg_s,
-                                            f.delta_w_err_rel,
-                                            f.restitution_err};
-    TakeContactFigures(Compare(scene, trial, *twin, from, touch_s), f);
-    f.contact_twin_from_s = touch_s;
-  }
+  // The contact's figures against the contact twin, from the emulated cage's first touch; the
+  // free reference's stay beside them.
   const IdealTrial& contact_ref = twin ? *twin : ideal;
+  const double touch_s = twin ? trial.contacts().episodes().front().start_s : to;
+  f = Compare(scene, trial, ideal, contact_ref, from, to, touch_s);
+  if (twin) {
+    f.contact_twin_from_s = touch_s;
+    f.free_reference = FreeReferenceOf(Compare(scene, trial, ideal, ideal, from, to, to));
+  }
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.
   const bool twin_diverged = twin && twin->diverged();
