@@ -11,7 +11,9 @@ ZeroGEmulator::ZeroGEmulator(const EmulationSpec& spec, const ServoSpec& servo1,
       limits_(limits),
       dt_s_(dt_s),
       allocator_(servo1, servo2, DegToRad(spec.lock_threshold_deg)),
-      level_frame_(AttitudeAllocator::TiltFrame(0.0, 0.0)) {}
+      level_frame_(AttitudeAllocator::TiltFrame(0.0, 0.0)),
+      servo_kp_{servo1.kp_Nm_rad, servo2.kp_Nm_rad},
+      servo_kd_{servo1.kd_Nm_s_rad, servo2.kd_Nm_s_rad} {}
 
 void ZeroGEmulator::Release(double t_s, const TargetSpec& target, const References& refs) {
   release_s_ = t_s;
@@ -24,9 +26,11 @@ void ZeroGEmulator::Release(double t_s, const TargetSpec& target, const Referenc
   level_alloc_ = alloc_;
   prev_servo_ref_ = refs.servo_rad;
   prev_yaw_ref_ = refs.yaw_rad;
+  servo_ff_rad_ = {0.0, 0.0};
 }
 
-void ZeroGEmulator::SetReferences(const Vec3& force_C, const Euler& tilt, References& refs) {
+void ZeroGEmulator::SetReferences(const Vec3& force_C, const Vec3& torque_C, const Euler& tilt,
+                                  bool held, References& refs) {
   const FreeBodyState& vb = virtual_->state();
   refs.p_W = vb.p_W;
   refs.v_W = vb.v_W;
@@ -47,6 +51,38 @@ void ZeroGEmulator::SetReferences(const Vec3& force_C, const Euler& tilt, Refere
   refs.yaw_rate_rad_s = std::clamp(WrapAngle(level_alloc_.yaw_rad - level_yaw_before) / dt_s_,
                                    -max_yaw_rate, max_yaw_rate);
   refs.servo_rad = {alloc_.alpha_rad, alloc_.beta_rad};
+  if (spec_.servo_torque_feedforward) AddServoTorqueFeedforward(torque_C, held, refs);
+}
+
+void ZeroGEmulator::AddServoTorqueFeedforward(const Vec3& torque_C, bool held, References& refs) {
+  // The virtual body's angular acceleration under the sensed torque (Euler's equations, cage
+  // frame), and the torque each servo must add to the contact's for the joint it drives to turn
+  // with it: J_j a_j·α − a_j·τ, a_j the joint's axis in the cage frame (R_WC = R_WB Ry(α) Rx(β):
+  // servo 2 turns the cage about x_C, servo 1 the inner ring and cage about y_I, which is
+  // (0, cos β, −sin β) in the cage frame), J_j what that joint turns about it.
+  const FreeBodyState& vb = virtual_->state();
+  const Vec3& J = virtual_->inertia_kg_m2();
+  const Vec3 alpha_C = (torque_C - vb.w_C.cross(J.cwiseProduct(vb.w_C))).cwiseQuotient(J);
+  const Vec3& Jc = limits_.cage_inertia_kg_m2;
+  const double cb = std::cos(alloc_.beta_rad), sb = std::sin(alloc_.beta_rad);
+  const Vec3 a1(0.0, cb, -sb);
+  const double J1 = limits_.inner_ring_inertia_y_kg_m2 + a1.dot(Jc.cwiseProduct(a1));
+  double torque_Nm[2] = {J1 * a1.dot(alpha_C) - a1.dot(torque_C),
+                         Jc.x() * alpha_C.x() - torque_C.x()};
+  // Held by a gripper, the cage goes where the arm takes it. Holding it back against the arm
+  // would close a loop through the grasp whose gain is 1 − J_j/J (0.65 on the default target):
+  // the grip's torques came out about 3× larger and the cage up to 15 mm off its virtual body
+  // (capture_tumble drifting across the approach). Nothing is asked then, and the offset fades
+  // out through the loop without a torque.
+  if (held) torque_Nm[0] = torque_Nm[1] = 0.0;
+  // A position servo gives torque only through its loop, kp e + kd ė (the setpoint's rate over
+  // the step): the offset o on the command that makes kp o + kd (o − o_prev)/dt the torque
+  // asked, exactly, is o = (T + kd/dt o_prev) / (kp + kd/dt).
+  for (int j = 0; j < 2; ++j) {
+    const double kd_dt = servo_kd_[j] / dt_s_;
+    servo_ff_rad_[j] = (torque_Nm[j] + kd_dt * servo_ff_rad_[j]) / (servo_kp_[j] + kd_dt);
+    refs.servo_rad[j] += servo_ff_rad_[j];
+  }
 }
 
 void ZeroGEmulator::AddRealWork(const Vec3& force_W, const Vec3& torque_W, const Vec3& v_W,

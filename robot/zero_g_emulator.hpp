@@ -4,7 +4,9 @@
 //   release      the virtual free body starts from the target's initial state; the attitude
 //                allocator starts from the servo and yaw commands in force
 //   references   position, velocity and acceleration for the flight controller from the virtual
-//                body; yaw and servo angles from the allocator (on the measured tilt)
+//                body; yaw and servo angles from the allocator (on the measured tilt), each
+//                servo angle offset so that its loop adds the torque the cage lacks against
+//                the target's inertia under the sensed torque (servo torque feedforward)
 //   admittance   the F/T sensor's wrench drives the virtual body over one step; the passivity
 //                observer books the energy it received beyond the contact's work on the real
 //                cage, and the passivity controller damps the virtual body to take it out
@@ -39,6 +41,11 @@ struct EmulationSpec {
   // attitude along minimum-jerk moves of this length, ending at the release, so that a target
   // that starts tilted or yawed is released without a step in the servo and yaw commands.
   double align_s{2.0};
+  // Servo torque feedforward: each servo command carries the torque its joint must add to the
+  // contact's for the cage to turn as the virtual body does (the cage and ring are lighter than
+  // most targets, so the contact alone would spin them too fast, and the virtual body's angular
+  // acceleration needs a torque the position loop would only give from an error).
+  bool servo_torque_feedforward{true};
 };
 
 // One limit of the vehicle that the references asked past, over the whole trial.
@@ -62,6 +69,10 @@ struct VehicleLimits {
   double yaw_rate_deg_s{0.0};             // the attitude loop's rate limit
   double cage_radius_m{0.0};              // lever arm of the passivity damping's torque
   double vehicle_mass_kg{0.0};            // what the contact pushes besides the rotors
+  // What each servo turns, about its own axis: servo 1 the inner ring with the cage (about the
+  // inner ring's y), servo 2 the cage (principal, cage frame) about its x.
+  double inner_ring_inertia_y_kg_m2{0.0};
+  Vec3 cage_inertia_kg_m2{Vec3::Zero()};
 };
 
 class ZeroGEmulator {
@@ -78,7 +89,10 @@ class ZeroGEmulator {
 
   // References for this step from the virtual body and the allocator. force_C: the F/T
   // sensor's force in the cage frame; tilt: the measured roll and pitch of the vehicle.
-  void SetReferences(const Vec3& force_C, const Euler& tilt, References& refs);
+  // torque_C: the sensor's torque, for the servo torque feedforward; `held`: a gripper holds
+  // the cage (the feedforward then fades out, see AddServoTorqueFeedforward).
+  void SetReferences(const Vec3& force_C, const Vec3& torque_C, const Euler& tilt, bool held,
+                     References& refs);
 
   // The contact's work on the real cage over the step (the passivity observer's reference):
   // wrench in the world frame, the cage's velocity and angular velocity at the step's start.
@@ -123,6 +137,7 @@ class ZeroGEmulator {
   std::optional<double> cage_att_err_rms_deg() const;
 
  private:
+  void AddServoTorqueFeedforward(const Vec3& torque_C, bool held, References& refs);
   void Envelope(double t_s, const char* what, bool now, double value, double limit,
                 const char* unit);
 
@@ -138,6 +153,9 @@ class ZeroGEmulator {
   Allocation level_alloc_;  // its residual_rad is not kept (never read)
   Mat3 level_frame_;        // the level solve's tilt frame, TiltFrame(0, 0)
   std::array<double, 2> prev_servo_ref_{};
+  // The servos' position loops (kp, kd) and the feedforward's angle offsets on their commands.
+  std::array<double, 2> servo_kp_{}, servo_kd_{};
+  std::array<double, 2> servo_ff_rad_{};
   double prev_yaw_ref_{0.0};
   double rotor_sat_run_s_{0.0};  // length of the current run of saturated steps
   std::vector<EnvelopeViolation> violations_;

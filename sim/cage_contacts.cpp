@@ -66,6 +66,7 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
   force_W_.setZero();
   torque_W_.setZero();
   in_contact_ = false;
+  gripped_ = false;
   points_.clear();
   if (!actors_->any()) return;
   const Eigen::Isometry3d X_WC = Isometry(p, q);
@@ -148,6 +149,7 @@ void CageContacts::Compute(const Vec3& p, const Quat& q, const Vec3& v, const Ve
   anchors_.EndStep();
   found.force_on_arm_W = f_arm;
   found.torque_on_arm_W = tau_arm;
+  gripped_ = pad[0] > 0.0 && pad[1] > 0.0;
   actors_->AfterContact(found, force_W_, torque_W_, in_contact_, p, v, w, X_WF, world_);
 }
 

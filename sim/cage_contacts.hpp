@@ -77,6 +77,9 @@ class CageContacts {
   const Vec3& force_W() const { return force_W_; }
   const Vec3& torque_W() const { return torque_W_; }
   bool in_contact() const { return in_contact_; }
+  // Both finger pads press on the fixture (the gripper's own pad sensing): the arm holds the
+  // cage, and moves it.
+  bool gripped() const { return gripped_; }
   // The fixture's pose in the world for the cage at (p, q): where the arm reaches for.
   Eigen::Isometry3d X_WF(const Vec3& p_W, const Quat& q_WC) const {
     return Isometry(p_W, q_WC) * X_CF_;
@@ -130,7 +133,7 @@ class CageContacts {
   std::int64_t culled_steps_{0};
   Eigen::Isometry3d X_CF_{Eigen::Isometry3d::Identity()};
   Vec3 force_W_{Vec3::Zero()}, torque_W_{Vec3::Zero()};
-  bool in_contact_{false}, was_in_contact_{false};
+  bool in_contact_{false}, was_in_contact_{false}, gripped_{false};
   std::vector<Episode> episodes_;
   std::vector<PointForce> points_;
 };

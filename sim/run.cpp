@@ -154,21 +154,31 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
   }
   // A grasp's contact figures that miss say what its first touch was, the strike of a closing
   // pad (CageContacts::kTouchWindow_s): how the cage spun up against the ideal body, and how far
-  // its rate fell behind its virtual body's. The servos are named where the touch's spin-up
+  // its rate fell behind its virtual body's. The limit is named where the touch's spin-up
   // missed by the spin-up's tolerance and that lag was that large a share of it, the rule of the
-  // probe's spin-up above.
+  // probe's spin-up above: the vehicle's body where most of the lag was about the axis neither
+  // servo turns (its rotors turn it, through their motor lag), else the servos. That share of
+  // the lag is given either way.
   const std::optional<double>& spin = f.touch_spin_up_ideal_deg_s;
   const std::optional<double>& touch_lag = emulated.cage.touch_rate_lag_max_deg_s;
   const double tol_w = tol.max_delta_w_err_rel;
   if (scene.arm.enabled && touch_lag && spin && f.touch_spin_up_emulated_deg_s) {
-    const bool servos =
+    const bool limited =
         f.touch_spin_up_err_rel && *f.touch_spin_up_err_rel > tol_w && *touch_lag > tol_w * *spin;
+    const double body_lag = emulated.cage.touch_body_rate_lag_max_deg_s.value_or(0.0);
+    const bool body = body_lag > 0.5 * *touch_lag;
+    const std::string T_m = FormatNumber(scene.drone.rotor.time_constant_s, 3);
     const std::string touch =
         " — at the first touch the cage spun up by " +
         FormatNumber(*f.touch_spin_up_emulated_deg_s, 3) + " deg/s against the ideal body's " +
         FormatNumber(*spin, 3) + " deg/s, up to " + FormatNumber(*touch_lag, 3) +
-        " deg/s off its virtual body" +
-        (servos ? ": the cage servos' response is too slow for this touch" : "");
+        " deg/s off its virtual body (" + FormatNumber(body_lag, 3) +
+        " deg/s about the axis neither servo turns, which only the vehicle's body turns, by "
+        "rotors of motor time constant " +
+        T_m + " s)" +
+        (!limited ? ""
+         : body   ? ": the vehicle's body answers too slowly for this touch"
+                  : ": the cage servos' response is too slow for this touch");
     for (FidelityReason& x : out) {
       if (x.what == "post_contact_att_err_rms_deg" || x.what == "post_contact_pos_err_rms_m" ||
           x.what == "peak_force_err_rel")

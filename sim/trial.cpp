@@ -26,6 +26,9 @@ VehicleLimits LimitsOf(const SceneSpec& scene, double vehicle_mass_kg) {
   l.yaw_rate_deg_s = scene.control.attitude.max_rate_deg_s;
   l.cage_radius_m = scene.drone.airframe.cage_radius_m;
   l.vehicle_mass_kg = vehicle_mass_kg;
+  const MassSplit split = SplitMass(scene.drone.airframe);
+  l.inner_ring_inertia_y_kg_m2 = split.inner_inertia_kg_m2.y();
+  l.cage_inertia_kg_m2 = split.cage_inertia_kg_m2;
   return l;
 }
 
@@ -124,7 +127,8 @@ void Trial::ApplyScriptAndFaults(double t) {
 
 void Trial::SetReferences(double t) {
   if (emulating()) {
-    emulator_.SetReferences(ft_.force_C(), sensors_->measured().attitude, refs_);
+    emulator_.SetReferences(ft_.force_C(), ft_.torque_C(), sensors_->measured().attitude,
+                            contacts_.gripped(), refs_);
   } else {
     script_->Moves(t, refs_);
   }
@@ -211,11 +215,17 @@ void Trial::AfterStep(const DroneState& s1, const RingFrames& f1) {
                     scene_.metrics.from_s);
     if (contacts_.in_contact()) {
       const FreeBodyState& vb = emulator_.virtual_body()->state();
-      const double lag = (f1.w_cage_W - vb.q_WC * vb.w_C).norm();
+      const Vec3 lag_W = f1.w_cage_W - vb.q_WC * vb.w_C;
+      const double lag = lag_W.norm();
       contact_rate_lag_max_rad_s_ = std::max(contact_rate_lag_max_rad_s_.value_or(0.0), lag);
       const double since_touch_s = time_s() - contacts_.episodes().front().start_s;
       if (since_touch_s <= CageContacts::kTouchWindow_s + 1e-9) {
         touch_rate_lag_max_rad_s_ = std::max(touch_rate_lag_max_rad_s_.value_or(0.0), lag);
+        // Servo 1 turns about the body's y, servo 2 about the inner ring's x: what is left
+        // about their common normal is the body's own rotation.
+        const Vec3 n_W = s1.R_WB.col(1).cross(f1.R_WI.col(0)).normalized();
+        touch_body_lag_max_rad_s_ =
+            std::max(touch_body_lag_max_rad_s_.value_or(0.0), std::abs(lag_W.dot(n_W)));
       }
     }
     EnvelopeEvents();
@@ -514,6 +524,8 @@ TrialSummary Trial::Summary() const {
                 ? std::optional<double>(RadToDeg(*contact_rate_lag_max_rad_s_))
                 : std::nullopt,
             touch_rate_lag_max_rad_s_ ? std::optional<double>(RadToDeg(*touch_rate_lag_max_rad_s_))
+                                      : std::nullopt,
+            touch_body_lag_max_rad_s_ ? std::optional<double>(RadToDeg(*touch_body_lag_max_rad_s_))
                                       : std::nullopt};
   s.contact = ContactFigures();
   s.passivity = Passivity();

@@ -139,6 +139,7 @@ class Trial : public TrialBase {
   Vec3 prev_v_W_{Vec3::Zero()};
   std::optional<double> contact_rate_lag_max_rad_s_;  // cage.contact_rate_lag_max_deg_s
   std::optional<double> touch_rate_lag_max_rad_s_;    // cage.touch_rate_lag_max_deg_s
+  std::optional<double> touch_body_lag_max_rad_s_;    // cage.touch_body_rate_lag_max_deg_s
   Quat prev_q_log_{Quat::Identity()};
   DroneState after_{};                      // the state the last step ended in ...
   std::optional<RingFrames> after_frames_;  // ... and its frames (none before the first step)

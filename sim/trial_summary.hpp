@@ -61,8 +61,11 @@ struct CageTracking {
   // the rotors' response leaves of the body's answer to a contact (nullopt: no contact after
   // the release).
   std::optional<double> contact_rate_lag_max_deg_s;
-  // The same over the first touch (CageContacts::kTouchWindow_s from the first contact).
+  // The same over the first touch (CageContacts::kTouchWindow_s from the first contact), and
+  // of it the largest part about the axis neither servo turns (normal to both servo axes),
+  // which only the vehicle's body, turned by its rotors, can take out.
   std::optional<double> touch_rate_lag_max_deg_s;
+  std::optional<double> touch_body_rate_lag_max_deg_s;
 };
 
 template <class A>
@@ -71,6 +74,7 @@ void Visit(A& a, CageTracking& s) {
   a.Field("att_err_rms_deg", s.att_err_rms_deg);
   a.Field("contact_rate_lag_max_deg_s", s.contact_rate_lag_max_deg_s);
   a.Field("touch_rate_lag_max_deg_s", s.touch_rate_lag_max_deg_s);
+  a.Field("touch_body_rate_lag_max_deg_s", s.touch_body_rate_lag_max_deg_s);
 }
 
 // passivity.*: the passivity observer's books (written only after a release, with a contact).

@@ -21,7 +21,8 @@ zerog_test_executable(robot_tests
   robot/rotors_test.cpp
   robot/sensors_test.cpp
   robot/servo_test.cpp
-  robot/state_estimator_test.cpp)
+  robot/state_estimator_test.cpp
+  robot/zero_g_emulator_test.cpp)
 
 zerog_test_executable(core_tests
   core/rotation_test.cpp)

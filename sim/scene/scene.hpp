@@ -115,6 +115,7 @@ void Visit(A& a, EmulationSpec& s) {
   a.Field("max_passivity_damping_Ns_m", s.max_passivity_damping_Ns_m, Check::NonNegative());
   a.Field("lock_threshold_deg", s.lock_threshold_deg, Check{0.0, 45.0, true, false});
   a.Field("align_s", s.align_s, Check::Positive());
+  a.Field("servo_torque_feedforward", s.servo_torque_feedforward);
 }
 template <class A>
 void Visit(A& a, LogSpec& s) {

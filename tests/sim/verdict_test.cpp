@@ -16,6 +16,9 @@
 namespace zerog {
 namespace {
 
+// The emulator without its servo torque feedforward: the servos' position loops alone.
+constexpr const char* kNoServoFeedforward = "emulation.servo_torque_feedforward=false";
+
 namespace fs = std::filesystem;
 
 std::vector<Json> Events(const fs::path& p) {
@@ -133,11 +136,11 @@ TEST(Verdict, FreeDriftIsFaithfulAndANonEmulatingSceneHasNoVerdict) {
 }
 
 TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
-  // probe_offset at 1e4 N/m alone looks faithful (its own figures are inside their tolerances);
-  // against the ideal body its spin-up is 35–45 % short, outside the 30 % tolerance: a reason
-  // only the comparison can give.
-  const SceneSpec scene =
-      LoadScene(test::ScenePath("probe_offset.yaml"), {"contact.stiffness_N_m=1e4"});
+  // probe_offset at 1e4 N/m without the servo torque feedforward alone looks faithful (its own
+  // figures are inside their tolerances); against the ideal body its spin-up is 32–43 % short,
+  // outside the 30 % tolerance: a reason only the comparison can give.
+  const SceneSpec scene = LoadScene(test::ScenePath("probe_offset.yaml"),
+                                    {"contact.stiffness_N_m=1e4", kNoServoFeedforward});
   const RunResult alone = RunScene(scene, RunMode::kEmulated);
   EXPECT_TRUE(alone.summary["fidelity"]["faithful"].get<bool>()) << alone.status;
   const RunResult both = RunScene(scene, RunMode::kBoth);
@@ -150,14 +153,14 @@ TEST(Verdict, TheComparisonWithTheIdealRunAddsItsReasons) {
 }
 
 // The same strike at 1e4 N/m lasts 30 ms, shorter than the cage servos' response (about 40 ms):
-// the spin-up falls 35–45 % short of the ideal body's, and the reason says which limit of the
-// vehicle it was, from what the trial measured (the cage's rate against its virtual body's
-// while in contact), not from a fixed sentence. At the scene's own 1e3 N/m the lag stays below
-// the spin-up's tolerance and the spin-up passes.
+// with the servos' position loops alone the spin-up falls 32–43 % short of the ideal body's, and
+// the reason says which limit of the vehicle it was, from what the trial measured (the cage's
+// rate against its virtual body's while in contact), not from a fixed sentence. At the scene's
+// own 1e3 N/m the lag stays below the spin-up's tolerance and the spin-up passes.
 TEST(Verdict, ASpinUpTheServosCannotFollowNamesTheServos) {
-  const RunResult stiff =
-      RunScene(LoadScene(test::ScenePath("probe_offset.yaml"), {"contact.stiffness_N_m=1e4"}),
-               RunMode::kBoth);
+  const RunResult stiff = RunScene(LoadScene(test::ScenePath("probe_offset.yaml"),
+                                             {"contact.stiffness_N_m=1e4", kNoServoFeedforward}),
+                                   RunMode::kBoth);
   const Json& lag = stiff.summary["emulated"]["cage"]["contact_rate_lag_max_deg_s"];
   ASSERT_TRUE(lag.is_number()) << stiff.summary["emulated"]["cage"].dump();
   bool named = false;
@@ -168,29 +171,57 @@ TEST(Verdict, ASpinUpTheServosCannotFollowNamesTheServos) {
     named = true;
   }
   EXPECT_TRUE(named) << stiff.summary["fidelity"]["reasons"].dump();
-  const RunResult soft = RunScene(LoadScene(test::ScenePath("probe_offset.yaml")), RunMode::kBoth);
+  const RunResult soft = RunScene(
+      LoadScene(test::ScenePath("probe_offset.yaml"), {kNoServoFeedforward}), RunMode::kBoth);
   for (const Json& x : soft.summary["fidelity"]["reasons"]) EXPECT_NE(x["what"], "delta_w_err_rel");
   EXPECT_LT(soft.summary["emulated"]["cage"]["contact_rate_lag_max_deg_s"].get<double>(),
             lag.get<double>());
 }
 
+// With the servo torque feedforward (the default) the servos add, from the sensed torque, what
+// the lighter cage and ring lack against the target's inertia, and the same 30 ms strike spins
+// the cage up within 9–10 % of the ideal body (seeds 1–3), inside the 15 % asked at 1e3 N/m;
+// the cage's rate stays closer to its virtual body's through the contact than without it.
+TEST(Verdict, TheServoTorqueFeedforwardMeetsTheStiffStrike) {
+  const RunResult r =
+      RunScene(LoadScene(test::ScenePath("probe_offset.yaml"), {"contact.stiffness_N_m=1e4"}),
+               RunMode::kBoth);
+  const Json& f = r.summary["fidelity"];
+  ASSERT_TRUE(f["delta_w_err_rel"].is_number()) << f.dump();
+  EXPECT_LT(f["delta_w_err_rel"].get<double>(), 0.15) << f.dump();
+  EXPECT_TRUE(f["faithful"].get<bool>()) << f["reasons"].dump();
+  const RunResult plain = RunScene(LoadScene(test::ScenePath("probe_offset.yaml"),
+                                             {"contact.stiffness_N_m=1e4", kNoServoFeedforward}),
+                                   RunMode::kBoth);
+  EXPECT_GT(plain.summary["fidelity"]["delta_w_err_rel"].get<double>(), 0.3);
+  EXPECT_LT(r.summary["emulated"]["cage"]["contact_rate_lag_max_deg_s"].get<double>(),
+            plain.summary["emulated"]["cage"]["contact_rate_lag_max_deg_s"].get<double>());
+}
+
 // A grasp's first touch, said in its reasons. capture_tumble with its drift turned across the
 // arm's approach (3 cm/s along y) is met by one pad in a 30 ms strike that spins the ideal body up
-// by 19 °/s; the cage, 5 °/s behind its virtual body in it, spins up 23 % less (inside the
-// spin-up's 30 %, so the servos are not named), and the held target ends 5.5° off the ideal
-// body's attitude: the reason carries the touch's figures.
+// by 19 °/s; the cage, 3 °/s behind its virtual body in it, spins up 18 % less (inside the
+// spin-up's 30 %, so no limit is named), and the held target ends 2.5° off the ideal body's
+// attitude: the reason carries the touch's figures, and how much of the lag was about the axis
+// neither servo turns (here nearly all of it: the vehicle's body, turned by its rotors, is what
+// falls behind once the servos have their feedforward).
 TEST(Verdict, AGraspMissSaysWhatItsFirstTouchWas) {
   const RunResult r = RunScene(
       LoadScene(test::ScenePath("capture_tumble.yaml"), {"target.velocity_m_s=[0, 0.03, 0]"}),
       RunMode::kBoth);
   const Json& f = r.summary["fidelity"];
+  const Json& cage = r.summary["emulated"]["cage"];
   EXPECT_GT(f["touch_spin_up_ideal_deg_s"].get<double>(), 10.0) << f.dump();
-  EXPECT_GT(r.summary["emulated"]["cage"]["touch_rate_lag_max_deg_s"].get<double>(), 3.0);
+  EXPECT_GT(cage["touch_rate_lag_max_deg_s"].get<double>(), 2.0) << cage.dump();
+  EXPECT_GT(cage["touch_body_rate_lag_max_deg_s"].get<double>(),
+            0.5 * cage["touch_rate_lag_max_deg_s"].get<double>())
+      << cage.dump();
   bool said = false;
   for (const Json& x : f["reasons"]) {
     if (x["what"] != "post_contact_att_err_rms_deg") continue;
-    said = x["reason"].get<std::string>().find("at the first touch the cage spun up by") !=
-           std::string::npos;
+    const std::string text = x["reason"].get<std::string>();
+    said = text.find("at the first touch the cage spun up by") != std::string::npos &&
+           text.find("about the axis neither servo turns") != std::string::npos;
   }
   EXPECT_TRUE(said) << f["reasons"].dump();
 }
