@@ -6,6 +6,7 @@
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <limits>
+#include <stdexcept>
 
 namespace zerog {
 
@@ -59,7 +60,32 @@ ArmKinematics::ArmKinematics(ArmModel model)
       jac_(std::make_unique<KDL::ChainJntToJacSolver>(model_.chain)),
       ik_(std::make_unique<KDL::ChainIkSolverPos_LMA>(model_.chain, 1e-12, 500, 1e-15)),
       q_kdl_(std::make_unique<KDL::JntArray>(model_.chain.getNrOfJoints())),
-      J_kdl_(std::make_unique<KDL::Jacobian>(model_.chain.getNrOfJoints())) {}
+      J_kdl_(std::make_unique<KDL::Jacobian>(model_.chain.getNrOfJoints())) {
+  const unsigned n = model_.chain.getNrOfSegments();
+  segments_.resize(n);
+  direct_ = true;
+  for (unsigned i = 0; i < n; ++i) {
+    const KDL::Segment& s = model_.chain.getSegment(i);
+    SegmentForm& f = segments_[i];
+    const KDL::Joint& joint = s.getJoint();
+    f.moves = joint.getType() != KDL::Joint::Fixed;
+    const Eigen::Isometry3d pose0 = FromKdl(s.pose(0.0));
+    if (!f.moves) {
+      f.B = pose0;
+      continue;
+    }
+    const KDL::Vector o = joint.JointOrigin(), a = joint.JointAxis();
+    f.origin = Vec3(o.x(), o.y(), o.z());
+    f.axis = Vec3(a.x(), a.y(), a.z()).normalized();
+    f.B = Eigen::Translation3d(-f.origin) * pose0;
+    for (const double q : {0.7, -1.9, 2.8}) {
+      const Eigen::Isometry3d want = FromKdl(s.pose(q));
+      const Eigen::Isometry3d got =
+          Eigen::Translation3d(f.origin) * Eigen::AngleAxisd(q, f.axis) * f.B;
+      direct_ = direct_ && (want.matrix() - got.matrix()).cwiseAbs().maxCoeff() < 1e-12;
+    }
+  }
+}
 
 ArmKinematics::~ArmKinematics() = default;
 
@@ -72,6 +98,35 @@ Eigen::Isometry3d ArmKinematics::Forward(const Eigen::VectorXd& q) const {
 void ArmKinematics::LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X) const {
   const unsigned n = model_.chain.getNrOfSegments();
   X.resize(n);
+  if (direct_) {
+    Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
+    int j = 0;
+    for (unsigned i = 0; i < n; ++i) {
+      const SegmentForm& f = segments_[i];
+      if (f.moves) {
+        // Rodrigues: R = c I + s [a]× + (1 − c) a aᵀ, one sine and cosine a joint.
+        const double c = std::cos(q[j]), s = std::sin(q[j]);
+        ++j;
+        const Vec3& a = f.axis;
+        Mat3 R = (1.0 - c) * a * a.transpose();
+        R.diagonal().array() += c;
+        R(0, 1) -= s * a.z();
+        R(1, 0) += s * a.z();
+        R(0, 2) += s * a.y();
+        R(2, 0) -= s * a.y();
+        R(1, 2) -= s * a.x();
+        R(2, 1) += s * a.x();
+        Eigen::Isometry3d J = Eigen::Isometry3d::Identity();
+        J.linear() = R;
+        J.translation() = f.origin;  // Trans(o) Rot(a, q), then B = Trans(−o) pose(0)
+        F = F * J * f.B;
+      } else {
+        F = F * f.B;
+      }
+      X[i] = F;
+    }
+    return;
+  }
   KDL::Frame F = KDL::Frame::Identity();
   int j = 0;
   for (unsigned i = 0; i < n; ++i) {
@@ -89,9 +144,34 @@ Jacobian ArmKinematics::JacobianAt(const Eigen::VectorXd& q) const {
 }
 
 void ArmKinematics::JacobianAt(const Eigen::VectorXd& q, Jacobian& J) const {
+  if (direct_) {
+    LinkFrames(q, frames_);
+    JacobianFromFrames(frames_, J);
+    return;
+  }
   q_kdl_->data = q;  // same size: no allocation
   jac_->JntToJac(*q_kdl_, *J_kdl_);
   J = J_kdl_->data;
+}
+
+void ArmKinematics::JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X, Jacobian& J) const {
+  if (!direct_ || X.size() != segments_.size()) {
+    throw std::logic_error("JacobianFromFrames: needs the chain's link frames in direct form");
+  }
+  J.resize(6, dof());
+  const Vec3 p_tool = X.back().translation();
+  int j = 0;
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const SegmentForm& f = segments_[i];
+    if (!f.moves) continue;
+    // The axis through o, in the segment's root frame: the frame the segment before ends in.
+    const Eigen::Isometry3d& F = i == 0 ? Eigen::Isometry3d::Identity() : X[i - 1];
+    const Vec3 a = F.linear() * f.axis;
+    const Vec3 p = F * f.origin;
+    J.col(j).head<3>() = a.cross(p_tool - p);
+    J.col(j).tail<3>() = a;
+    ++j;
+  }
 }
 
 ArmKinematics::IkResult ArmKinematics::Inverse(const Eigen::Isometry3d& X_B_T,

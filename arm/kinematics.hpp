@@ -52,6 +52,12 @@ class ArmKinematics {
   Jacobian JacobianAt(const Eigen::VectorXd& q) const;
   // The same into J (resized only when its size differs): no allocation once J has its size.
   void JacobianAt(const Eigen::VectorXd& q, Jacobian& J) const;
+  // The same from the link frames LinkFrames gave for those joints (no second pass down the
+  // chain): each revolute joint's column is [a × (p_tool − p); a], its axis a through p in the
+  // base frame.
+  void JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X_B_L, Jacobian& J) const;
+  // Whether the chain is posed in the direct form (every moving joint revolute, as KDL agrees).
+  bool direct() const { return direct_; }
 
   struct IkResult {
     bool ok{false};
@@ -73,6 +79,18 @@ class ArmKinematics {
   // KDL's joint and Jacobian storage for JacobianAt, sized once.
   std::unique_ptr<KDL::JntArray> q_kdl_;
   std::unique_ptr<KDL::Jacobian> J_kdl_;
+  // Each segment as KDL poses it, Trans(o) Rot(a, q) B for a revolute joint of axis a through o
+  // (segment-root frame), B = Trans(−o) pose(0); fixed: its pose. Checked against KDL's own
+  // poses when built; where they differ (a joint kind this form does not cover) KDL poses the
+  // chain (direct_ false).
+  struct SegmentForm {
+    bool moves{false};
+    Vec3 origin{Vec3::Zero()}, axis{Vec3::UnitZ()};
+    Eigen::Isometry3d B{Eigen::Isometry3d::Identity()};
+  };
+  std::vector<SegmentForm> segments_;
+  bool direct_{false};
+  mutable std::vector<Eigen::Isometry3d> frames_;  // JacobianAt's link frames, sized once
 };
 
 // Limits and tuning of one resolved-rate step.

@@ -1,5 +1,5 @@
 // Seeded random numbers with a bit-exact, library-independent sequence: SplitMix64 to seed,
-// xoshiro256** to draw, Box–Muller for normals. std::normal_distribution is not used because
+// xoshiro256** to draw, the polar method for normals. std::normal_distribution is not used because
 // its algorithm differs between standard libraries, which would break reproducibility.
 #pragma once
 
@@ -28,20 +28,24 @@ class Rng {
   }
   // Uniform in [0, 1).
   double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  // Standard normal.
+  // Standard normal, by Marsaglia's polar method: a point uniform in the unit disc gives two
+  // independent normals with one logarithm and one square root, no trigonometry (Box–Muller's
+  // cosine and sine cost as much again); 21 % of the points fall outside and are drawn again.
   double Normal() {
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
     }
-    double u1 = Uniform();
-    while (u1 <= 0.0) u1 = Uniform();
-    const double u2 = Uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * 3.14159265358979323846 * u2;
-    spare_ = r * std::sin(a);
+    double u = 0.0, v = 0.0, r2 = 0.0;
+    do {
+      u = 2.0 * Uniform() - 1.0;
+      v = 2.0 * Uniform() - 1.0;
+      r2 = u * u + v * v;
+    } while (r2 >= 1.0 || r2 == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(r2) / r2);
+    spare_ = v * f;
     has_spare_ = true;
-    return r * std::cos(a);
+    return u * f;
   }
 
  private:

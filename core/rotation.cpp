@@ -24,9 +24,9 @@ Euler EulerFromRotation(const Mat3& R) {
   return e;
 }
 
-Mat3 RotX(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-Mat3 RotY(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-Mat3 RotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+Mat3 RotX(double a) { return RotX(std::cos(a), std::sin(a)); }
+Mat3 RotY(double a) { return RotY(std::cos(a), std::sin(a)); }
+Mat3 RotZ(double a) { return RotZ(std::cos(a), std::sin(a)); }
 
 double WrapAngle(double a) {
   // remainder(a, 2π) is a itself for |a| ≤ π (the quotient rounds to 0, a tie to even at π),
@@ -41,6 +41,20 @@ Eigen::Isometry3d Isometry(const Vec3& p, const Quat& q) {
   X.linear() = q.normalized().toRotationMatrix();
   X.translation() = p;
   return X;
+}
+
+Quat QuatFromRotationVector(const Vec3& phi) {
+  const double a2 = phi.squaredNorm();  // angle²
+  double c, k;                          // cos(a/2), sin(a/2)/a
+  if (a2 < 1e-6) {
+    c = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
+    k = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
+  } else {
+    const double a = std::sqrt(a2);
+    c = std::cos(0.5 * a);
+    k = std::sin(0.5 * a) / a;
+  }
+  return Quat(c, k * phi.x(), k * phi.y(), k * phi.z());
 }
 
 Eigen::AngleAxisd RotationVector(const Vec3& phi) {

@@ -31,13 +31,33 @@ Mat3 RotationFromEuler(const Euler& e);
 // Inverse of RotationFromEuler on its principal branch (pitch in [-π/2, π/2]).
 Euler EulerFromRotation(const Mat3& R);
 
+// Rotations about one axis, by the angle or by its cosine and sine where a caller has them
+// without the angle (no trigonometry then).
 Mat3 RotX(double angle_rad);
+Mat3 RotY(double angle_rad);
+Mat3 RotZ(double angle_rad);
+inline Mat3 RotX(double c, double s) {
+  Mat3 R;
+  R << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
+  return R;
+}
+inline Mat3 RotY(double c, double s) {
+  Mat3 R;
+  R << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+  return R;
+}
+inline Mat3 RotZ(double c, double s) {
+  Mat3 R;
+  R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return R;
+}
 // The rigid transform with rotation q (normalised) and translation p.
 Eigen::Isometry3d Isometry(const Vec3& p, const Quat& q);
 // The rotation by a rotation vector φ (angle |φ| about φ/|φ|); the identity for φ = 0.
 Eigen::AngleAxisd RotationVector(const Vec3& phi);
-Mat3 RotY(double angle_rad);
-Mat3 RotZ(double angle_rad);
+// The same as a unit quaternion, exp(φ/2). Below 1e-3 rad by its Taylor series (to φ⁴, whose
+// remainder is under 1e-19 there, below the round-off of the trigonometric form).
+Quat QuatFromRotationVector(const Vec3& phi);
 
 // Wraps an angle to (-π, π].
 double WrapAngle(double angle_rad);

@@ -27,7 +27,9 @@ struct Allocation {
   bool within_limits{true};  // both servo angles inside their ranges
   bool near_lock{false};     // gimbal-lock neighbourhood: yaw held
   bool unreachable{false};  // |m_z b_z| > √(P² + Q²): with this tilt no yaw gives the cage x axis
-  double residual_rad{0.0};  // angle between the allocated and the requested cage orientation
+  // Angle between the allocated and the requested cage orientation (0 where the solution is
+  // exact: no flag above).
+  double residual_rad{0.0};
 };
 
 class AttitudeAllocator {
@@ -40,8 +42,8 @@ class AttitudeAllocator {
   // The same with the tilt's frame A = TiltFrame(roll_rad, pitch_rad) in hand and, with
   // `residual` false, without residual_rad (left 0: the orientation it leaves is a quarter of
   // the solve's cost), for a caller that solves every step at one tilt for the angles alone.
-  Allocation Solve(const Mat3& R_WC, const Mat3& tilt_frame, double roll_rad, double pitch_rad,
-                   const Allocation& previous, bool residual) const;
+  Allocation Solve(const Mat3& R_WC, const Mat3& tilt_frame, const Allocation& previous,
+                   bool residual) const;
   // A = Ry(θ) Rx(φ).
   static Mat3 TiltFrame(double roll_rad, double pitch_rad);
 
@@ -53,7 +55,7 @@ class AttitudeAllocator {
   bool InRange(int j, double angle) const;
   double Nearest(int j, double angle, double previous) const;
   ServoSpec servo_[2];
-  double lock_threshold_rad_;
+  double sin_lock_;  // sin of the lock threshold, against which √(P² + Q²) is compared
   double range_lo_rad_[2], range_hi_rad_[2];  // each servo's range in rad, widened by 1e-12
 };
 

@@ -127,7 +127,8 @@ void Sensors::Update(std::int64_t step, const DroneState& truth, const Euler& tr
     // gyro (constant rate over the delay).
     if (propagate) {
       const Mat3 R_WB =
-          R_WB_raw * RotationVector(m_.rate_B * (attitude_delay_steps_ * dt_s_)).matrix();
+          R_WB_raw *
+          QuatFromRotationVector(m_.rate_B * (attitude_delay_steps_ * dt_s_)).toRotationMatrix();
       estimator_->Propagate(StateEstimator::GravityFreeAccel_W(R_WB, m_.accel_B, gravity_));
     }
     // Servo encoders, read with the IMU.
@@ -232,7 +233,7 @@ void Sensors::Fuse(const Mat3& R_WB_estimate) {
   } else {
     // Propagate with the bias-corrected gyro over the IMU period.
     const double dt = imu_every_ * dt_s_;
-    fused_q_WB_ *= Quat(RotationVector((m_.gyro_B - fused_gyro_bias_) * dt));
+    fused_q_WB_ *= QuatFromRotationVector((m_.gyro_B - fused_gyro_bias_) * dt);
     // The estimate stands for the attitude `delay` ago: compare it with the fused attitude of
     // that time (before the history reaches back so far, the oldest there is).
     const std::size_t D = fused_delay_ticks_;
@@ -243,7 +244,7 @@ void Sensors::Fuse(const Mat3& R_WB_estimate) {
     const Vec3 e_B = 2.0 * d.vec();  // small rotation from the fused to the estimate, body
     // Second-order complementary filter: K_P = 2π f_c, K_I = K_P²/4 (critically damped).
     const double kp = 2.0 * kPi * spec_.attitude.gyro_fusion_hz, ki = 0.25 * kp * kp;
-    fused_q_WB_ *= Quat(RotationVector(kp * e_B * dt));
+    fused_q_WB_ *= QuatFromRotationVector(kp * e_B * dt);
     fused_q_WB_.normalize();
     fused_gyro_bias_ -= ki * e_B * dt;
   }

@@ -46,7 +46,7 @@ void ZeroGEmulator::SetReferences(const Vec3& force_C, const Vec3& torque_C, con
   // fed forward as a spike.
   const double level_yaw_before = level_alloc_.yaw_rad;
   // Only its yaw is read (and its angles, as the next solve's start): no residual.
-  level_alloc_ = allocator_.Solve(R_WC, level_frame_, 0.0, 0.0, level_alloc_, false);
+  level_alloc_ = allocator_.Solve(R_WC, level_frame_, level_alloc_, false);
   const double max_yaw_rate = DegToRad(limits_.yaw_rate_deg_s);
   refs.yaw_rate_rad_s = std::clamp(WrapAngle(level_alloc_.yaw_rad - level_yaw_before) / dt_s_,
                                    -max_yaw_rate, max_yaw_rate);

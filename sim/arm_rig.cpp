@@ -382,7 +382,7 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
     V_B.head<3>() = X_WB_.linear().transpose() * V_cmd_.head<3>();
     V_B.tail<3>() = X_WB_.linear().transpose() * V_cmd_.tail<3>();
     const double dt_ctrl = control_every_ * dt;
-    kin_->JacobianAt(q_, J_);
+    kin_->JacobianFromFrames(X_BL_, J_);  // X_BL_: the link frames at q_ (UpdatePoses)
     rate_solver_.Solve(J_, V_B, q_, qd_, dt_ctrl, limits_, tuning_, rate_);
     const RateResult& r = rate_;
     qd_ = r.qd;

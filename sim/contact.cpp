@@ -30,6 +30,13 @@ struct ContactWorld::Shape {
   bool open_lo{false}, open_hi{false};  // a cylinder slice's ends that continue (SetOpenEnds)
   Eigen::Isometry3d X_body_shape;
   std::unique_ptr<fcl::CollisionObject<double>> object;
+  // The sphere about the shape's local box that FCL bounds it with (centre in the body frame,
+  // radius), its centre in the world as last placed, and whether `object` still has an older
+  // pose than that.
+  Vec3 bound_centre_body{Vec3::Zero()};
+  double bound_radius_m{0.0};
+  mutable Vec3 bound_centre_W{Vec3::Zero()};
+  mutable bool object_stale{false};
   std::shared_ptr<const std::vector<Vec3>> vertices;  // a convex shape's, for Shapes()
   std::shared_ptr<const std::vector<int>> faces;
 };
@@ -48,6 +55,9 @@ int ContactWorld::Add(int body, std::unique_ptr<Shape> shape) {
   shape->index = static_cast<int>(shapes_.size());
   shape->object->setUserData(shape.get());
   shape->object->computeAABB();
+  const auto& g = shape->object->collisionGeometry();
+  shape->bound_centre_body = shape->X_body_shape * g->aabb_center;
+  shape->bound_radius_m = g->aabb_radius;
   if (body >= static_cast<int>(by_body_.size())) {
     by_body_.resize(body + 1);
     pose_.resize(body + 1, Eigen::Isometry3d::Identity());  // here, not in the step
@@ -183,17 +193,28 @@ void ContactWorld::SetBodyPose(int body, const Eigen::Isometry3d& X_W_body) {
   any_stale_ = true;
 }
 
-void ContactWorld::PlaceShapes() const {
+void ContactWorld::PlaceCenters() const {
   if (!any_stale_) return;
   for (std::size_t body = 0; body < stale_.size(); ++body) {
     if (!stale_[body]) continue;
     stale_[body] = 0;
-    for (Shape* s : by_body_[body]) {
-      s->object->setTransform(pose_[body] * s->X_body_shape);
-      s->object->computeAABB();  // the world box the broadphase tests
+    for (const Shape* s : by_body_[body]) {
+      s->bound_centre_W = pose_[body] * s->bound_centre_body;
+      s->object_stale = true;
     }
   }
   any_stale_ = false;
+}
+
+void ContactWorld::PlaceObject(const Shape* s) const {
+  if (!s->object_stale) return;
+  s->object_stale = false;
+  s->object->setTransform(pose_[static_cast<std::size_t>(s->body)] * s->X_body_shape);
+  s->object->computeAABB();  // the world box the broadphase tests
+}
+
+void ContactWorld::PlaceBody(int body) const {
+  for (const Shape* s : by_body_[static_cast<std::size_t>(body)]) PlaceObject(s);
 }
 
 PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, ContactPoint* contact,
@@ -269,7 +290,7 @@ PrimitiveAnswer ContactWorld::ClosedForm(const Shape* s1, const Shape* s2, Conta
 }
 
 const std::vector<ContactPoint>& ContactWorld::Collide() {
-  PlaceShapes();
+  PlaceCenters();
   contacts_.clear();
   // The narrowphase in a fixed order (lower shape index first): GJK/EPA are not exactly
   // symmetric, so the order must not depend on anything but the shapes.
@@ -316,7 +337,13 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
       contacts_.push_back(p);
     }
   };
+  // A pair whose bounding spheres are apart cannot touch (FCL's boxes about the same spheres
+  // would say so too, or the shapes' exact boxes inside them): only the others are placed.
   for (const auto& [s1, s2] : pairs_) {
+    const double reach = s1->bound_radius_m + s2->bound_radius_m;
+    if ((s1->bound_centre_W - s2->bound_centre_W).squaredNorm() > reach * reach) continue;
+    PlaceObject(s1);
+    PlaceObject(s2);
     if (s1->object->getAABB().overlap(s2->object->getAABB())) narrow(s1, s2);
   }
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPoint& x, const ContactPoint& y) {
@@ -356,10 +383,12 @@ fcl::DistanceResult<double> FclDistance(const fcl::CollisionObject<double>* a,
 
 double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const {
   if (!pa && !pb) return DistanceAtMost(body_a, body_b, std::numeric_limits<double>::infinity());
-  PlaceShapes();
+  PlaceCenters();
   double best = std::numeric_limits<double>::infinity();
   const int bodies = static_cast<int>(by_body_.size());
   if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
+  PlaceBody(body_a);
+  PlaceBody(body_b);
   // The nearest points are asked for (to name a pair at a stop): FCL's for every pair.
   for (const Shape* sa : by_body_[body_a]) {
     for (const Shape* sb : by_body_[body_b]) {
@@ -375,10 +404,12 @@ double ContactWorld::Distance(int body_a, int body_b, Vec3* pa, Vec3* pb) const 
 }
 
 double ContactWorld::DistanceAtMost(int body_a, int body_b, double threshold_m) const {
-  PlaceShapes();
+  PlaceCenters();
   double best = std::numeric_limits<double>::infinity();
   const int bodies = static_cast<int>(by_body_.size());
   if (body_a < 0 || body_b < 0 || body_a >= bodies || body_b >= bodies) return best;
+  PlaceBody(body_a);
+  PlaceBody(body_b);
   // A pair is skipped with a lower bound above the threshold: if the answer is at most the
   // threshold it comes from a pair computed exactly, and no skipped pair is nearer. With no
   // threshold every pair is computed: the closed form where it decides, else FCL.

@@ -150,8 +150,12 @@ class ContactWorld {
   std::vector<ContactPoint> contacts_;        // reserved: no allocation while a capture is held
   std::vector<std::pair<const Shape*, const Shape*>> pairs_;  // Collide's candidates
   void ListPairs();
-  // The poses SetBodyPose was given, placed on the bodies' shapes by the next query.
-  void PlaceShapes() const;
+  // The poses SetBodyPose was given, placed by the next query: first each moved shape's
+  // bounding sphere (its centre in the world), then, for the shapes a query reaches, the FCL
+  // object's transform and box (PlaceObject).
+  void PlaceCenters() const;
+  void PlaceObject(const Shape* s) const;
+  void PlaceBody(int body) const;
   std::vector<Eigen::Isometry3d> pose_;
   mutable std::vector<char> stale_;
   mutable bool any_stale_{false};

@@ -7,7 +7,13 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <sstream>
 
+#include "arm/resource_path.hpp"
 #include "core/number_text.hpp"
 
 namespace zerog {
@@ -121,6 +127,49 @@ TEST(ArmKinematics, JacobianMatchesFiniteDifferencesOfForward) {
 // 1000 poses made by FK of seeded random joints (so reachable, within limits), solved from an
 // unrelated seed. The stated success rate is 100 %; the test allows 0.5 % for poses close to a
 // singularity, where LMA with 20 restarts may still stop short.
+// The chain posed directly (Rodrigues per joint) against KDL's own forward kinematics and
+// Jacobian solver, on both shipped arms at seeded random joints: the same frames and columns to
+// round-off (1e-12: a few hundred ulps of metre-sized numbers through seven products).
+TEST(ArmKinematics, DirectFramesAndJacobianAgreeWithKdl) {
+  const std::filesystem::path urdf =
+      std::filesystem::path(ZEROG_SOURCE_DIR) / "arm" / "models" / "panda" / "panda.urdf";
+  std::ifstream in(urdf);
+  std::stringstream xml;
+  xml << in.rdbuf();
+  static ArmKinematics panda(
+      LoadArmUrdf(xml.str(), urdf.string(), "", "", MakeResourcePaths(urdf, {})));
+  for (ArmKinematics* arm : {&Arm(), &panda}) {
+    Rng rng(11);
+    const ArmModel& m = arm->model();
+    ASSERT_TRUE(arm->direct());
+    KDL::ChainFkSolverPos_recursive fk(m.chain);
+    KDL::ChainJntToJacSolver jac(m.chain);
+    std::vector<Eigen::Isometry3d> X;
+    Jacobian J;
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd q(m.dof());
+      for (int i = 0; i < m.dof(); ++i) q[i] = -3.0 + 6.0 * rng.Uniform();
+      arm->LinkFrames(q, X);
+      KDL::JntArray qk(static_cast<unsigned>(m.dof()));
+      qk.data = q;
+      for (unsigned s = 0; s < m.chain.getNrOfSegments(); ++s) {
+        KDL::Frame F;
+        fk.JntToCart(qk, F, static_cast<int>(s) + 1);
+        for (int r = 0; r < 3; ++r) {
+          EXPECT_NEAR(X[s].translation()[r], F.p(r), 1e-12);
+          for (int c = 0; c < 3; ++c) EXPECT_NEAR(X[s].linear()(r, c), F.M(r, c), 1e-12);
+        }
+      }
+      KDL::Jacobian Jk(static_cast<unsigned>(m.dof()));
+      jac.JntToJac(qk, Jk);
+      arm->JacobianFromFrames(X, J);
+      EXPECT_LT((J - Jk.data).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
+      arm->JacobianAt(q, J);
+      EXPECT_LT((J - Jk.data).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
+    }
+  }
+}
+
 TEST(ArmKinematics, InverseRoundTripOnRandomReachablePoses) {
   Rng rng(2026);
   const Eigen::VectorXd seed = Q({-79, -45, -58, 135.5, -92.5, -43.5, -10.5});

@@ -59,7 +59,9 @@ std::string Digest(const Sweep& s) {
 }
 
 // Pinned from the expansion of the hand-written parser that the SweepSpec replaced: the trials,
-// their seeds, parameter texts and costs must not change (a resumed batch checks them).
+// their seeds, parameter texts and costs must not change (a resumed batch checks them). The
+// `normal` sweep's digest was renewed when the normals went from Box–Muller to the polar method
+// (Rng::Normal): its draws changed; every other expansion is the same.
 TEST(SweepExpansion, IsPinned) {
   const std::string here = Scenes() + "inline_sweep.yaml";
   const std::string base = "base: probe_impact.yaml\n";
@@ -98,7 +100,7 @@ TEST(SweepExpansion, IsPinned) {
   const std::map<std::string, std::string> pinned = {
       {"sweep_contact", "54:6d9f21eb5b61f25b"}, {"sweep_small", "8:147d1b3d0b2fb732"},
       {"uniform_vector", "4:7eec1ee9b4b47b53"}, {"latin", "6:d2a1fcc866d46bf9"},
-      {"normal", "6:a96fd9f2261688ee"},         {"grid_and_random", "48:f5f46e5b78557a29"},
+      {"normal", "6:bbb7695eacc9408a"},         {"grid_and_random", "48:f5f46e5b78557a29"},
       {"one_step_log", "1:f16999cca3dc5c88"},
   };
   for (const auto& [name, s] : sweeps) EXPECT_EQ(Digest(s), pinned.at(name)) << name;
