@@ -30,7 +30,14 @@ class FloorShape final : public btStaticPlaneShape {
 }  // namespace
 
 World::World(const PhysicsSpec& physics, Kind kind) : dt_s_(physics.dt_s) {
-  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools hold 4096 contact manifolds and 4096 collision algorithms, 6.4 MB
+  // zeroed when the world is built (a tenth of a whole capture run's wall clock, in page faults);
+  // one drone and a floor use a handful. Past the pool Bullet takes the heap, with the same
+  // numbers.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  config_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
