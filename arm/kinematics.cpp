@@ -215,12 +215,15 @@ RateResult ResolvedRate(const Jacobian& J, const Vec6& V, const Eigen::VectorXd&
   RateSolver solver(static_cast<int>(q.size()));
   RateResult r;
   solver.Solve(J, V, q, qd_prev, dt, lim, tune, r);
+  r.min_singular_value = solver.MinSingularValue();
   return r;
 }
 
 RateSolver::RateSolver(int n)
     : G_(std::min(6, n), std::min(6, n)),
+      shifted_(std::min(6, n), std::min(6, n)),
       eigen_(std::min(6, n)),
+      llt_(std::min(6, n)),
       ldlt_(std::min(6, n)),
       y_(std::min(6, n)),
       qd_(n),
@@ -228,6 +231,16 @@ RateSolver::RateSolver(int n)
       lo_(n),
       hi_(n),
       target_(n) {}
+
+double RateSolver::MinSingularValue() const {
+  if (!solved_) return 1.0;
+  if (!sigma_known_) {
+    eigen_.compute(G_, Eigen::EigenvaluesOnly);
+    sigma_ = std::sqrt(std::max(0.0, eigen_.eigenvalues()(0)));
+    sigma_known_ = true;
+  }
+  return sigma_;
+}
 
 void RateSolver::Solve(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& q,
                        const Eigen::VectorXd& qd_prev, double dt, const RateLimits& lim,
@@ -245,17 +258,33 @@ void RateSolver::Solve(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& 
   } else {
     G_.noalias() = J.transpose() * J;
   }
-  eigen_.compute(G_, Eigen::EigenvaluesOnly);
-  r.min_singular_value = std::sqrt(std::max(0.0, eigen_.eigenvalues()(0)));
+  solved_ = true;
+  // Damping only below the threshold ε: σ_min ≥ ε exactly when G − ε² I is positive
+  // semidefinite, which a Cholesky factorisation of it answers for a fraction of an
+  // eigenvalue solve. σ_min itself is computed only below ε (the damping needs it) or when
+  // asked (MinSingularValue).
   const double eps = tune.singular_value_threshold;
-  const double ratio = r.min_singular_value / eps;
-  const double lambda2 = r.min_singular_value < eps
-                             ? (1.0 - ratio * ratio) * tune.max_damping * tune.max_damping
-                             : 0.0;
+  shifted_ = G_;
+  shifted_.diagonal().array() -= eps * eps;
+  llt_.compute(shifted_);
+  sigma_known_ = false;
+  double lambda2 = 0.0;
+  near_singular_ = llt_.info() != Eigen::Success;
+  if (near_singular_) {
+    const double sigma = MinSingularValue();
+    const double ratio = sigma / eps;
+    near_singular_ = sigma < eps;
+    lambda2 = near_singular_ ? (1.0 - ratio * ratio) * tune.max_damping * tune.max_damping : 0.0;
+  }
   // G + λ² I is positive definite but where J loses rank with no damping (max_damping 0):
   // LDLT's zero pivots then drop that direction, as the SVD's zero singular values did.
-  G_.diagonal().array() += lambda2;
-  ldlt_.compute(G_);
+  if (lambda2 > 0.0) {
+    shifted_ = G_;
+    shifted_.diagonal().array() += lambda2;
+    ldlt_.compute(shifted_);
+  } else {
+    ldlt_.compute(G_);
+  }
   Eigen::VectorXd& qd = qd_;
   // Redundancy: pull toward the middle of each finite range, inside the null space of J:
   // (I − J⁺ J) pull.
@@ -310,6 +339,7 @@ void RateSolver::Solve(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& 
   for (int i = 0; i < n; ++i)
     r.qd[i] = std::clamp(r.qd[i], std::min(lo[i], 0.0), std::max(hi[i], 0.0));
   r.scale = s * t;
+  r.near_singular = near_singular_;
 }
 
 }  // namespace zerog

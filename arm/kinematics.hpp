@@ -105,7 +105,8 @@ struct RateTuning {
 struct RateResult {
   Eigen::VectorXd qd;              // joint rates to hold over dt
   double scale{1.0};               // ≤ 1: the twist was slowed to respect a limit
-  double min_singular_value{0.0};  // of J
+  bool near_singular{false};       // σ_min of J below the threshold: the solve was damped
+  double min_singular_value{0.0};  // of J (ResolvedRate; RateSolver::MinSingularValue)
 };
 // Joint rates that produce the tool twist V_B (base frame, [v; ω] of the tool origin) as well as
 // the limits allow, from joints q moving at qd_prev, for a step of dt_s.
@@ -114,8 +115,9 @@ RateResult ResolvedRate(const Jacobian& J, const Vec6& V_B, const Eigen::VectorX
                         const RateTuning& tuning);
 
 // ResolvedRate with its working storage kept for an arm of `dof` joints, so that a control tick
-// allocates nothing. Damped least squares through the 6×6 normal matrix (an LDLT of J Jᵀ + λ² I),
-// σ_min from its eigenvalues: no SVD.
+// allocates nothing. Damped least squares through the 6×6 normal matrix (an LDLT of J Jᵀ + λ² I);
+// whether σ_min is below the threshold from a Cholesky factorisation of J Jᵀ − ε² I, σ_min from
+// the normal matrix's eigenvalues only where the damping needs it or a caller asks: no SVD.
 class RateSolver {
  public:
   explicit RateSolver(int dof);
@@ -123,14 +125,20 @@ class RateSolver {
   void Solve(const Jacobian& J, const Vec6& V_B, const Eigen::VectorXd& q,
              const Eigen::VectorXd& qd_prev, double dt_s, const RateLimits& limits,
              const RateTuning& tuning, RateResult& out);
+  // σ_min of the last solve's J (1 before any), computed on first ask.
+  double MinSingularValue() const;
 
  private:
   // At most 6×6 (the smaller side of J), on the stack.
   using Normal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-  Normal G_;
-  Eigen::SelfAdjointEigenSolver<Normal> eigen_;
+  Normal G_, shifted_;  // J Jᵀ (or Jᵀ J), and it shifted by −ε² or damped by +λ²
+  mutable Eigen::SelfAdjointEigenSolver<Normal> eigen_;
+  Eigen::LLT<Normal> llt_;
   Eigen::LDLT<Normal> ldlt_;
+  bool solved_{false}, near_singular_{false};
+  mutable bool sigma_known_{false};
+  mutable double sigma_{1.0};
   Vec6 task_;
   Small y_;
   Eigen::VectorXd qd_, pull_, lo_, hi_, target_;

@@ -398,9 +398,8 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
       planner_->Stop(t, safety_stop_);
     }
     if (!safety_stop_.empty()) qd_.setZero();
-    sigma_min_ = r.min_singular_value;
     rate_scale_ = r.scale;
-    if (sigma_min_ < tuning_.singular_value_threshold) singular_time_s_ += dt_ctrl;
+    if (r.near_singular) singular_time_s_ += dt_ctrl;
   }
   q_ += qd_ * dt;
   gripper_.Command(close_cmd_);

@@ -78,7 +78,7 @@ class ArmRig {
   const FixtureEstimate& estimate() const { return estimate_; }
   const ArmKinematics& kinematics() const { return *kin_; }
   const Eigen::Isometry3d& X_WB() const { return X_WB_; }  // the arm's base in the world
-  double min_singular_value() const { return sigma_min_; }
+  double min_singular_value() const { return rate_solver_.MinSingularValue(); }
   double rate_scale() const { return rate_scale_; }
   double singular_time_s() const { return singular_time_s_; }
   EnclosureCheck& enclosure() { return enclosure_; }
@@ -144,7 +144,7 @@ class ArmRig {
   bool close_cmd_{false};
   Eigen::Isometry3d X_WT_;
   Vec6 V_WT_{Vec6::Zero()};
-  double sigma_min_{1.0}, rate_scale_{1.0}, singular_time_s_{0.0};
+  double rate_scale_{1.0}, singular_time_s_{0.0};
   std::vector<Eigen::Isometry3d> X_BL_;
   std::vector<BodyPose> poses_, prev_poses_;
   // Self-collision: the arm's shapes again in a world of their own (body ids as in the contact

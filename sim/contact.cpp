@@ -172,6 +172,35 @@ void ContactWorld::ListPairs() {
       if (s1->body != s2->body && g1 != GroupOf(s2->body)) pairs_.push_back({s1, s2});
     }
   }
+  // Grouped by body pair (shape order kept within each), so that two bodies whose spheres are
+  // apart skip all their shape pairs at once. Collide sorts what it finds, so the order in which
+  // pairs are visited does not reach its answer.
+  std::stable_sort(pairs_.begin(), pairs_.end(), [](const auto& x, const auto& y) {
+    return std::pair(x.first->body, x.second->body) < std::pair(y.first->body, y.second->body);
+  });
+  body_pairs_.clear();
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const int a = pairs_[k].first->body, b = pairs_[k].second->body;
+    if (body_pairs_.empty() || body_pairs_.back().a != a || body_pairs_.back().b != b) {
+      body_pairs_.push_back({a, b, k, k});
+    }
+    body_pairs_.back().end = k + 1;
+  }
+  // Each body's sphere holds its shapes' spheres: about their mean centre, in the body frame.
+  const std::size_t bodies = by_body_.size();
+  body_bound_.assign(bodies, BodyBound{});
+  for (std::size_t body = 0; body < bodies; ++body) {
+    const auto& list = by_body_[body];
+    if (list.empty()) continue;
+    BodyBound& bb = body_bound_[body];
+    for (const Shape* sh : list) bb.centre_body += sh->bound_centre_body;
+    bb.centre_body /= static_cast<double>(list.size());
+    for (const Shape* sh : list) {
+      bb.radius_m = std::max(bb.radius_m,
+                             (sh->bound_centre_body - bb.centre_body).norm() + sh->bound_radius_m);
+    }
+    bb.centre_W = pose_[body] * bb.centre_body;
+  }
 }
 
 int ContactWorld::GroupOf(int body) const {
@@ -202,6 +231,7 @@ void ContactWorld::PlaceCenters() const {
       s->bound_centre_W = pose_[body] * s->bound_centre_body;
       s->object_stale = true;
     }
+    body_bound_[body].centre_W = pose_[body] * body_bound_[body].centre_body;
   }
   any_stale_ = false;
 }
@@ -339,12 +369,21 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
   };
   // A pair whose bounding spheres are apart cannot touch (FCL's boxes about the same spheres
   // would say so too, or the shapes' exact boxes inside them): only the others are placed.
-  for (const auto& [s1, s2] : pairs_) {
-    const double reach = s1->bound_radius_m + s2->bound_radius_m;
-    if ((s1->bound_centre_W - s2->bound_centre_W).squaredNorm() > reach * reach) continue;
-    PlaceObject(s1);
-    PlaceObject(s2);
-    if (s1->object->getAABB().overlap(s2->object->getAABB())) narrow(s1, s2);
+  // Bodies first: a shape's sphere lies inside its body's, so bodies apart skip all their pairs.
+  for (const BodyPair& bp : body_pairs_) {
+    const BodyBound &ba = body_bound_[static_cast<std::size_t>(bp.a)],
+                    &bb = body_bound_[static_cast<std::size_t>(bp.b)];
+    const double body_reach = ba.radius_m + bb.radius_m;
+    if ((ba.centre_W - bb.centre_W).squaredNorm() > body_reach * body_reach) continue;
+    for (std::size_t k = bp.begin; k < bp.end; ++k) {
+      const Shape* s1 = pairs_[k].first;
+      const Shape* s2 = pairs_[k].second;
+      const double reach = s1->bound_radius_m + s2->bound_radius_m;
+      if ((s1->bound_centre_W - s2->bound_centre_W).squaredNorm() > reach * reach) continue;
+      PlaceObject(s1);
+      PlaceObject(s2);
+      if (s1->object->getAABB().overlap(s2->object->getAABB())) narrow(s1, s2);
+    }
   }
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPoint& x, const ContactPoint& y) {
     if (x.body_a != y.body_a) return x.body_a < y.body_a;

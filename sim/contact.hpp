@@ -149,6 +149,18 @@ class ContactWorld {
   std::vector<std::vector<Shape*>> by_body_;  // shapes of each body id
   std::vector<ContactPoint> contacts_;        // reserved: no allocation while a capture is held
   std::vector<std::pair<const Shape*, const Shape*>> pairs_;  // Collide's candidates
+  // pairs_ grouped by body pair: [begin, end) of bodies a and b; each body's bounding sphere.
+  struct BodyPair {
+    int a, b;
+    std::size_t begin, end;
+  };
+  std::vector<BodyPair> body_pairs_;
+  struct BodyBound {
+    Vec3 centre_body{Vec3::Zero()};
+    double radius_m{0.0};
+    mutable Vec3 centre_W{Vec3::Zero()};
+  };
+  std::vector<BodyBound> body_bound_;
   void ListPairs();
   // The poses SetBodyPose was given, placed by the next query: first each moved shape's
   // bounding sphere (its centre in the world), then, for the shapes a query reaches, the FCL
