@@ -85,21 +85,36 @@ Allocation AttitudeAllocator::Solve(const Mat3& M, const Mat3& A, const Allocati
     const double delta = std::acos(cd);
     // ψ = base ± δ: cos ψ and sin ψ from cos base = P/R, sin base = Q/R, cos δ and sin δ ≥ 0.
     const double cb = P / R, sb = Q / R, sd = std::sqrt(std::max(0.0, 1.0 - cd * cd));
-    double best_cost = std::numeric_limits<double>::infinity();
-    for (const double sign : {1.0, -1.0}) {
-      Allocation c;
-      Mat3 K;
+    // The candidate with the smaller yaw step first: its cost bounds the other's, which is at
+    // least its own yaw step, so the other (a K and two atan2) is only worked out when that
+    // step does not already exceed the first's whole cost. The choice is the same as
+    // evaluating both: the lower cost, ψ = base + δ on a tie.
+    double yaw[2], cos_psi[2], sin_psi[2], cost[2];
+    Allocation cand[2];
+    Mat3 K[2];
+    for (int i = 0; i < 2; ++i) {
+      const double sign = i == 0 ? 1.0 : -1.0;
       const double psi = base + sign * delta;
-      const double yaw = prev.yaw_rad + WrapAngle(psi - prev.yaw_rad);
-      servo_angles(yaw, cb * cd - sign * sb * sd, sb * cd + sign * cb * sd, c, K);
-      const double cost = (c.within_limits ? 0.0 : 1e3) + std::abs(yaw - prev.yaw_rad) +
-                          std::abs(c.alpha_rad - prev.alpha_rad) +
-                          std::abs(c.beta_rad - prev.beta_rad);
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = c;
+      yaw[i] = prev.yaw_rad + WrapAngle(psi - prev.yaw_rad);
+      cos_psi[i] = cb * cd - sign * sb * sd;
+      sin_psi[i] = sb * cd + sign * cb * sd;
+      cost[i] = std::numeric_limits<double>::infinity();
+    }
+    const int first = std::abs(yaw[1] - prev.yaw_rad) < std::abs(yaw[0] - prev.yaw_rad) ? 1 : 0;
+    for (const int i : {first, 1 - first}) {
+      if (i != first && std::abs(yaw[i] - prev.yaw_rad) > cost[first]) continue;
+      servo_angles(yaw[i], cos_psi[i], sin_psi[i], cand[i], K[i]);
+      cost[i] = (cand[i].within_limits ? 0.0 : 1e3) + std::abs(yaw[i] - prev.yaw_rad) +
+                std::abs(cand[i].alpha_rad - prev.alpha_rad) +
+                std::abs(cand[i].beta_rad - prev.beta_rad);
+    }
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 2; ++i) {
+      if (cost[i] < best_cost) {
+        best_cost = cost[i];
+        best = cand[i];
         best.unreachable = unreachable;
-        K_best = K;
+        K_best = K[i];
       }
     }
   }

@@ -232,22 +232,37 @@ Mobility DroneBody::CageMobility(const DroneState& s) const {
   const Mat3 J_B = world_inertia(s.R_WB, split_.base_inertia_kg_m2);
   const Mat3 J_I = world_inertia(R_WI, split_.inner_inertia_kg_m2);
   const Mat3 J_C = world_inertia(R_WC, split_.cage_inertia_kg_m2);
-  Eigen::Matrix<double, 3, 5> G_I = Eigen::Matrix<double, 3, 5>::Zero();
-  G_I.leftCols<3>() = Mat3::Identity();
-  G_I.col(3) = a1_W;
-  Eigen::Matrix<double, 3, 5> G_C = G_I;
-  G_C.col(4) = a2_W;
-  Eigen::Matrix<double, 5, 5> M = G_I.transpose() * J_I * G_I + G_C.transpose() * J_C * G_C;
-  M.topLeftCorner<3, 3>() += J_B;
   Mobility m;
   if (spec_.fixed_base) {
+    Eigen::Matrix<double, 3, 5> G_I = Eigen::Matrix<double, 3, 5>::Zero();
+    G_I.leftCols<3>() = Mat3::Identity();
+    G_I.col(3) = a1_W;
+    Eigen::Matrix<double, 3, 5> G_C = G_I;
+    G_C.col(4) = a2_W;
+    Eigen::Matrix<double, 5, 5> M = G_I.transpose() * J_I * G_I + G_C.transpose() * J_C * G_C;
+    M.topLeftCorner<3, 3>() += J_B;
     // Only the servo angles move: u = (α̇, β̇).
     const Eigen::Matrix<double, 3, 2> G = G_C.rightCols<2>();
     m.inv_inertia_W = G * M.bottomRightCorner<2, 2>().ldlt().solve(G.transpose());
     return m;
   }
   m.inv_mass_1_kg = 1.0 / spec_.airframe.mass_kg;
-  m.inv_inertia_W = G_C * M.ldlt().solve(G_C.transpose());
+  // With the cage's own rate as the coordinates, u' = (ω_C, α̇, β̇): ω_I = ω_C − a₂ β̇ and
+  // ω_B = ω_C − a₁ α̇ − a₂ β̇, the cage's rows of the mass matrix are its top three, and the
+  // cage's mobility is the inverse of their Schur complement: (A − B D⁻¹ Bᵀ)⁻¹, with
+  // A = J_B + J_I + J_C, B = −[J_B a₁, (J_B + J_I) a₂] and D the servos' 2×2 block. A few
+  // dozen flops instead of a 5×5 solve with three right-hand sides; the same matrix.
+  const Mat3 J_BI = J_B + J_I;
+  const Vec3 Ja1 = J_B * a1_W, Ja2 = J_BI * a2_W;
+  const double d11 = a1_W.dot(Ja1), d12 = a2_W.dot(J_B * a1_W), d22 = a2_W.dot(Ja2);
+  const double det = d11 * d22 - d12 * d12;
+  // B D⁻¹ Bᵀ with B = −[Ja1, Ja2] and D⁻¹ = [[d22, −d12], [−d12, d11]] / det.
+  const Mat3 BDB =
+      (d22 * Ja1 * Ja1.transpose() - d12 * (Ja1 * Ja2.transpose() + Ja2 * Ja1.transpose()) +
+       d11 * Ja2 * Ja2.transpose()) /
+      det;
+  const Mat3 S = J_BI + J_C - BDB;
+  m.inv_inertia_W = S.inverse();
   return m;
 }
 

@@ -544,7 +544,10 @@ Vec3 ImplicitDampingVelocity(const ContactSpec& k, const ContactPoint& c, const 
   }
   const Mat3 nn = n * n.transpose();
   const Mat3 D = c_n * nn + k.damping_Ns_m * (Mat3::Identity() - nn);
-  return (Mat3::Identity() + dt_s * P_a * D).partialPivLu().solve(v_rel);
+  // I + dt P D: P and D are positive semi-definite, so P D's eigenvalues are real and ≥ 0 and
+  // the matrix's are ≥ 1: well conditioned, and the cofactor inverse is as exact as a pivoted LU.
+  const Mat3 A = Mat3::Identity() + dt_s * P_a * D;
+  return A.inverse() * v_rel;
 }
 
 void WarmUpContactQueries() {

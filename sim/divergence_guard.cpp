@@ -28,9 +28,8 @@ void DivergenceGuard::Fail(const std::string& body, const std::string& quantity,
             quantity + " = " + value + " " + why;
 }
 
-void DivergenceGuard::Vector(const char* body, const char* quantity, const Vec3& v,
-                             const char* unit, double limit) {
-  if (failed_) return;
+void DivergenceGuard::VectorFailed(const char* body, const char* quantity, const Vec3& v,
+                                   const char* unit, double limit) {
   if (!v.allFinite()) return Fail(body, quantity, Num(v) + " " + unit, "is not finite");
   // No norm to take against an unbounded limit (a finite vector's norm never exceeds it).
   if (limit != kUnbounded && v.norm() > limit) {
@@ -40,9 +39,8 @@ void DivergenceGuard::Vector(const char* body, const char* quantity, const Vec3&
   }
 }
 
-void DivergenceGuard::Scalar(const char* body, const char* quantity, double v, const char* unit,
-                             double limit) {
-  if (failed_) return;
+void DivergenceGuard::ScalarFailed(const char* body, const char* quantity, double v,
+                                   const char* unit, double limit) {
   if (!std::isfinite(v)) return Fail(body, quantity, Num(v) + " " + unit, "is not finite");
   if (std::abs(v) > limit) {
     Fail(body, quantity, Num(v) + " " + unit, "exceeds " + Num(limit) + " " + unit);

@@ -8,6 +8,7 @@
 // contact, 1e4 N/m, gives 100 N at 1 cm), 1e5 N and 1e4 N m.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -29,11 +30,23 @@ class DivergenceGuard {
     step_ = step;
     t_s_ = t_s;
   }
-  // A vector quantity of a body: finite, and |v| ≤ limit.
+  // A vector quantity of a body: finite, and |v| ≤ limit. The passing case inline (two dozen
+  // checks a step), the message out of line.
   void Vector(const char* body, const char* quantity, const Vec3& v, const char* unit,
-              double limit);
+              double limit) {
+    // A NaN fails every comparison and an infinity the bound; an unbounded quantity need only
+    // be finite. The exact test (on the norm) is the message's, for what is left.
+    if (failed_) return;
+    const double n2 = v.squaredNorm();
+    if (limit == kUnbounded ? std::isfinite(n2) : n2 <= limit * limit) return;
+    VectorFailed(body, quantity, v, unit, limit);
+  }
   // A scalar quantity: finite, and |v| ≤ limit.
-  void Scalar(const char* body, const char* quantity, double v, const char* unit, double limit);
+  void Scalar(const char* body, const char* quantity, double v, const char* unit, double limit) {
+    if (failed_) return;
+    if (limit == kUnbounded ? std::isfinite(v) : std::abs(v) <= limit) return;
+    ScalarFailed(body, quantity, v, unit, limit);
+  }
   // A quaternion or matrix: finite (value: what to print).
   void Finite(const char* body, const char* quantity, bool finite, const std::string& value);
   // A failure found by the caller (the energy bound): value and why, as printed.
@@ -55,6 +68,10 @@ class DivergenceGuard {
   double t_s_{0.0};
   bool failed_{false};
   std::string reason_, body_, quantity_;
+  void VectorFailed(const char* body, const char* quantity, const Vec3& v, const char* unit,
+                    double limit);
+  void ScalarFailed(const char* body, const char* quantity, double v, const char* unit,
+                    double limit);
 };
 
 }  // namespace zerog
