@@ -50,8 +50,7 @@ void WrapIntoLimits(const ArmModel& m, Eigen::VectorXd& q) {
 }  // namespace
 
 Vec3 RotationError(const Mat3& R_to, const Mat3& R_from) {
-  const Eigen::AngleAxisd aa(R_to * R_from.transpose());
-  return aa.angle() * aa.axis();
+  return RotationVectorFromQuat(Quat(Mat3(R_to * R_from.transpose())));
 }
 
 ArmKinematics::ArmKinematics(ArmModel model)
@@ -95,11 +94,12 @@ Eigen::Isometry3d ArmKinematics::Forward(const Eigen::VectorXd& q) const {
   return FromKdl(F);
 }
 
-void ArmKinematics::LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X) const {
+void ArmKinematics::LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X,
+                               const Eigen::Isometry3d& X_W_B) const {
   const unsigned n = model_.chain.getNrOfSegments();
   X.resize(n);
   if (direct_) {
-    Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d F = X_W_B;
     int j = 0;
     for (unsigned i = 0; i < n; ++i) {
       const SegmentForm& f = segments_[i];
@@ -127,7 +127,7 @@ void ArmKinematics::LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isom
     }
     return;
   }
-  KDL::Frame F = KDL::Frame::Identity();
+  KDL::Frame F = ToKdl(X_W_B);
   int j = 0;
   for (unsigned i = 0; i < n; ++i) {
     const KDL::Segment& s = model_.chain.getSegment(i);
@@ -154,7 +154,8 @@ void ArmKinematics::JacobianAt(const Eigen::VectorXd& q, Jacobian& J) const {
   J = J_kdl_->data;
 }
 
-void ArmKinematics::JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X, Jacobian& J) const {
+void ArmKinematics::JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X, Jacobian& J,
+                                       const Eigen::Isometry3d& X_W_B) const {
   if (!direct_ || X.size() != segments_.size()) {
     throw std::logic_error("JacobianFromFrames: needs the chain's link frames in direct form");
   }
@@ -165,7 +166,7 @@ void ArmKinematics::JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X, 
     const SegmentForm& f = segments_[i];
     if (!f.moves) continue;
     // The axis through o, in the segment's root frame: the frame the segment before ends in.
-    const Eigen::Isometry3d& F = i == 0 ? Eigen::Isometry3d::Identity() : X[i - 1];
+    const Eigen::Isometry3d& F = i == 0 ? X_W_B : X[i - 1];
     const Vec3 a = F.linear() * f.axis;
     const Vec3 p = F * f.origin;
     J.col(j).head<3>() = a.cross(p_tool - p);

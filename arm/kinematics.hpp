@@ -46,16 +46,19 @@ class ArmKinematics {
 
   // Tool frame in the base frame.
   Eigen::Isometry3d Forward(const Eigen::VectorXd& q) const;
-  // Frames of every chain segment in the base frame (X_B_L[i] for segment i).
-  void LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_B_L) const;
+  // Frames of every chain segment in the base frame (X_B_L[i] for segment i); with X_W_B given,
+  // in the frame W the base is posed in (X_W_L = X_W_B X_B_L, composed down the chain).
+  void LinkFrames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_B_L,
+                  const Eigen::Isometry3d& X_W_B = Eigen::Isometry3d::Identity()) const;
   // Geometric Jacobian of the tool origin, base frame: [v; ω] = J q̇.
   Jacobian JacobianAt(const Eigen::VectorXd& q) const;
   // The same into J (resized only when its size differs): no allocation once J has its size.
   void JacobianAt(const Eigen::VectorXd& q, Jacobian& J) const;
   // The same from the link frames LinkFrames gave for those joints (no second pass down the
   // chain): each revolute joint's column is [a × (p_tool − p); a], its axis a through p in the
-  // base frame.
-  void JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X_B_L, Jacobian& J) const;
+  // base frame. From frames in W (LinkFrames with X_W_B), the same X_W_B: the Jacobian in W.
+  void JacobianFromFrames(const std::vector<Eigen::Isometry3d>& X_B_L, Jacobian& J,
+                          const Eigen::Isometry3d& X_W_B = Eigen::Isometry3d::Identity()) const;
   // Whether the chain is posed in the direct form (every moving joint revolute, as KDL agrees).
   bool direct() const { return direct_; }
 

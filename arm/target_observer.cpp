@@ -53,8 +53,7 @@ void TargetObserver::Refit() const {
   r.clear();
   for (std::size_t i = 0; i < window_.size(); ++i) {
     const Sample& s = window_[i];
-    const Eigen::AngleAxisd aa(s.q_WF * newest.q_WF.conjugate());
-    r.push_back(aa.angle() * aa.axis());
+    r.push_back(RotationVectorFromQuat(s.q_WF * newest.q_WF.conjugate()));
     f.tm += s.t_s;
     f.pm += s.p_W;
     f.rm += r.back();

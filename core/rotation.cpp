@@ -57,6 +57,19 @@ Quat QuatFromRotationVector(const Vec3& phi) {
   return Quat(c, k * phi.x(), k * phi.y(), k * phi.z());
 }
 
+Vec3 RotationVectorFromQuat(const Quat& q) {
+  // angle = 2 atan2(n, |w|) about vec / n, with the sign of w: φ = 2 atan(x) / n · sign(w) vec,
+  // x = n / |w|, which is 2 (atan(x) / x) / w · vec.
+  const double n2 = q.vec().squaredNorm(), w2 = q.w() * q.w();
+  if (n2 < 1e-4 * w2) {  // x < 0.01: an angle below 0.02 rad
+    const double x2 = n2 / w2;
+    const double s = 1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0 - x2 / 9.0)));
+    return (2.0 * s / q.w()) * q.vec();
+  }
+  const Eigen::AngleAxisd aa(q);
+  return aa.angle() * aa.axis();
+}
+
 Eigen::AngleAxisd RotationVector(const Vec3& phi) {
   const double angle = phi.norm();
   return angle > 0.0 ? Eigen::AngleAxisd(angle, phi / angle)

@@ -58,6 +58,11 @@ Eigen::AngleAxisd RotationVector(const Vec3& phi);
 // The same as a unit quaternion, exp(φ/2). Below 1e-3 rad by its Taylor series (to φ⁴, whose
 // remainder is under 1e-19 there, below the round-off of the trigonometric form).
 Quat QuatFromRotationVector(const Vec3& phi);
+// Its inverse: the rotation vector of q (unit or not; the angle in [0, π]), as
+// Eigen::AngleAxisd(q) gives it. Below 0.02 rad by the series of atan(x)/x to x⁸ (remainder
+// under 1e-20 relative), which spares the atan2 for the small rotations of a step or a short
+// window.
+Vec3 RotationVectorFromQuat(const Quat& q);
 
 // Wraps an angle to (-π, π].
 double WrapAngle(double angle_rad);

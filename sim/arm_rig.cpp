@@ -265,17 +265,20 @@ void ArmRig::PlaceSelfWorld() const {
   for (const BodyPose& b : poses_) {
     self_world_.SetBodyPose(b.body, b.X_W);
   }
+  bound_centre_W_.resize(bound_centre_L_.size());  // sized once
+  for (std::size_t i = 0; i < poses_.size() && i < bound_centre_L_.size(); ++i) {
+    bound_centre_W_[i] = poses_[i].X_W * bound_centre_L_[i];
+  }
 }
 
 double ArmRig::BoundingGap(std::size_t k) const {
-  const auto centre = [&](int body) {
-    const std::size_t i = static_cast<std::size_t>(body - kBase);
-    return Vec3(poses_[i].X_W * bound_centre_L_[i]);
-  };
+  // bound_centre_W_: placed by PlaceSelfWorld, once for the dozens of pairs a check visits.
   const auto [a, b] = self_pairs_[k];
-  const double ra = bound_radius_m_[static_cast<std::size_t>(a - kBase)];
-  if (b == kFloor) return centre(a).z() - ra;
-  return (centre(a) - centre(b)).norm() - ra - bound_radius_m_[static_cast<std::size_t>(b - kBase)];
+  const std::size_t ia = static_cast<std::size_t>(a - kBase);
+  const double ra = bound_radius_m_[ia];
+  if (b == kFloor) return bound_centre_W_[ia].z() - ra;
+  const std::size_t ib = static_cast<std::size_t>(b - kBase);
+  return (bound_centre_W_[ia] - bound_centre_W_[ib]).norm() - ra - bound_radius_m_[ib];
 }
 
 std::pair<int, double> ArmRig::ClosestPair() const {
@@ -333,11 +336,11 @@ std::vector<std::pair<std::string, std::string>> ArmRig::CheckedPairs() const {
 ArmRig::~ArmRig() = default;
 
 void ArmRig::UpdatePoses(double dt) {
-  kin_->LinkFrames(q_, X_BL_);
+  kin_->LinkFrames(q_, X_WL_, X_WB_);  // in the world: composed from the base pose down
   poses_.clear();
   poses_.push_back({kBase, X_WB_});
-  for (std::size_t i = 0; i < X_BL_.size(); ++i) {
-    poses_.push_back({kFirstLink + static_cast<int>(i), X_WB_ * X_BL_[i]});
+  for (std::size_t i = 0; i < X_WL_.size(); ++i) {
+    poses_.push_back({kFirstLink + static_cast<int>(i), X_WL_[i]});
   }
   X_WT_ = poses_.back().X_W;
   for (int k = 0; k < 2; ++k) {
@@ -349,7 +352,7 @@ void ArmRig::UpdatePoses(double dt) {
   if (dt > 0.0 && prev_poses_.size() == poses_.size()) {
     velocity_dt_s_ = dt;
     std::fill(velocity_due_.begin(), velocity_due_.end(), 1);
-    const std::size_t tool = X_BL_.size();  // index of the last segment in poses_
+    const std::size_t tool = X_WL_.size();  // index of the last segment in poses_
     MakeVelocity(tool);
     V_WT_.head<3>() = v_W_[tool];
     V_WT_.tail<3>() = w_W_[tool];
@@ -377,13 +380,12 @@ void ArmRig::Step(double t, double dt, const Eigen::Isometry3d& X_WF, const Plan
     const PlannerCommand cmd = planner_->Tick(in);
     V_cmd_ = cmd.V_WT;
     close_cmd_ = cmd.close_gripper;
-    // Tool twist (world) → base frame → joint rates.
-    Vec6 V_B;
-    V_B.head<3>() = X_WB_.linear().transpose() * V_cmd_.head<3>();
-    V_B.tail<3>() = X_WB_.linear().transpose() * V_cmd_.tail<3>();
+    // Tool twist (world) → joint rates, through the Jacobian in the world frame: the damped
+    // least squares answer does not depend on the frame both are written in (a rotation of
+    // J's rows leaves J Jᵀ's eigenvalues and Jᵀ (J Jᵀ + λ² I)⁻¹ V as they are).
     const double dt_ctrl = control_every_ * dt;
-    kin_->JacobianFromFrames(X_BL_, J_);  // X_BL_: the link frames at q_ (UpdatePoses)
-    rate_solver_.Solve(J_, V_B, q_, qd_, dt_ctrl, limits_, tuning_, rate_);
+    kin_->JacobianFromFrames(X_WL_, J_, X_WB_);  // X_WL_: the link frames at q_ (UpdatePoses)
+    rate_solver_.Solve(J_, V_cmd_, q_, qd_, dt_ctrl, limits_, tuning_, rate_);
     const RateResult& r = rate_;
     qd_ = r.qd;
     // The arm about to hit itself or the floor stops, whatever the law commands, and the

@@ -145,7 +145,7 @@ class ArmRig {
   Eigen::Isometry3d X_WT_;
   Vec6 V_WT_{Vec6::Zero()};
   double rate_scale_{1.0}, singular_time_s_{0.0};
-  std::vector<Eigen::Isometry3d> X_BL_;
+  std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<BodyPose> poses_, prev_poses_;
   // Self-collision: the arm's shapes again in a world of their own (body ids as in the contact
   // world, the floor as kFloor), the pairs checked, each body's name and bounding radius about
@@ -153,9 +153,10 @@ class ArmRig {
   static constexpr int kFloor = 1;
   mutable ContactWorld self_world_;
   std::vector<std::pair<int, int>> self_pairs_;
-  std::vector<std::string> body_names_;  // by body − kBase
-  std::vector<double> bound_radius_m_;   // by body − kBase: a sphere holding its shapes
-  std::vector<Vec3> bound_centre_L_;     // its centre, body frame
+  std::vector<std::string> body_names_;       // by body − kBase
+  std::vector<double> bound_radius_m_;        // by body − kBase: a sphere holding its shapes
+  std::vector<Vec3> bound_centre_L_;          // its centre, body frame
+  mutable std::vector<Vec3> bound_centre_W_;  // and in the world, at the last PlaceSelfWorld
   double self_margin_m_{0.0};
   std::string safety_stop_;
   // Per body (index: body − kBase), over the last step of velocity_dt_s_: worked out when first

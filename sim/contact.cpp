@@ -200,6 +200,7 @@ void ContactWorld::ListPairs() {
                              (sh->bound_centre_body - bb.centre_body).norm() + sh->bound_radius_m);
     }
     bb.centre_W = pose_[body] * bb.centre_body;
+    bb.shape_centres_stale = true;
   }
 }
 
@@ -227,13 +228,22 @@ void ContactWorld::PlaceCenters() const {
   for (std::size_t body = 0; body < stale_.size(); ++body) {
     if (!stale_[body]) continue;
     stale_[body] = 0;
-    for (const Shape* s : by_body_[body]) {
-      s->bound_centre_W = pose_[body] * s->bound_centre_body;
-      s->object_stale = true;
-    }
-    body_bound_[body].centre_W = pose_[body] * body_bound_[body].centre_body;
+    for (const Shape* s : by_body_[body]) s->object_stale = true;
+    const BodyBound& b = body_bound_[body];
+    b.centre_W = pose_[body] * b.centre_body;
+    b.shape_centres_stale = true;
   }
   any_stale_ = false;
+}
+
+void ContactWorld::PlaceShapeCentres(int body) const {
+  const BodyBound& b = body_bound_[static_cast<std::size_t>(body)];
+  if (!b.shape_centres_stale) return;
+  b.shape_centres_stale = false;
+  const Eigen::Isometry3d& X = pose_[static_cast<std::size_t>(body)];
+  for (const Shape* s : by_body_[static_cast<std::size_t>(body)]) {
+    s->bound_centre_W = X * s->bound_centre_body;
+  }
 }
 
 void ContactWorld::PlaceObject(const Shape* s) const {
@@ -375,6 +385,8 @@ const std::vector<ContactPoint>& ContactWorld::Collide() {
                     &bb = body_bound_[static_cast<std::size_t>(bp.b)];
     const double body_reach = ba.radius_m + bb.radius_m;
     if ((ba.centre_W - bb.centre_W).squaredNorm() > body_reach * body_reach) continue;
+    PlaceShapeCentres(bp.a);  // the shapes' spheres, only for bodies that come this near
+    PlaceShapeCentres(bp.b);
     for (std::size_t k = bp.begin; k < bp.end; ++k) {
       const Shape* s1 = pairs_[k].first;
       const Shape* s2 = pairs_[k].second;

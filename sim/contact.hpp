@@ -159,13 +159,16 @@ class ContactWorld {
     Vec3 centre_body{Vec3::Zero()};
     double radius_m{0.0};
     mutable Vec3 centre_W{Vec3::Zero()};
+    mutable bool shape_centres_stale{true};  // its shapes' bound_centre_W not yet at its pose
   };
   std::vector<BodyBound> body_bound_;
   void ListPairs();
-  // The poses SetBodyPose was given, placed by the next query: first each moved shape's
-  // bounding sphere (its centre in the world), then, for the shapes a query reaches, the FCL
+  // The poses SetBodyPose was given, placed by the next query: first each moved body's
+  // bounding sphere (its centre in the world), then the spheres of the shapes of bodies that
+  // come near another (PlaceShapeCentres), then, for the shapes a query reaches, the FCL
   // object's transform and box (PlaceObject).
   void PlaceCenters() const;
+  void PlaceShapeCentres(int body) const;
   void PlaceObject(const Shape* s) const;
   void PlaceBody(int body) const;
   std::vector<Eigen::Isometry3d> pose_;

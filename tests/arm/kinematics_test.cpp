@@ -166,6 +166,22 @@ TEST(ArmKinematics, DirectFramesAndJacobianAgreeWithKdl) {
       EXPECT_LT((J - Jk.data).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
       arm->JacobianAt(q, J);
       EXPECT_LT((J - Jk.data).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
+      // Posed in a world frame W (a base turned and moved): the frames are X_WB X_BL and the
+      // Jacobian's rows the base's turned by R_WB (about the tool origin, as before). 1e-12:
+      // round-off of a dozen composed rigid transforms of unit scale, as above.
+      const Eigen::Isometry3d X_WB =
+          Isometry(Vec3(0.3, -1.2, 0.7), Quat(Eigen::AngleAxisd(0.9, Vec3(1, 2, -1).normalized())));
+      std::vector<Eigen::Isometry3d> X_W;
+      arm->LinkFrames(q, X_W, X_WB);
+      for (std::size_t s = 0; s < X.size(); ++s) {
+        EXPECT_LT(((X_WB * X[s]).matrix() - X_W[s].matrix()).cwiseAbs().maxCoeff(), 1e-12);
+      }
+      Jacobian J_W;
+      arm->JacobianFromFrames(X_W, J_W, X_WB);
+      Jacobian J_turned(6, m.dof());
+      J_turned.topRows<3>() = X_WB.linear() * Jk.data.topRows<3>();
+      J_turned.bottomRows<3>() = X_WB.linear() * Jk.data.bottomRows<3>();
+      EXPECT_LT((J_W - J_turned).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
     }
   }
 }

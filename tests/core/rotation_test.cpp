@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/number_text.hpp"
 #include "core/random.hpp"
 #include "test_util.hpp"
 
@@ -59,6 +60,33 @@ TEST(Rotation, WrapAngle) {
   EXPECT_NEAR(WrapAngle(3 * kPi / 2), -kPi / 2, 1e-15);
   EXPECT_NEAR(WrapAngle(-3 * kPi / 2), kPi / 2, 1e-15);
   EXPECT_DOUBLE_EQ(WrapAngle(-kPi), kPi);
+}
+
+// The rotation vector of a quaternion and back, against Eigen's angle-axis form, from 1e-9 rad
+// to near π, either sign of w, unit or scaled by 1.001: the series branch (below 0.02 rad) and
+// the atan2 branch agree with AngleAxisd to a few ulps of the angle (6e-16 relative: each form
+// rounds two or three times), and with QuatFromRotationVector they round-trip.
+TEST(Rotation, RotationVectorFromQuatMatchesAngleAxis) {
+  Rng rng(7);
+  double worst = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    Vec3 axis(rng.Normal(), rng.Normal(), rng.Normal());
+    axis.normalize();
+    const double angle = std::pow(10.0, -9.0 + 9.5 * rng.Uniform()) * (k % 7 == 0 ? 0.1 : 1.0);
+    if (angle >= kPi) continue;
+    const Vec3 phi = std::min(angle, 3.1) * axis;
+    Quat q = QuatFromRotationVector(phi);
+    if (k % 2) q.coeffs() *= -1.0;        // the same rotation
+    if (k % 3 == 0) q.coeffs() *= 1.001;  // not unit
+    const Eigen::AngleAxisd aa(q);
+    const Vec3 want = aa.angle() * aa.axis();
+    const Vec3 got = RotationVectorFromQuat(q);
+    const double err = (got - want).norm() / want.norm();
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 6e-16) << "angle " << want.norm();
+    EXPECT_LT((got - phi).norm(), 1e-15 * std::max(1.0, phi.norm()) + 2e-16 * phi.norm());
+  }
+  RecordProperty("worst_relative_error", NumberText(worst));
 }
 
 }  // namespace
