@@ -270,12 +270,12 @@ void RateSolver::Solve(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& 
   llt_.compute(shifted_);
   sigma_known_ = false;
   double lambda2 = 0.0;
-  near_singular_ = llt_.info() != Eigen::Success;
-  if (near_singular_) {
+  r.near_singular = false;
+  if (llt_.info() != Eigen::Success) {
     const double sigma = MinSingularValue();
     const double ratio = sigma / eps;
-    near_singular_ = sigma < eps;
-    lambda2 = near_singular_ ? (1.0 - ratio * ratio) * tune.max_damping * tune.max_damping : 0.0;
+    r.near_singular = sigma < eps;
+    lambda2 = r.near_singular ? (1.0 - ratio * ratio) * tune.max_damping * tune.max_damping : 0.0;
   }
   // G + λ² I is positive definite but where J loses rank with no damping (max_damping 0):
   // LDLT's zero pivots then drop that direction, as the SVD's zero singular values did.
@@ -340,7 +340,6 @@ void RateSolver::Solve(const Jacobian& J, const Vec6& V, const Eigen::VectorXd& 
   for (int i = 0; i < n; ++i)
     r.qd[i] = std::clamp(r.qd[i], std::min(lo[i], 0.0), std::max(hi[i], 0.0));
   r.scale = s * t;
-  r.near_singular = near_singular_;
 }
 
 }  // namespace zerog

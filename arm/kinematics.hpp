@@ -139,7 +139,7 @@ class RateSolver {
   mutable Eigen::SelfAdjointEigenSolver<Normal> eigen_;
   Eigen::LLT<Normal> llt_;
   Eigen::LDLT<Normal> ldlt_;
-  bool solved_{false}, near_singular_{false};
+  bool solved_{false};
   mutable bool sigma_known_{false};
   mutable double sigma_{1.0};
   Vec6 task_;

@@ -254,7 +254,7 @@ Mobility DroneBody::CageMobility(const DroneState& s) const {
   // dozen flops instead of a 5×5 solve with three right-hand sides; the same matrix.
   const Mat3 J_BI = J_B + J_I;
   const Vec3 Ja1 = J_B * a1_W, Ja2 = J_BI * a2_W;
-  const double d11 = a1_W.dot(Ja1), d12 = a2_W.dot(J_B * a1_W), d22 = a2_W.dot(Ja2);
+  const double d11 = a1_W.dot(Ja1), d12 = a2_W.dot(Ja1), d22 = a2_W.dot(Ja2);
   const double det = d11 * d22 - d12 * d12;
   // B D⁻¹ Bᵀ with B = −[Ja1, Ja2] and D⁻¹ = [[d22, −d12], [−d12, d11]] / det.
   const Mat3 BDB =

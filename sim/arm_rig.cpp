@@ -214,6 +214,7 @@ void ArmRig::SetUpSelfCollision(const SelfCollisionSpec& spec, const ArmModel& m
     shaped[idx] = true;
   }
   bound_centre_L_.assign(bodies, Vec3::Zero());
+  bound_centre_W_.assign(bodies, Vec3::Zero());
   bound_radius_m_.assign(bodies, 0.0);
   for (int idx = 0; idx < bodies; ++idx) {
     if (balls[idx].empty()) continue;
@@ -265,7 +266,6 @@ void ArmRig::PlaceSelfWorld() const {
   for (const BodyPose& b : poses_) {
     self_world_.SetBodyPose(b.body, b.X_W);
   }
-  bound_centre_W_.resize(bound_centre_L_.size());  // sized once
   for (std::size_t i = 0; i < poses_.size() && i < bound_centre_L_.size(); ++i) {
     bound_centre_W_[i] = poses_[i].X_W * bound_centre_L_[i];
   }
