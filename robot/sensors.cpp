@@ -242,8 +242,10 @@ void Sensors::Fuse(const Mat3& R_WB_estimate) {
     Quat d = then.conjugate() * q_est;
     if (d.w() < 0.0) d.coeffs() = -d.coeffs();
     const Vec3 e_B = 2.0 * d.vec();  // small rotation from the fused to the estimate, body
-    // Second-order complementary filter: K_P = 2π f_c, K_I = K_P²/4 (critically damped).
-    const double kp = 2.0 * kPi * spec_.attitude.gyro_fusion_hz, ki = 0.25 * kp * kp;
+    // Second-order complementary filter: K_P = 2π f_c, K_I = K_P²/4 (critically damped). A
+    // change of f_c changes the gains only: attitude and bias carry on.
+    const double fc_hz = held_ ? spec_.attitude.held_gyro_fusion_hz : spec_.attitude.gyro_fusion_hz;
+    const double kp = 2.0 * kPi * fc_hz, ki = 0.25 * kp * kp;
     fused_q_WB_ *= QuatFromRotationVector(kp * e_B * dt);
     fused_q_WB_.normalize();
     fused_gyro_bias_ -= ki * e_B * dt;

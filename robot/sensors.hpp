@@ -45,6 +45,16 @@ struct AttitudeEstimateSpec {
   // the gyro's bias walk above it; halving it from 0.5 Hz took 0.05–0.5° off the cage's
   // attitude after contact on most capture seeds with no change before contact.
   double gyro_fusion_hz{0.25};
+  // The crossover while a gripper holds the cage (Sensors::SetHeld). Held, the cage rocks about
+  // the gripped bar at 0.3-0.4 Hz, above 0.25 Hz but inside the band where the estimate's
+  // error still passes: g times that error pushes the vehicle against the grip, the F/T sensor
+  // reads the grip's answer and the virtual body takes it as the target's motion, so the
+  // emulated rocking grew where the ideal one decays. By the grip the fusion has learnt the
+  // gyro's bias in free flight, so it may lean on the gyro for the seconds the grasp lasts:
+  // 0.05 Hz took the held target's end speed over seeds 1-10 of the four captures from at most
+  // 7.0 to 4.4 mm/s; 0.03 Hz and below let the gyro's bias walk take the cage off its virtual
+  // body through the grasp (docs/fidelity_levers.md, "The held target").
+  double held_gyro_fusion_hz{0.05};
 };
 struct MocapSpec {
   double rate_hz{200.0};
@@ -93,6 +103,7 @@ void Visit(A& a, AttitudeEstimateSpec& s) {
   a.Field("noise_deg", s.noise_deg, Check::NonNegative());
   a.Field("noise_correlation_s", s.noise_correlation_s, Check::Positive());
   a.Field("gyro_fusion_hz", s.gyro_fusion_hz, Check::NonNegative());
+  a.Field("held_gyro_fusion_hz", s.held_gyro_fusion_hz, Check::Positive());
 }
 template <class A>
 void Visit(A& a, MocapSpec& s) {
@@ -180,6 +191,9 @@ class Sensors {
   const Measurements& measured() const { return m_; }
   // From the next Update on (kForceTorque belongs to ForceTorqueSensor and is ignored here).
   void SetFault(SensorChannel channel, SensorFault fault);
+  // Whether a gripper holds the cage, from the next Update on: the attitude fusion then runs
+  // at AttitudeEstimateSpec::held_gyro_fusion_hz.
+  void SetHeld(bool held) { held_ = held; }
 
  private:
   struct Sample {
@@ -206,7 +220,7 @@ class Sensors {
   Measurements m_;
   // The gyro-fused attitude (AttitudeEstimateSpec::gyro_fusion_hz): its state, the gyro bias
   // it estimates, and its past values back to the estimate's delay.
-  bool fusing_{false}, fused_started_{false};
+  bool fusing_{false}, fused_started_{false}, held_{false};
   Quat fused_q_WB_{Quat::Identity()};
   Vec3 fused_gyro_bias_{Vec3::Zero()};
   std::vector<Quat> fused_history_;

@@ -204,6 +204,7 @@ void Trial::AfterStep(const DroneState& s1, const RingFrames& f1) {
   const Vec3 accel_W = (s1.v_W - prev_v_W_) / dt_s_;
   prev_v_W_ = s1.v_W;
   const Euler attitude = EulerFromRotation(s1.R_WB);  // for the sensors and the metrics
+  sensors_->SetHeld(contacts_.gripped());
   sensors_->Update(step_, s1, attitude, accel_W);
   if (!faults_.empty()) faults_.Track(time_s(), s1, refs_, emulator_.phantom_v_W(), sink);
   metrics_.Update(time_s(), s1, attitude, control(), refs_,

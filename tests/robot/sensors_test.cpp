@@ -132,6 +132,46 @@ TEST(Sensors, TheRateLoopReadsTheGyroLessItsEstimatedBias) {
   EXPECT_LT(std::abs(m.attitude.pitch_rad), 1e-7);
 }
 
+// Held, the fusion runs at its held crossover. Its attitude error from the estimate's noise
+// (gyro exact, no bias) is that noise through the filter H(s) = (K_P s + K_I)/(s² + K_P s + K_I),
+// K_I = K_P²/4; the noise (correlated over 0.05 s, a corner at 3.2 Hz) is white against
+// H's band, and H's noise bandwidth is proportional to K_P, so the error's RMS goes with
+// √f_c: √(0.05 / 0.25) = 0.45. Over 300 s of three axes the error has ~200 independent
+// samples held (correlation ~1/K_P = 3 s), so the measured RMS ratio is within ~10 % of it;
+// the bounds 0.35–0.58 allow that twice over.
+TEST(Sensors, HeldTheFusionLeansOnTheGyro) {
+  auto rms_after = [](bool held) {
+    SensorsSpec spec;
+    spec.imu.gyro_noise_rad_s_rt_hz = 0.0;
+    spec.imu.gyro_bias_walk_rad_s2_rt_hz = 0.0;
+    spec.imu.gyro_bias_rad_s = 0.0;
+    spec.mocap.noise_m = 0.0;
+    spec.attitude.gyro_fusion_hz = 0.25;
+    spec.attitude.held_gyro_fusion_hz = 0.05;
+    const double dt = 0.001;
+    Sensors s(spec, 11, dt, 9.81);
+    s.SetHeld(held);
+    DroneState still = Truth(0.0);
+    still.R_WB = Mat3::Identity();
+    still.w_B.setZero();
+    still.w_W.setZero();
+    double sum_sq = 0.0;
+    int n = 0;
+    for (int k = 0; k <= 320000; ++k) {
+      s.Update(k, still, Vec3::Zero());
+      if (k < 20000) continue;  // the filter's start
+      const Euler& e = s.measured().attitude;
+      sum_sq += e.roll_rad * e.roll_rad + e.pitch_rad * e.pitch_rad + e.yaw_rad * e.yaw_rad;
+      ++n;
+    }
+    return std::sqrt(sum_sq / n);
+  };
+  const double free_rms = rms_after(false), held_rms = rms_after(true);
+  ASSERT_GT(free_rms, 1e-5) << "the estimate's noise should reach the fused attitude";
+  EXPECT_GT(held_rms / free_rms, 0.35) << held_rms << " against " << free_rms;
+  EXPECT_LT(held_rms / free_rms, 0.58) << held_rms << " against " << free_rms;
+}
+
 // Injected faults. Truth moves at 1 m/s along x; with noise and latency off the mocap's
 // differenced velocity is exact once its 8 Hz low-pass has settled (time constant 20 ms). These
 // tests read the mocap channel itself, with the estimator off; the estimator's answer to the

@@ -157,8 +157,9 @@ TEST(Capture, TheStraightLineBaselineCapturesTheStaticTargetInBothModes) {
 
 // The emulated held target comes to rest as the ideal one does: below 5 mm/s and 2 °/s at the
 // end of each capture scene (the fidelity target for a held target). Measured at the scenes'
-// seed: 0.6 / 2.6 / 1.1 mm/s and 1.52 / 0.96 / 1.61 °/s (static, drift, tumble); over seeds 1–5
-// one tumble seed in five still ends at 24 mm/s (docs/fidelity_levers.md), so this pins the
+// seed: 1.9 / 3.0 / 2.6 mm/s and 0.48 / 0.77 / 0.63 °/s (static, drift, tumble; the ideal
+// 0.3 / 0.8 / 1.5 mm/s). Over seeds 1–20 of the four capture scenes 3 of 80 still end above
+// 5 mm/s, the last sample of the grasp's rocking (docs/fidelity_levers.md), so this pins the
 // scenes as shipped, not the emulation at every seed. Before the state estimator and the
 // gyro-fused attitude, capture_tumble ended at 29.5 mm/s and 5 °/s.
 TEST(Capture, AHeldEmulatedTargetComesToRest) {
