@@ -73,7 +73,10 @@ void ZeroGEmulator::AddServoTorqueFeedforward(const Vec3& torque_C, bool held, R
   // would close a loop through the grasp whose gain is 1 − J_j/J (0.65 on the default target):
   // the grip's torques came out about 3× larger and the cage up to 15 mm off its virtual body
   // (capture_tumble drifting across the approach). Nothing is asked then, and the offset fades
-  // out through the loop without a torque.
+  // out through the loop without a torque. (The trial says `held` from the end of the pads'
+  // strike on: without the feedforward through that strike the cage, lighter than the target,
+  // turned away from the closing pads 2.5-3 times as fast as its virtual body, and capture_panda's
+  // peak force came out 0.34 short of the ideal's; with it, 0.28.)
   if (held) torque_Nm[0] = torque_Nm[1] = 0.0;
   // A position servo gives torque only through its loop, kp e + kd ė (the setpoint's rate over
   // the step): the offset o on the command that makes kp o + kd (o − o_prev)/dt the torque

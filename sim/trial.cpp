@@ -127,8 +127,13 @@ void Trial::ApplyScriptAndFaults(double t) {
 
 void Trial::SetReferences(double t) {
   if (emulating()) {
-    emulator_.SetReferences(ft_.force_C(), ft_.torque_C(), sensors_->measured().attitude,
-                            contacts_.gripped(), refs_);
+    // Held once the pads' strike is over: the first touch of a closing grasp is an impact like
+    // any other, which the cage must answer with the target's inertia (the servo torque
+    // feedforward); only the grasp that follows is left to the arm.
+    const bool held = contacts_.gripped() && !contacts_.episodes().empty() &&
+                      t - contacts_.episodes().back().start_s >= CageContacts::kTouchWindow_s;
+    emulator_.SetReferences(ft_.force_C(), ft_.torque_C(), sensors_->measured().attitude, held,
+                            refs_);
   } else {
     script_->Moves(t, refs_);
   }

@@ -132,6 +132,12 @@ TEST(Capture, ThePandaCapturesTheStaticTargetInBothModes) {
     EXPECT_LT(c["final_speed_m_s"].get<double>(), 0.01) << mode;
   }
   EXPECT_TRUE(r.summary["fidelity"]["outcomes_agree"].get<bool>());
+  // Its first touch is both pads closing on the bar at once: a strike, which the cage answers
+  // with the servo torque feedforward before the grasp is left to the arm. Peak force 0.28 short
+  // of the contact twin's (0.138 against 0.191 N; the tolerance 0.3); 0.34 when the feedforward
+  // stopped at the pads' first contact, and the scene read `unfaithful`.
+  EXPECT_LT(r.summary["fidelity"]["peak_force_err_rel"].get<double>(), 0.3);
+  EXPECT_TRUE(r.summary["fidelity"]["faithful"].get<bool>()) << r.summary["status"];
 }
 
 // The straight-line baseline (arm.planner: straight_line), chosen from the scene, captures the
