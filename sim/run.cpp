@@ -25,6 +25,8 @@ struct ContactOutcome {
   Vec3 dv_W{Vec3::Zero()}, dw_W{Vec3::Zero()};
   Vec3 impulse_Ns{Vec3::Zero()};
   double restitution{0.0};
+  double approach_m_s{0.0};   // relative normal speed before, along the probe's line
+  Vec3 line_W{Vec3::Zero()};  // the probe's line
   int episodes{0};
 };
 
@@ -73,6 +75,8 @@ ContactOutcome ContactChange(const std::vector<CageSample>& log, const CageConta
   const Vec3& d = probe.direction();
   const double before = (v0 - vp0).dot(d), after = (v1 - vp1).dot(d);
   o.restitution = std::abs(before) > 1e-9 ? -after / before : 0.0;
+  o.approach_m_s = before;
+  o.line_W = d;
   return o;
 }
 
@@ -151,6 +155,32 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
                        " deg/s off its virtual body (against an ideal spin-up of " +
                        FormatNumber(*f.delta_w_ideal_deg_s, 3) +
                        " deg/s): the cage servos' response is too slow for this contact";
+  }
+  // A strike's figure that misses says how far the virtual body's own was off: within its
+  // tolerance, what misses is the cage's following of the virtual body after the strike (the
+  // vehicle's tracking, of a reference the sensing may have made late: a 20 ms F/T delay on
+  // probe_impact at 1e3 N/m leaves the virtual body's restitution 0.008 off and the cage's
+  // 0.071); past it, the sensed wrench already gave the virtual body a miss (a 10 Hz F/T filter:
+  // 0.036 and 0.074).
+  if (f.virtual_body) {
+    const VirtualBodyContact& vb = *f.virtual_body;
+    auto own = [](const std::optional<double>& v, double limit, const char* what) -> std::string {
+      if (!v) return "";
+      return " — the virtual body's own " + std::string(what) + " was off by " +
+             FormatNumber(*v, 3) +
+             (*v <= limit ? ", within the tolerance: the cage did not follow it through the "
+                            "strike (the vehicle's tracking)"
+                          : ": the sensed wrench already gave the virtual body a miss (sensing "
+                            "and admittance)");
+    };
+    for (FidelityReason& x : out) {
+      if (x.what == "restitution_err")
+        x.text += own(vb.restitution_err, tol.max_restitution_err, "restitution");
+      if (x.what == "delta_v_err_rel")
+        x.text += own(vb.delta_v_err_rel, tol.max_delta_v_err_rel, "velocity change (fraction)");
+      if (x.what == "delta_w_err_rel")
+        x.text += own(vb.delta_w_err_rel, tol.max_delta_w_err_rel, "spin-up (fraction)");
+    }
   }
   // A grasp's contact figures that miss say what its first touch was, the strike of a closing
   // pad (CageContacts::kTouchWindow_s): how the cage spun up against the ideal body, and how far
@@ -274,6 +304,20 @@ ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const Ide
   f.restitution_emulated = If(after, oe.restitution);
   f.restitution_ideal = If(after, oi.restitution);
   f.restitution_err = If(after && scene.probe.enabled, std::abs(oe.restitution - oi.restitution));
+  // The same of the virtual body, over the same windows (its log has the cage log's instants).
+  const ContactOutcome ov = ContactChange(trial.virtual_log(), trial.contacts(), scene);
+  if (after && ov.valid) {
+    VirtualBodyContact& v = f.virtual_body.emplace();
+    v.delta_v_err_rel = RelErr(true, ov.dv_W, oi.dv_W, 1e-6);
+    v.delta_w_err_rel = RelErr(true, ov.dw_W, oi.dw_W, DegToRad(kSpinUpFloor_deg_s));
+    // As if it had come in as the cage did (the contact twin's start): the virtual body was at
+    // its own velocity, off the cage's by the tracking error, which would bias its ratio by
+    // (1 + e) times that error over the approach speed; its velocity change is what it got.
+    if (scene.probe.enabled && std::abs(oe.approach_m_s) > 1e-9) {
+      v.restitution = oe.restitution - (ov.dv_W - oe.dv_W).dot(oe.line_W) / oe.approach_m_s;
+      v.restitution_err = std::abs(*v.restitution - oi.restitution);
+    }
+  }
   if (touched) {
     // The first touch's spin-up in both, over the same window from the ideal body's touch.
     const double t1 = contact.contacts().episodes().front().start_s;

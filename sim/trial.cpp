@@ -52,6 +52,7 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       fidelity_(scene.fidelity),
       omega_decay_(rotors_.OmegaDecay(dt_s_)) {
   sink_ = Sink();
+  virtual_log_.reserve(cage_log().capacity());  // no allocation in the steps
   // Motors armed at idle (δ = 0 gives Ω_m, eq. 10).
   omega_.fill(rotors_.omega_idle_rad_s());
   const DroneState s0 = drone_->State();
@@ -351,6 +352,10 @@ void Trial::Log(const DroneState& s, const RingFrames& f) {
   const Quat q = ContinuousQuat(f.R_WC, prev_q_log_);
   prev_q_log_ = q;
   LogCage(s.p_W, q, s.v_W, f.w_cage_W);
+  if (const FreeBody* vb = emulator_.virtual_body()) {
+    const FreeBodyState& x = vb->state();
+    virtual_log_.push_back({time_s(), x.p_W, x.q_WC, x.v_W, x.q_WC * x.w_C});
+  }
   if (!recorder_.active()) return;
 
   const Euler e = EulerFromRotation(s.R_WB);

@@ -76,6 +76,10 @@ class Trial : public TrialBase {
   // Hands the cage's state of every step to `shadow` until the first contact (before Run;
   // --mode both's contact twin follows it). Closed at the first contact or at the end.
   void ShadowInto(CageShadow* shadow) { shadow_ = shadow; }
+  // The virtual body's states at the cage log's instants from the release on (the cage log's
+  // samples before it have none): what the sensed wrench made of each contact, before the
+  // vehicle's tracking of it.
+  const std::vector<CageSample>& virtual_log() const { return virtual_log_; }
 
  private:
   bool emulating() const { return refs_.mode == FlightMode::kEmulate && emulator_.released(); }
@@ -141,6 +145,7 @@ class Trial : public TrialBase {
   std::optional<double> touch_rate_lag_max_rad_s_;    // cage.touch_rate_lag_max_deg_s
   std::optional<double> touch_body_lag_max_rad_s_;    // cage.touch_body_rate_lag_max_deg_s
   Quat prev_q_log_{Quat::Identity()};
+  std::vector<CageSample> virtual_log_;
   DroneState after_{};                      // the state the last step ended in ...
   std::optional<RingFrames> after_frames_;  // ... and its frames (none before the first step)
 

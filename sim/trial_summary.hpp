@@ -235,6 +235,23 @@ void Visit(A& a, FreeReferenceContact& f) {
   a.Field("restitution_err", f.restitution_err);
 }
 
+// A strike's figures of the virtual body itself, against the same ideal body: what the sensed
+// wrench made of the contact. The emulated figures add the cage's tracking of the virtual body
+// (the vehicle) to these; where these are within their tolerance and the cage's are not, the
+// vehicle is what missed.
+struct VirtualBodyContact {
+  std::optional<double> delta_v_err_rel, delta_w_err_rel;
+  std::optional<double> restitution, restitution_err;
+};
+
+template <class A>
+void Visit(A& a, VirtualBodyContact& f) {
+  a.Field("delta_v_err_rel", f.delta_v_err_rel);
+  a.Field("delta_w_err_rel", f.delta_w_err_rel);
+  a.Field("restitution", f.restitution);
+  a.Field("restitution_err", f.restitution_err);
+}
+
 struct ComparisonFidelity {
   std::array<double, 2> window_s{0.0, 0.0};  // before contact: from the release to the first
   int samples{0};
@@ -265,6 +282,7 @@ struct ComparisonFidelity {
   // and then there are none.
   std::optional<double> contact_twin_from_s;
   std::optional<FreeReferenceContact> free_reference;  // the same figures, free reference
+  std::optional<VirtualBodyContact> virtual_body;      // a strike's, of the virtual body
   std::optional<bool> faithful;                        // null when nothing was emulated
   std::vector<FidelityReason> reasons;
 };
@@ -318,6 +336,7 @@ void Visit(A& a, ComparisonFidelity& f) {
   a.Field("outcomes_agree", f.outcomes_agree);
   a.Field("contact_twin_from_s", f.contact_twin_from_s);
   a.Section("free_reference", f.free_reference);
+  a.Section("virtual_body", f.virtual_body);
   a.Field("faithful", f.faithful);
   a.List("reasons", f.reasons);
 }

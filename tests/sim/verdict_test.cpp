@@ -196,6 +196,38 @@ TEST(Verdict, TheServoTorqueFeedforwardMeetsTheStiffStrike) {
   EXPECT_GT(plain.summary["fidelity"]["delta_w_err_rel"].get<double>(), 0.3);
 }
 
+// A strike's miss says whether the virtual body missed too (fidelity.virtual_body: its own
+// velocity change and restitution, as if it had come in as the cage did). probe_impact at
+// 1e3 N/m: an F/T filtered at 10 Hz gives the virtual body itself a restitution 0.036 off, and the
+// cage's is 0.074 off; an F/T 20 ms late still gives it the strike's whole impulse (0.008 off),
+// and what misses (0.071) is the cage following it late. With every sensor exact the virtual
+// body's velocity change is the contact twin's within 0.2 % (it takes the measured wrench of the
+// real contact; 1 % allows the contact's own difference between the cage and the free body).
+TEST(Verdict, AStrikeMissSaysWhetherTheVirtualBodyMissedToo) {
+  auto strike = [](const std::string& set) {
+    std::vector<std::string> sets{"contact.stiffness_N_m=1e3"};
+    if (!set.empty()) sets.push_back(set);
+    return RunScene(LoadScene(test::ScenePath("probe_impact.yaml"), sets), RunMode::kBoth).summary;
+  };
+  auto restitution_reason = [](const Json& f) {
+    for (const Json& x : f["reasons"]) {
+      if (x["what"] == "restitution_err") return x["reason"].get<std::string>();
+    }
+    return std::string();
+  };
+  const Json filtered = strike("sensors.force_torque.filter_hz=10")["fidelity"];
+  EXPECT_GT(filtered["virtual_body"]["restitution_err"].get<double>(), 0.03) << filtered.dump();
+  EXPECT_NE(restitution_reason(filtered).find("already gave the virtual body a miss"),
+            std::string::npos)
+      << filtered["reasons"].dump();
+  const Json late = strike("sensors.force_torque.delay_s=0.02")["fidelity"];
+  EXPECT_LT(late["virtual_body"]["restitution_err"].get<double>(), 0.03) << late.dump();
+  EXPECT_NE(restitution_reason(late).find("the cage did not follow it"), std::string::npos)
+      << late["reasons"].dump();
+  const Json exact = strike("sensors.enabled=false")["fidelity"];
+  EXPECT_LT(exact["virtual_body"]["delta_v_err_rel"].get<double>(), 0.01) << exact.dump();
+}
+
 // A grasp's first touch, said in its reasons. capture_tumble with its drift turned across the
 // arm's approach (3 cm/s along y) is met by one pad in a 30 ms strike that spins the ideal body up
 // by 19 °/s; the cage, 3 °/s behind its virtual body in it, spins up 18 % less (inside the
