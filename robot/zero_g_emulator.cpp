@@ -38,6 +38,12 @@ void ZeroGEmulator::SetReferences(const Vec3& force_C, const Vec3& torque_C, con
   // robot): the rotors must supply only what the contact does not, m_v a_v − F = (m − m_v)/m_v F
   // per unit vehicle mass. Feeding a_v whole would count the contact twice.
   refs.a_W = virtual_->a_W() - virtual_->state().q_WC * force_C / limits_.vehicle_mass_kg;
+  if (spec_.wrench_lag_compensation) {
+    const double tau = limits_.wrench_lag_s;
+    const Vec3 a_W = virtual_->a_W();
+    refs.p_W += tau * (vb.v_W + 0.5 * tau * a_W);
+    refs.v_W += tau * a_W;
+  }
   const Mat3 R_WC = vb.q_WC.toRotationMatrix();
   alloc_ = allocator_.Solve(R_WC, tilt.roll_rad, tilt.pitch_rad, alloc_);
   refs.yaw_rad = alloc_.yaw_rad;

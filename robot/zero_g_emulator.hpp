@@ -46,6 +46,14 @@ struct EmulationSpec {
   // most targets, so the contact alone would spin them too fast, and the virtual body's angular
   // acceleration needs a torque the position loop would only give from an error).
   bool servo_torque_feedforward{true};
+  // Wrench-lag compensation: the virtual body answers a contact VehicleLimits::wrench_lag_s late
+  // (the F/T sensor's delay and filter, and the admittance stepping after the physics), so the
+  // position and velocity references are its state carried that far ahead at its acceleration.
+  // Without it the position loop took the virtual body's lag in a strike for a tracking error
+  // and asked for a tilt that the attitude loop delivered after the strike, slowing the cage
+  // off its virtual body by 2-3 mm/s (probe_offset at 1e3 N/m: restitution 0.035 off, 0.025
+  // with it; docs/fidelity_levers.md, "The strike's reference lag").
+  bool wrench_lag_compensation{true};
 };
 
 // One limit of the vehicle that the references asked past, over the whole trial.
@@ -69,6 +77,10 @@ struct VehicleLimits {
   double yaw_rate_deg_s{0.0};             // the attitude loop's rate limit
   double cage_radius_m{0.0};              // lever arm of the passivity damping's torque
   double vehicle_mass_kg{0.0};            // what the contact pushes besides the rotors
+  // How late the virtual body answers the contact on the real cage: the F/T sensor's delay, its
+  // low-pass's group delay 1/(2π f_c), half of its sample period beyond the step's, and the
+  // step the admittance runs after the physics (2.8 ms at the defaults).
+  double wrench_lag_s{0.0};
   // What each servo turns, about its own axis: servo 1 the inner ring with the cage (about the
   // inner ring's y), servo 2 the cage (principal, cage frame) about its x.
   double inner_ring_inertia_y_kg_m2{0.0};

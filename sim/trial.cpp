@@ -26,6 +26,13 @@ VehicleLimits LimitsOf(const SceneSpec& scene, double vehicle_mass_kg) {
   l.yaw_rate_deg_s = scene.control.attitude.max_rate_deg_s;
   l.cage_radius_m = scene.drone.airframe.cage_radius_m;
   l.vehicle_mass_kg = vehicle_mass_kg;
+  const ForceTorqueSpec& ft = scene.sensors.force_torque;
+  const double dt = scene.physics.dt_s;
+  l.wrench_lag_s = dt;
+  if (scene.sensors.enabled) {
+    l.wrench_lag_s +=
+        ft.delay_s + 1.0 / (2.0 * kPi * ft.filter_hz) + 0.5 * std::max(0.0, 1.0 / ft.rate_hz - dt);
+  }
   const MassSplit split = SplitMass(scene.drone.airframe);
   l.inner_ring_inertia_y_kg_m2 = split.inner_inertia_kg_m2.y();
   l.cage_inertia_kg_m2 = split.cage_inertia_kg_m2;

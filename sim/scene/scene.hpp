@@ -116,6 +116,7 @@ void Visit(A& a, EmulationSpec& s) {
   a.Field("lock_threshold_deg", s.lock_threshold_deg, Check{0.0, 45.0, true, false});
   a.Field("align_s", s.align_s, Check::Positive());
   a.Field("servo_torque_feedforward", s.servo_torque_feedforward);
+  a.Field("wrench_lag_compensation", s.wrench_lag_compensation);
 }
 template <class A>
 void Visit(A& a, LogSpec& s) {

@@ -198,14 +198,16 @@ TEST(Verdict, TheServoTorqueFeedforwardMeetsTheStiffStrike) {
 
 // A strike's miss says whether the virtual body missed too (fidelity.virtual_body: its own
 // velocity change and restitution, as if it had come in as the cage did). probe_impact at
-// 1e3 N/m: an F/T filtered at 10 Hz gives the virtual body itself a restitution 0.036 off, and the
-// cage's is 0.074 off; an F/T 20 ms late still gives it the strike's whole impulse (0.008 off),
-// and what misses (0.071) is the cage following it late. With every sensor exact the virtual
-// body's velocity change is the contact twin's within 0.2 % (it takes the measured wrench of the
-// real contact; 1 % allows the contact's own difference between the cage and the free body).
+// 1e3 N/m without the wrench-lag compensation: an F/T filtered at 10 Hz gives the virtual body
+// itself a restitution 0.036 off, and the cage's is 0.074 off; an F/T 20 ms late still gives it
+// the strike's whole impulse (0.008 off), and what misses (0.071) is the cage following it late.
+// With every sensor exact the virtual body's velocity change is the contact twin's within 0.2 %
+// (it takes the measured wrench of the real contact; 1 % allows the contact's own difference
+// between the cage and the free body).
 TEST(Verdict, AStrikeMissSaysWhetherTheVirtualBodyMissedToo) {
-  auto strike = [](const std::string& set) {
+  auto strike = [](const std::string& set, bool compensated = false) {
     std::vector<std::string> sets{"contact.stiffness_N_m=1e3"};
+    if (!compensated) sets.emplace_back("emulation.wrench_lag_compensation=false");
     if (!set.empty()) sets.push_back(set);
     return RunScene(LoadScene(test::ScenePath("probe_impact.yaml"), sets), RunMode::kBoth).summary;
   };
@@ -226,6 +228,25 @@ TEST(Verdict, AStrikeMissSaysWhetherTheVirtualBodyMissedToo) {
       << late["reasons"].dump();
   const Json exact = strike("sensors.enabled=false")["fidelity"];
   EXPECT_LT(exact["virtual_body"]["delta_v_err_rel"].get<double>(), 0.01) << exact.dump();
+}
+
+// The wrench-lag compensation: the references are the virtual body carried ahead by how late it
+// answers the contact (the F/T's delay and filter and the admittance's step), so the position
+// loop does not take that lag in a strike for a tracking error. probe_impact at 1e3 N/m with an
+// F/T 20 ms late: restitution 0.071 off without it, 0.012 with it (the tolerance 0.03); with
+// the shipped sensor, 0.020 and 0.011 on seed 3 (docs/fidelity_levers.md).
+TEST(Verdict, TheWrenchLagCompensationTakesALateSensorOutOfAStrike) {
+  auto restitution_err = [](bool compensated) {
+    const RunResult r = RunScene(
+        LoadScene(
+            test::ScenePath("probe_impact.yaml"),
+            {"contact.stiffness_N_m=1e3", "sensors.force_torque.delay_s=0.02",
+             std::string("emulation.wrench_lag_compensation=") + (compensated ? "true" : "false")}),
+        RunMode::kBoth);
+    return r.summary["fidelity"]["restitution_err"].get<double>();
+  };
+  EXPECT_GT(restitution_err(false), 0.05);
+  EXPECT_LT(restitution_err(true), 0.02);
 }
 
 // A grasp's first touch, said in its reasons. capture_tumble with its drift turned across the
