@@ -50,8 +50,8 @@ struct PositionGainsSpec {
   // the attitude estimate's error below the gyro fusion's crossover (a tilt error δθ is a push
   // of g·δθ), and the loop's stiffness is what answers it. K_P = 1.5, K_D = 2.2 left 1.4–1.9 mm
   // RMS per axis there; these leave 0.7–1.3 (docs/fidelity_levers.md, "Position gains").
-  double kp_xy_1_s2{3.0};  // K_P of eq. (14)
-  double kd_xy_1_s{3.1};   // K_D of eq. (14)
+  double kp_xy_1_s2{10.0};  // K_P of eq. (14)
+  double kd_xy_1_s{5.7};    // K_D of eq. (14)
   double kp_z_1_s2{5.88};  // K_P of eq. (15)
   double kd_z_1_s{4.2};    // K_D of eq. (15)
   // Not in the paper (0 = its PD): integral on the altitude error. Rotor-speed noise costs

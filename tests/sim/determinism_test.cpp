@@ -30,7 +30,7 @@ std::string Read(const std::filesystem::path& p) {
   return s.str();
 }
 
-constexpr std::uint64_t kGolden = 3327233704819047565ULL;
+constexpr std::uint64_t kGolden = 10093849193889166270ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden";
@@ -47,7 +47,7 @@ TEST(Determinism, GoldenHashOfAnEmulatedImpact) {
 
 // The same for a whole capture (approach, grasp, hold, detumble) of the tumbling target, and the
 // same figures again when that trial runs inside a two-job batch.
-constexpr std::uint64_t kGoldenCapture = 8371368146752111170ULL;
+constexpr std::uint64_t kGoldenCapture = 4347928450279793758ULL;
 
 TEST(Determinism, GoldenHashOfAnEmulatedCaptureAndTheSameInABatch) {
   const auto dir = std::filesystem::temp_directory_path() / "zerog_golden_capture";

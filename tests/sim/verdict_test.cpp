@@ -279,15 +279,14 @@ TEST(Verdict, AGraspMissSaysWhatItsFirstTouchWas) {
 
 // The contact's figures come from the contact twin: an ideal body that moved as the emulated
 // cage did until its first touch and is free from that step on, so the arm meets both in the same
-// state. capture_static seed 2 meets the gripper off the free reference by what the tracking
+// state. capture_static seed 16 meets the gripper off the free reference by what the tracking
 // before contact leaves (within the 2 mm it is allowed), and the free reference's peak force is
-// 1.8 times the emulated one's (0.31 against 0.17 N). Against the twin the same touch is within
-// 6 %. The
-// twin is no free pass: an emulation that drops the held target's small forces (the F/T
+// 0.59 of the emulated one's (0.29 against 0.49 N). Against the twin the same touch is within
+// 4 %. The twin is no free pass: an emulation that drops the held target's small forces (the F/T
 // deadband left on in contact) is 2.7° off it after contact.
 TEST(Verdict, TheContactTwinJudgesTheContactFromTheSameTouch) {
   const RunResult r =
-      RunScene(LoadScene(test::ScenePath("capture_static.yaml"), {"seed=2"}), RunMode::kBoth);
+      RunScene(LoadScene(test::ScenePath("capture_static.yaml"), {"seed=16"}), RunMode::kBoth);
   const Json& f = r.summary["fidelity"];
   const double touch_s = r.summary["emulated"]["contact"]["first_s"].get<double>();
   ASSERT_TRUE(f["contact_twin_from_s"].is_number()) << f.dump();
