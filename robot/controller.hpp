@@ -52,8 +52,8 @@ struct PositionGainsSpec {
   // RMS per axis there; these leave 0.7–1.3 (docs/fidelity_levers.md, "Position gains").
   double kp_xy_1_s2{10.0};  // K_P of eq. (14)
   double kd_xy_1_s{5.7};    // K_D of eq. (14)
-  double kp_z_1_s2{5.88};  // K_P of eq. (15)
-  double kd_z_1_s{4.2};    // K_D of eq. (15)
+  double kp_z_1_s2{5.88};   // K_P of eq. (15)
+  double kd_z_1_s{4.2};     // K_D of eq. (15)
   // Not in the paper (0 = its PD): integral on the altitude error. Rotor-speed noise costs
   // mean thrust (K_T⟨Ω²⟩ > K_T⟨Ω⟩² only helps the sensed side), which a PD leaves as a few
   // millimetres of steady sag; the integral removes it. With K_P and K_D above, K_I = 2.744 /s³
