@@ -11,6 +11,7 @@ ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, 
                                      double dt_s)
     : spec_(spec),
       enabled_(enabled),
+      dt_s_(dt_s),
       every_(StepsPerSample(spec.rate_hz, dt_s, "sensors.force_torque.rate_hz")),
       delay_steps_(enabled ? static_cast<int>(std::lround(spec.delay_s / dt_s)) : 0),
       filter_gain_(LowPassGain(spec.filter_hz, every_ * dt_s)),
@@ -23,6 +24,12 @@ ForceTorqueSensor::ForceTorqueSensor(const ForceTorqueSpec& spec, bool enabled, 
   }
   hist_f_.assign(static_cast<std::size_t>(delay_steps_ + 1), Vec3::Zero());
   hist_t_.assign(static_cast<std::size_t>(delay_steps_ + 1), Vec3::Zero());
+}
+
+double ForceTorqueSensor::lag_s() const {
+  if (!enabled_) return 0.0;
+  return spec_.delay_s + 1.0 / (2.0 * kPi * spec_.filter_hz) +
+         0.5 * std::max(0.0, 1.0 / spec_.rate_hz - dt_s_);
 }
 
 void ForceTorqueSensor::Update(std::int64_t step, const Vec3& f, const Vec3& t) {

@@ -58,6 +58,9 @@ class ForceTorqueSensor {
   void SetInContact(bool in_contact) { in_contact_ = in_contact; }
   const Vec3& force_C() const { return force_; }
   const Vec3& torque_C() const { return torque_; }
+  // How late the reading follows the wrench: the delay, the low-pass's group delay 1/(2π f_c),
+  // and half of a sample period longer than the physics step (0 when disabled: exact).
+  double lag_s() const;
   // Injected faults (sim/faults.hpp). Held: no new samples, the output keeps its last value
   // (a dropout or a frozen reading look the same here). Bias: a constant wrench (cage frame)
   // added to the raw reading, before filter and deadband, as a drifted tare would be.
@@ -71,6 +74,7 @@ class ForceTorqueSensor {
  private:
   ForceTorqueSpec spec_;
   bool enabled_;
+  double dt_s_;
   int every_, delay_steps_;
   double filter_gain_, tare_gain_;  // per sample: the output filter's and the tare average's
   Rng rng_;

@@ -19,20 +19,16 @@ Quat ContinuousQuat(const Mat3& R, const Quat& prev) {
   return q;
 }
 
-VehicleLimits LimitsOf(const SceneSpec& scene, const DroneBody& drone) {
+VehicleLimits LimitsOf(const SceneSpec& scene, const DroneBody& drone,
+                       const ForceTorqueSensor& ft) {
   VehicleLimits l;
   l.servo_speed_rad_s[0] = scene.drone.servo1.no_load_speed_rad_s;
   l.servo_speed_rad_s[1] = scene.drone.servo2.no_load_speed_rad_s;
   l.yaw_rate_deg_s = scene.control.attitude.max_rate_deg_s;
   l.cage_radius_m = scene.drone.airframe.cage_radius_m;
   l.vehicle_mass_kg = drone.total_mass_kg();
-  const ForceTorqueSpec& ft = scene.sensors.force_torque;
-  const double dt = scene.physics.dt_s;
-  l.wrench_lag_s = dt;
-  if (scene.sensors.enabled) {
-    l.wrench_lag_s +=
-        ft.delay_s + 1.0 / (2.0 * kPi * ft.filter_hz) + 0.5 * std::max(0.0, 1.0 / ft.rate_hz - dt);
-  }
+  // The admittance runs the step after the physics: one step more than the sensor's own lag.
+  l.wrench_lag_s = scene.physics.dt_s + ft.lag_s();
   const MassSplit& split = drone.mass_split();
   l.inner_ring_inertia_y_kg_m2 = split.inner_inertia_kg_m2.y();
   l.cage_inertia_kg_m2 = split.cage_inertia_kg_m2;
@@ -52,8 +48,8 @@ Trial::Trial(const SceneSpec& scene, const std::optional<std::filesystem::path>&
       controller_(std::make_unique<FlightController>(
           scene.control, scene.drone, rotors_, scene.physics.dt_s, scene.physics.gravity_m_s2)),
       ft_(scene.sensors.force_torque, scene.sensors.enabled, scene.seed, scene.physics.dt_s),
-      emulator_(scene.emulation, scene.drone.servo1, scene.drone.servo2, LimitsOf(scene, *drone_),
-                scene.physics.dt_s),
+      emulator_(scene.emulation, scene.drone.servo1, scene.drone.servo2,
+                LimitsOf(scene, *drone_, ft_), scene.physics.dt_s),
       metrics_(scene.metrics, scene.drone.airframe.cage_radius_m, scene.physics.dt_s),
       faults_(scene.faults, scene.fault_recovery, scene.physics.dt_s),
       fidelity_(scene.fidelity),
