@@ -329,6 +329,7 @@ const std::map<std::string, UnitInfo>& Units() {
       {"1_s2", {"1/s²", 1e12}},
       {"1_s3", {"1/s³", 1e18}},
       {"m_s2_rt_hz", {"m/s²/√Hz", 1e3}},
+      {"m_s3_rt_hz", {"m/s³/√Hz", 1e3}},
       {"rad_s_rt_hz", {"rad/s/√Hz", 1e3}},
       {"rad_s2_rt_hz", {"rad/s²/√Hz", 1e3}},
   };

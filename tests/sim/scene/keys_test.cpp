@@ -38,6 +38,7 @@ TEST(KeyReference, UnitsComeFromTheNamesSuffix) {
   EXPECT_EQ(UnitOfKey("rate_hz"), "Hz");
   EXPECT_EQ(UnitOfKey("kd_xy_1_s"), "1/s");
   EXPECT_EQ(UnitOfKey("gyro_noise_rad_s_rt_hz"), "rad/s/√Hz");
+  EXPECT_EQ(UnitOfKey("accel_bias_walk_m_s3_rt_hz"), "m/s³/√Hz");
   EXPECT_EQ(UnitOfKey("settle_band"), "—");
   EXPECT_EQ(UnitOfKey("m"), "—");  // a name, not a suffix
 }
@@ -52,6 +53,10 @@ TEST(KeyReference, EveryKeyEndingInAUnitHasOne) {
       const auto last = name.rfind('_');
       if (last == std::string::npos || !words.count(name.substr(last + 1))) continue;
       EXPECT_NE(r.unit, "—") << r.key;
+      // A spectral density is per root hertz, not the "hz" its name ends in.
+      if (name.ends_with("_rt_hz")) {
+        EXPECT_TRUE(r.unit.ends_with("/√Hz")) << r.key << " " << r.unit;
+      }
     }
   }
 }
