@@ -106,6 +106,21 @@ std::optional<Vec3> RateChange_Wdeg_s(const std::vector<CageSample>& log, double
   return std::nullopt;
 }
 
+// The mean over [t0, t1] of how far log a's angular velocity was off log b's (the same
+// instants, index by index, as CompareCageLogs), °/s, world frame; null where none is inside.
+std::optional<Vec3> MeanRateDiff_Wdeg_s(const std::vector<CageSample>& a,
+                                        const std::vector<CageSample>& b, double t0, double t1) {
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i].t_s < t0 - 1e-9 || a[i].t_s > t1 + 1e-9) continue;
+    sum += a[i].w_W - b[i].w_W;
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return RadToDeg(1.0) * sum / n;
+}
+
 // The comparison's part of the verdict: the emulated run against the ideal one, each figure
 // against its tolerance (fidelity.* of the scene). t_contact: the first contact of either run.
 std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
@@ -180,6 +195,24 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
         x.text += own(vb.delta_v_err_rel, tol.max_delta_v_err_rel, "velocity change (fraction)");
       if (x.what == "delta_w_err_rel")
         x.text += own(vb.delta_w_err_rel, tol.max_delta_w_err_rel, "spin-up (fraction)");
+    }
+  }
+  // A grasp's trajectory after contact that misses says where it parted from the ideal body:
+  // through the touch and the grip's closing, or held, and the rate difference at the capture
+  // that the capture law carries into the held pose (0.42 deg/s over the 1 s hold: capture_tumble
+  // on pads of 1e3 N/m, seed 2, is 0.09 deg RMS off to the capture and 0.64 deg RMS held).
+  for (FidelityReason& x : out) {
+    const bool att = x.what == "post_contact_att_err_rms_deg";
+    if (!att && x.what != "post_contact_pos_err_rms_m") continue;
+    const std::optional<double>& g = att ? f.grasp_att_err_rms_deg : f.grasp_pos_err_rms_m;
+    const std::optional<double>& h = att ? f.held_att_err_rms_deg : f.held_pos_err_rms_m;
+    if (!g || !h) continue;
+    const char* unit = att ? " deg" : " m";
+    x.text += ": " + FormatNumber(*g, 3) + unit + " RMS from the first touch to the capture, " +
+              FormatNumber(*h, 3) + unit + " RMS held";
+    if (f.capture_rate_err_deg_s) {
+      x.text += "; at the capture the cage turned " + FormatNumber(*f.capture_rate_err_deg_s, 3) +
+                " deg/s off the ideal body, which the arm holds it at until it detumbles";
     }
   }
   // A grasp's contact figures that miss say what its first touch was, the strike of a closing
@@ -348,6 +381,22 @@ ComparisonFidelity Compare(const SceneSpec& scene, const Trial& trial, const Ide
   f.contacts_ideal = static_cast<int>(ideal.contacts().episodes().size());
   if (scene.arm.enabled) {
     CompareCapture(trial, ideal, contact, from_s, f);
+    const std::optional<double>& cap = trial.summary().capture.captured_at_s;
+    if (any && cap && *cap > touch_s && *cap < end) {
+      const PoseComparison grasp =
+          CompareCageLogs(trial.cage_log(), contact.cage_log(), touch_s, *cap);
+      const PoseComparison held = CompareCageLogs(trial.cage_log(), contact.cage_log(), *cap, end);
+      f.grasp_pos_err_rms_m = If(grasp.samples > 0, grasp.pos_err_rms_m);
+      f.grasp_att_err_rms_deg = If(grasp.samples > 0, grasp.att_err_rms_deg);
+      f.held_pos_err_rms_m = If(held.samples > 0, held.pos_err_rms_m);
+      f.held_att_err_rms_deg = If(held.samples > 0, held.att_err_rms_deg);
+      // The samples the arm's fit at the capture had seen (arm/target_observer.cpp).
+      const ArmSensingSpec& sensing = scene.arm.sensing;
+      const double seen_s = *cap - (scene.sensors.enabled ? sensing.latency_s : 0.0);
+      const std::optional<Vec3> dw = MeanRateDiff_Wdeg_s(trial.cage_log(), contact.cage_log(),
+                                                         seen_s - sensing.window_s, seen_s);
+      if (dw) f.capture_rate_err_deg_s = dw->norm();
+    }
   } else if (f.contacts_emulated || f.contacts_ideal) {
     f.outcomes_agree = f.contacts_emulated == f.contacts_ideal;
   }

@@ -276,6 +276,14 @@ struct ComparisonFidelity {
   std::optional<double> trajectory_pos_err_rms_m, trajectory_att_err_rms_deg;
   std::optional<double> trajectory_pos_err_max_m, trajectory_att_err_max_deg;
   std::optional<double> peak_force_emulated_N, peak_force_ideal_N;
+  // The figures from the first touch split at the emulated capture, against the contact twin:
+  // the touch and the grip's closing, then the held target; and how far the cage's angular
+  // velocity was off the twin's, °/s, averaged over the arm observer's window ending at the
+  // capture: the motion the capture law takes for the held target's and keeps until it
+  // detumbles (docs/capture.md), so what it carries into the held pose.
+  std::optional<double> grasp_pos_err_rms_m, grasp_att_err_rms_deg;
+  std::optional<double> held_pos_err_rms_m, held_att_err_rms_deg;
+  std::optional<double> capture_rate_err_deg_s;
   std::optional<bool> outcomes_agree;
   // The contact's figures (Δv to peak force) are the contact twin's, an ideal body free from
   // the emulated cage's state at its first touch, this instant on; null where nothing touched,
@@ -298,6 +306,11 @@ void VisitCapture(A& a, ComparisonFidelity& f) {
   a.Field("trajectory_att_err_max_deg", f.trajectory_att_err_max_deg);
   a.Field("peak_force_emulated_N", f.peak_force_emulated_N);
   a.Field("peak_force_ideal_N", f.peak_force_ideal_N);
+  a.Field("grasp_pos_err_rms_m", f.grasp_pos_err_rms_m);
+  a.Field("grasp_att_err_rms_deg", f.grasp_att_err_rms_deg);
+  a.Field("held_pos_err_rms_m", f.held_pos_err_rms_m);
+  a.Field("held_att_err_rms_deg", f.held_att_err_rms_deg);
+  a.Field("capture_rate_err_deg_s", f.capture_rate_err_deg_s);
 }
 
 template <class A>

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -273,6 +274,44 @@ TEST(Verdict, AGraspMissSaysWhatItsFirstTouchWas) {
     const std::string text = x["reason"].get<std::string>();
     said = text.find("at the first touch the cage spun up by") != std::string::npos &&
            text.find("about the axis neither servo turns") != std::string::npos;
+  }
+  EXPECT_TRUE(said) << f["reasons"].dump();
+}
+
+// A grasp's trajectory miss says where it parted from the ideal body. capture_tumble on pads of
+// 1e3 N/m (seed 2) ends 0.62° RMS off its twin after contact: 0.09° from the first touch to the
+// capture, 0.64° held. The capture law holds the target at the motion it saw when it caught it,
+// for the 1 s hold: the cage then turned 0.42 °/s off the ideal body, which is most of the
+// held offset (the attitude 0.54° off at the end).
+TEST(Verdict, AGraspMissSaysWhetherItPartedThroughTheTouchOrHeld) {
+  const SceneSpec scene =
+      LoadScene(test::ScenePath("capture_tumble.yaml"), {"contact.stiffness_N_m=1e3", "seed=2"});
+  const RunResult r = RunScene(scene, RunMode::kBoth);
+  const Json& f = r.summary["fidelity"];
+  ASSERT_TRUE(f["held_att_err_rms_deg"].is_number()) << f.dump();
+  const double g = f["grasp_att_err_rms_deg"].get<double>();
+  const double h = f["held_att_err_rms_deg"].get<double>();
+  const double post = f["post_contact_att_err_rms_deg"].get<double>();
+  EXPECT_GT(post, 0.5) << f.dump();
+  EXPECT_GT(h, 3.0 * g) << f.dump();
+  // The two parts are the whole, by their durations: the logs' samples fall into one part or
+  // the other, one sample at the seam at most (1 % of the 700 after the capture).
+  const double touch_s = f["contact_twin_from_s"].get<double>();
+  const double cap_s = r.summary["emulated"]["capture"]["captured_at_s"].get<double>();
+  const double end_s = r.summary["sim_time_s"].get<double>();
+  const double whole =
+      std::sqrt(((cap_s - touch_s) * g * g + (end_s - cap_s) * h * h) / (end_s - touch_s));
+  EXPECT_NEAR(whole, post, 0.01 * post) << f.dump();
+  // The rate the arm held it at, against what the held offset became.
+  const double dw = f["capture_rate_err_deg_s"].get<double>();
+  EXPECT_GT(dw * scene.arm.hold_s, 0.5 * h) << f.dump();
+  bool said = false;
+  for (const Json& x : f["reasons"]) {
+    if (x["what"] != "post_contact_att_err_rms_deg") continue;
+    const std::string text = x["reason"].get<std::string>();
+    said = text.find("RMS from the first touch to the capture") != std::string::npos &&
+           text.find("RMS held") != std::string::npos &&
+           text.find("at the capture the cage turned") != std::string::npos;
   }
   EXPECT_TRUE(said) << f["reasons"].dump();
 }
