@@ -63,7 +63,9 @@ bool IdealTrial::Step() {
     // The contact twin: where the emulated cage was at the start of this step. From the last
     // sample (the first touch's step) on, the body answers with its own mass and inertia.
     const CageShadowSample& c = path_[static_cast<std::size_t>(step_)];
-    body_.set_state({c.p_W, c.v_W, c.q_WC, c.q_WC.conjugate() * c.w_W});
+    const bool last = static_cast<std::size_t>(step_) + 1 == path_.size();
+    const Vec3 w_W = last ? Vec3(c.w_W + kick_w_W_) : c.w_W;
+    body_.set_state({c.p_W, c.v_W, c.q_WC, c.q_WC.conjugate() * w_W});
   }
   {
     // The arm runs on the same clock as in the emulated trial; before the release the body

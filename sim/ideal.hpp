@@ -39,6 +39,12 @@ class IdealTrial : public TrialBase {
   // The contact twin (sim/cage_shadow.hpp): the body moves along `path`, one state a step from
   // step 0, and is free from its last state on (before Run; the path outlives the trial).
   void Follow(std::span<const CageShadowSample> path) { path_ = path; }
+  // And leaves the path's last state turning faster by dw_W (world frame, rad/s): the grasp's
+  // sensitivity to a difference at the touch (fidelity.sensitivity, sim/run.cpp).
+  void Follow(std::span<const CageShadowSample> path, const Vec3& dw_W) {
+    path_ = path;
+    kick_w_W_ = dw_W;
+  }
   bool following() const { return step_ < static_cast<std::int64_t>(path_.size()); }
 
   bool Step() override;
@@ -62,6 +68,7 @@ class IdealTrial : public TrialBase {
   double energy_J_{0.0};                    // work of the contact on the body
   FreeBody body_;                           // at rest at the initial pose until the release
   std::span<const CageShadowSample> path_;  // the contact twin's path to the first touch
+  Vec3 kick_w_W_{Vec3::Zero()};             // added to the path's last angular velocity
   Vec3 H0_W_{Vec3::Zero()};
   double T0_J_{0.0};
   double max_h_drift_{0.0}, max_t_drift_{0.0};

@@ -94,6 +94,14 @@ std::optional<double> If(bool ok, double v) {
 // The spin-up, of a contact or of its first touch, is judged relatively only above this (the
 // reason at delta_w_err_rel in Compare).
 constexpr double kSpinUpFloor_deg_s = 1.0;
+// The sensitivity twin's difference at the touch: below what a measurement of the touch could
+// tell (the emulated cage's rate wanders 0.21 °/s RMS off the free reference's before contact,
+// above), 3-5 % of a shipped capture's touch spin-up (2-3 °/s) where the spin-up's tolerance is
+// 30 %. Measured, seeds 1-5 (about x and z of the world, before this axis): the ideal capture
+// moves 0.00-0.10° RMS after contact on capture_static, capture_panda and the 1.5 kg target,
+// but 0.40° on capture_drift seed 1 and 0.38-0.42° on three of five seeds of capture_tumble on
+// pads of 1e3 N/m, where the emulated runs miss the 0.5° by 0.05-0.5°.
+constexpr double kSensitivityKick_deg_s = 0.1;
 
 // How a logged body's angular velocity changed from the last sample at or before t0 to the first
 // at or after t1, °/s, world frame; null where the log does not cover both.
@@ -213,6 +221,20 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
     if (f.capture_rate_err_deg_s) {
       x.text += "; at the capture the cage turned " + FormatNumber(*f.capture_rate_err_deg_s, 3) +
                 " deg/s off the ideal body, which the arm holds it at until it detumbles";
+    }
+    // How far the ideal capture moves for a difference at the touch no measurement could tell:
+    // where it is half the tolerance or more, the miss says as much about the grasp as about
+    // the emulation (capture_tumble on pads of 1e3 N/m, seeds 1-10: 0.02-0.49 deg; the 1.5 kg
+    // target: 0.01-0.07 deg).
+    const std::optional<double> s = !f.sensitivity ? std::nullopt
+                                    : att          ? f.sensitivity->post_contact_att_err_rms_deg
+                                                   : f.sensitivity->post_contact_pos_err_rms_m;
+    if (s) {
+      x.text += "; the ideal body turning " + FormatNumber(f.sensitivity->kick_deg_s, 3) +
+                " deg/s faster after the touch ends " + FormatNumber(*s, 3) + unit + " RMS off it";
+      if (*s >= 0.5 * x.limit) {
+        x.text += ": the grasp itself is sensitive, by half this figure's tolerance or more";
+      }
     }
   }
   // A grasp's contact figures that miss say what its first touch was, the strike of a closing
@@ -453,6 +475,21 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     twin->Follow(path);
     twin->Run();
   };
+  // The grasp's sensitivity (fidelity.sensitivity): a second twin, left turning a little
+  // faster at the touch about the axis the emulated cage's touch spun it up. It needs the
+  // emulated trial's log, and runs on this thread once that trial is done.
+  std::optional<IdealTrial> kicked;
+  const auto run_kicked = [&] {
+    const std::span<const CageShadowSample> path = shadow.Wait();
+    if (!scene.arm.enabled || path.empty() || trial.contacts().episodes().empty()) return;
+    const double t1 = trial.contacts().episodes().front().start_s;
+    const std::optional<Vec3> spin =
+        RateChange_Wdeg_s(trial.cage_log(), t1, t1 + CageContacts::kTouchWindow_s);
+    const Vec3 axis = spin && spin->norm() > 1e-9 ? spin->normalized() : Vec3::UnitX();
+    kicked.emplace(scene);
+    kicked->Follow(path, DegToRad(kSensitivityKick_deg_s) * axis);
+    kicked->Run();
+  };
   if (concurrent) {
     WarmUpContactQueries();  // FCL's tables, built once before two threads query
     std::exception_ptr ideal_error;
@@ -466,6 +503,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     });
     try {
       trial.Run();
+      run_kicked();
     } catch (...) {
       shadow.Close(false);
       reference.join();
@@ -477,6 +515,7 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     trial.Run();
     ideal.Run();
     run_twin();
+    run_kicked();
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -497,6 +536,14 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   if (twin) {
     f.contact_twin_from_s = touch_s;
     f.free_reference = FreeReferenceOf(Compare(scene, trial, ideal, ideal, from, to, to));
+  }
+  if (twin && kicked && !kicked->diverged()) {
+    const double end = std::min(twin->time_s(), kicked->time_s()) + 1e-9;
+    const PoseComparison c = CompareCageLogs(kicked->cage_log(), twin->cage_log(), touch_s, end);
+    GraspSensitivity& g = f.sensitivity.emplace();
+    g.kick_deg_s = kSensitivityKick_deg_s;
+    g.post_contact_pos_err_rms_m = If(c.samples > 0, c.pos_err_rms_m);
+    g.post_contact_att_err_rms_deg = If(c.samples > 0, c.att_err_rms_deg);
   }
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.

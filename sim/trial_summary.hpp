@@ -252,6 +252,22 @@ void Visit(A& a, VirtualBodyContact& f) {
   a.Field("restitution_err", f.restitution_err);
 }
 
+// The grasp's own sensitivity (a capture scene's --mode both): a second contact twin, left turning
+// kick_deg_s faster at the first touch, about the axis the emulated cage's touch spun it up, and
+// how far it ends from the contact twin after that touch. The figure below which the
+// post-contact trajectory cannot tell the emulation from the experiment's own spread.
+struct GraspSensitivity {
+  double kick_deg_s{0.0};
+  std::optional<double> post_contact_pos_err_rms_m, post_contact_att_err_rms_deg;
+};
+
+template <class A>
+void Visit(A& a, GraspSensitivity& f) {
+  a.Field("kick_deg_s", f.kick_deg_s);
+  a.Field("post_contact_pos_err_rms_m", f.post_contact_pos_err_rms_m);
+  a.Field("post_contact_att_err_rms_deg", f.post_contact_att_err_rms_deg);
+}
+
 struct ComparisonFidelity {
   std::array<double, 2> window_s{0.0, 0.0};  // before contact: from the release to the first
   int samples{0};
@@ -291,6 +307,7 @@ struct ComparisonFidelity {
   std::optional<double> contact_twin_from_s;
   std::optional<FreeReferenceContact> free_reference;  // the same figures, free reference
   std::optional<VirtualBodyContact> virtual_body;      // a strike's, of the virtual body
+  std::optional<GraspSensitivity> sensitivity;         // a capture's
   std::optional<bool> faithful;                        // null when nothing was emulated
   std::vector<FidelityReason> reasons;
 };
@@ -350,6 +367,7 @@ void Visit(A& a, ComparisonFidelity& f) {
   a.Field("contact_twin_from_s", f.contact_twin_from_s);
   a.Section("free_reference", f.free_reference);
   a.Section("virtual_body", f.virtual_body);
+  a.Section("sensitivity", f.sensitivity);
   a.Field("faithful", f.faithful);
   a.List("reasons", f.reasons);
 }

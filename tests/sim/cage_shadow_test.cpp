@@ -73,5 +73,35 @@ TEST(CageShadow, TheTwinsArmMeetsTheCageInTheEmulatedArmsState) {
   for (std::size_t i = 0; i < pe.size(); ++i) EXPECT_EQ(pe[i].point_W, pt[i].point_W) << i;
 }
 
+// The sensitivity twin (fidelity.sensitivity) leaves the path's last state turning faster by the
+// kick: one step after the touch it turns faster than the plain twin by the kick, but for what
+// the touch's damper, which pushes against the rate, takes of it in that step (1.1 %; within 5 %);
+// with no kick the two are the same to the last bit.
+TEST(CageShadow, AKickedTwinLeavesTheTouchTurningFasterByTheKick) {
+  const SceneSpec scene = LoadScene(test::ScenePath("capture_static.yaml"));
+  Trial trial(scene);
+  CageShadow shadow(static_cast<std::size_t>(trial.total_steps()) + 1);
+  trial.ShadowInto(&shadow);
+  while (trial.Step() && trial.contacts().episodes().empty()) {
+  }
+  const auto path = shadow.Wait();
+  ASSERT_FALSE(path.empty());
+  const Vec3 kick_W = DegToRad(0.1) * Vec3(0.6, 0.0, 0.8);
+  IdealTrial plain(scene), kicked(scene), unkicked(scene);
+  plain.Follow(path);
+  kicked.Follow(path, kick_W);
+  unkicked.Follow(path, Vec3::Zero());
+  for (IdealTrial* t : {&plain, &kicked, &unkicked}) {
+    while (t->following() && t->Step()) {
+    }
+    ASSERT_TRUE(t->Step());
+  }
+  const FreeBodyState a = plain.state(), b = kicked.state(), c = unkicked.state();
+  const Vec3 dw_W = b.q_WC * b.w_C - a.q_WC * a.w_C;
+  EXPECT_NEAR((dw_W - kick_W).norm(), 0.0, 0.05 * kick_W.norm()) << dw_W.transpose();
+  EXPECT_EQ(c.w_C, a.w_C);
+  EXPECT_EQ(c.p_W, a.p_W);
+}
+
 }  // namespace
 }  // namespace zerog

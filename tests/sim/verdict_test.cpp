@@ -316,6 +316,41 @@ TEST(Verdict, AGraspMissSaysWhetherItPartedThroughTheTouchOrHeld) {
   EXPECT_TRUE(said) << f["reasons"].dump();
 }
 
+// A second twin, turning 0.1 °/s faster after the touch, says how far the ideal capture itself
+// moves for a difference no measurement could tell. On pads of 1e3 N/m it moves 0.40° on seed 4
+// (the emulated run is 1.0° off) and 0.02° on seed 2 (0.62° off): the first miss says the grasp
+// is sensitive, the second that it is not (the emulation's). On the shipped capture_static it
+// moves 0.02°.
+TEST(Verdict, AGraspMissSaysHowSensitiveTheIdealCaptureIs) {
+  auto run = [](std::vector<std::string> sets) {
+    return RunScene(LoadScene(test::ScenePath(sets.empty() ? "capture_static.yaml"
+                                                           : "capture_tumble.yaml"),
+                              sets),
+                    RunMode::kBoth)
+        .summary["fidelity"];
+  };
+  auto reason = [](const Json& f) {
+    for (const Json& x : f["reasons"]) {
+      if (x["what"] == "post_contact_att_err_rms_deg") return x["reason"].get<std::string>();
+    }
+    return std::string();
+  };
+  const Json sensitive = run({"contact.stiffness_N_m=1e3", "seed=4"});
+  const Json firm = run({"contact.stiffness_N_m=1e3", "seed=2"});
+  const Json shipped = run({});
+  for (const Json* f : {&sensitive, &firm, &shipped}) {
+    ASSERT_TRUE((*f)["sensitivity"].is_object()) << f->dump();
+    EXPECT_EQ((*f)["sensitivity"]["kick_deg_s"].get<double>(), 0.1);
+  }
+  EXPECT_GT(sensitive["sensitivity"]["post_contact_att_err_rms_deg"].get<double>(), 0.25);
+  EXPECT_NE(reason(sensitive).find("the grasp itself is sensitive"), std::string::npos)
+      << reason(sensitive);
+  EXPECT_LT(firm["sensitivity"]["post_contact_att_err_rms_deg"].get<double>(), 0.1);
+  EXPECT_NE(reason(firm).find("faster after the touch ends"), std::string::npos) << reason(firm);
+  EXPECT_EQ(reason(firm).find("the grasp itself is sensitive"), std::string::npos) << reason(firm);
+  EXPECT_LT(shipped["sensitivity"]["post_contact_att_err_rms_deg"].get<double>(), 0.1);
+}
+
 // The contact's figures come from the contact twin: an ideal body that moved as the emulated
 // cage did until its first touch and is free from that step on, so the arm meets both in the same
 // state. capture_static seed 16 meets the gripper off the free reference by what the tracking
