@@ -97,10 +97,10 @@ constexpr double kSpinUpFloor_deg_s = 1.0;
 // The sensitivity twin's difference at the touch: below what a measurement of the touch could
 // tell (the emulated cage's rate wanders 0.21 °/s RMS off the free reference's before contact,
 // above), 3-5 % of a shipped capture's touch spin-up (2-3 °/s) where the spin-up's tolerance is
-// 30 %. Measured, seeds 1-5 (about x and z of the world, before this axis): the ideal capture
-// moves 0.00-0.10° RMS after contact on capture_static, capture_panda and the 1.5 kg target,
-// but 0.40° on capture_drift seed 1 and 0.38-0.42° on three of five seeds of capture_tumble on
-// pads of 1e3 N/m, where the emulated runs miss the 0.5° by 0.05-0.5°.
+// 30 %. Measured, seeds 1-10 (`zerog run scenes/SCENE.yaml --mode both --set seed=N`,
+// fidelity.sensitivity): the ideal capture moves 0.01-0.10° RMS after contact on the shipped
+// captures (capture_drift seed 1: 0.23°) and 0.01-0.07° on the 1.5 kg target, 0.02-0.49° on
+// capture_tumble with pads of 1e3 N/m, where seven of the ten emulated runs miss the 0.5°.
 constexpr double kSensitivityKick_deg_s = 0.1;
 
 // How a logged body's angular velocity changed from the last sample at or before t0 to the first
