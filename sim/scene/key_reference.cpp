@@ -303,6 +303,7 @@ const std::map<std::string, UnitInfo>& Units() {
       {"kg", {"kg", 1e4}},
       {"N", {"N", 1e6}},
       {"Nm", {"N·m", 1e5}},
+      {"Ns", {"N·s", 1e6}},
       {"N_m", {"N/m", 1e12}},
       {"J", {"J", 1e9}},
       {"W", {"W", 1e9}},

@@ -39,14 +39,15 @@ TEST(KeyReference, UnitsComeFromTheNamesSuffix) {
   EXPECT_EQ(UnitOfKey("kd_xy_1_s"), "1/s");
   EXPECT_EQ(UnitOfKey("gyro_noise_rad_s_rt_hz"), "rad/s/√Hz");
   EXPECT_EQ(UnitOfKey("accel_bias_walk_m_s3_rt_hz"), "m/s³/√Hz");
+  EXPECT_EQ(UnitOfKey("max_impulse_err_Ns"), "N·s");
   EXPECT_EQ(UnitOfKey("settle_band"), "—");
   EXPECT_EQ(UnitOfKey("m"), "—");  // a name, not a suffix
 }
 
 // A key whose last word is a unit has a unit: a new suffix must be added to UnitOfKey's table.
 TEST(KeyReference, EveryKeyEndingInAUnitHasOne) {
-  const std::set<std::string> words = {"m",   "s",  "kg", "N",  "Nm", "J",   "deg",
-                                       "rad", "hz", "m2", "s2", "s3", "rad", "W"};
+  const std::set<std::string> words = {"m",  "s",  "kg", "N",  "Nm",  "J", "deg", "rad",
+                                       "hz", "m2", "s2", "s3", "rad", "W", "Ns"};
   for (const auto& rows : {SceneKeys(), SweepKeys()}) {
     for (const KeyRow& r : rows) {
       const std::string name = r.key.substr(r.key.rfind('.') + 1);
