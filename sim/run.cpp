@@ -481,7 +481,9 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   std::optional<IdealTrial> kicked;
   const auto run_kicked = [&] {
     const std::span<const CageShadowSample> path = shadow.Wait();
-    if (!scene.arm.enabled || path.empty() || trial.contacts().episodes().empty()) return;
+    if (!scene.fidelity.sensitivity_twin || !scene.arm.enabled || path.empty() ||
+        trial.contacts().episodes().empty())
+      return;
     const double t1 = trial.contacts().episodes().front().start_s;
     const std::optional<Vec3> spin =
         RateChange_Wdeg_s(trial.cage_log(), t1, t1 + CageContacts::kTouchWindow_s);

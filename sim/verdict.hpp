@@ -43,6 +43,10 @@ struct FidelitySpec {
   double max_restitution_err{0.03};
   double max_delta_v_err_rel{0.03};
   double max_delta_w_err_rel{0.3};
+  // --mode both of a capture: the sensitivity twin (fidelity.sensitivity of summary.json), one
+  // ideal trial more, on the main thread while the reference thread runs the other two (0.18 ->
+  // 0.22 s of capture_tumble's wall clock; a batch's trial runs all four in turn).
+  bool sensitivity_twin{true};
 };
 
 template <class A>
@@ -59,6 +63,7 @@ void Visit(A& a, FidelitySpec& s) {
   a.Field("max_restitution_err", s.max_restitution_err, Check::Positive());
   a.Field("max_delta_v_err_rel", s.max_delta_v_err_rel, Check::Positive());
   a.Field("max_delta_w_err_rel", s.max_delta_w_err_rel, Check::Positive());
+  a.Field("sensitivity_twin", s.sensitivity_twin);
 }
 
 // One tolerance exceeded: which figure, its value against the limit, and since when.

@@ -376,6 +376,9 @@ std::vector<KeyRow> SceneKeys() {
        "true: every arm link drawn by its collision shapes (primitives, the hulls of meshes) "
        "instead of its <visual> elements; docs/arms.md"},
       {"arm.tool_link", "empty: the URDF's one leaf link"},
+      {"fidelity.sensitivity_twin",
+       "--mode both of a capture: the ideal twin left turning 0.1 deg/s faster at the touch "
+       "(fidelity.sensitivity); false saves that trial; docs/verdicts.md"},
       {"arm.planner",
        "the capture law: the shipped planner or the straight-line baseline "
        "(settings: arm.straight_line); docs/capture.md"},

@@ -322,12 +322,8 @@ TEST(Verdict, AGraspMissSaysWhetherItPartedThroughTheTouchOrHeld) {
 // is sensitive, the second that it is not (the emulation's). On the shipped capture_static it
 // moves 0.02°.
 TEST(Verdict, AGraspMissSaysHowSensitiveTheIdealCaptureIs) {
-  auto run = [](std::vector<std::string> sets) {
-    return RunScene(LoadScene(test::ScenePath(sets.empty() ? "capture_static.yaml"
-                                                           : "capture_tumble.yaml"),
-                              sets),
-                    RunMode::kBoth)
-        .summary["fidelity"];
+  auto run = [](const char* scene, std::vector<std::string> sets) {
+    return RunScene(LoadScene(test::ScenePath(scene), sets), RunMode::kBoth).summary["fidelity"];
   };
   auto reason = [](const Json& f) {
     for (const Json& x : f["reasons"]) {
@@ -335,9 +331,9 @@ TEST(Verdict, AGraspMissSaysHowSensitiveTheIdealCaptureIs) {
     }
     return std::string();
   };
-  const Json sensitive = run({"contact.stiffness_N_m=1e3", "seed=4"});
-  const Json firm = run({"contact.stiffness_N_m=1e3", "seed=2"});
-  const Json shipped = run({});
+  const Json sensitive = run("capture_tumble.yaml", {"contact.stiffness_N_m=1e3", "seed=4"});
+  const Json firm = run("capture_tumble.yaml", {"contact.stiffness_N_m=1e3", "seed=2"});
+  const Json shipped = run("capture_static.yaml", {});
   for (const Json* f : {&sensitive, &firm, &shipped}) {
     ASSERT_TRUE((*f)["sensitivity"].is_object()) << f->dump();
     EXPECT_EQ((*f)["sensitivity"]["kick_deg_s"].get<double>(), 0.1);
@@ -349,6 +345,10 @@ TEST(Verdict, AGraspMissSaysHowSensitiveTheIdealCaptureIs) {
   EXPECT_NE(reason(firm).find("faster after the touch ends"), std::string::npos) << reason(firm);
   EXPECT_EQ(reason(firm).find("the grasp itself is sensitive"), std::string::npos) << reason(firm);
   EXPECT_LT(shipped["sensitivity"]["post_contact_att_err_rms_deg"].get<double>(), 0.1);
+  // Switched off, there is none (and the verdict is the same: it is reported, not judged).
+  const Json off = run("capture_static.yaml", {"fidelity.sensitivity_twin=false"});
+  EXPECT_TRUE(off["sensitivity"].is_null()) << off.dump();
+  EXPECT_EQ(off["faithful"], shipped["faithful"]);
 }
 
 // The contact's figures come from the contact twin: an ideal body that moved as the emulated
