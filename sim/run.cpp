@@ -546,6 +546,9 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     g.kick_deg_s = kSensitivityKick_deg_s;
     g.post_contact_pos_err_rms_m = If(c.samples > 0, c.pos_err_rms_m);
     g.post_contact_att_err_rms_deg = If(c.samples > 0, c.att_err_rms_deg);
+    g.sensitive =
+        c.samples > 0 && (c.pos_err_rms_m >= 0.5 * scene.fidelity.max_tracking_pos_err_m ||
+                          c.att_err_rms_deg >= 0.5 * scene.fidelity.max_tracking_att_err_deg);
   }
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.

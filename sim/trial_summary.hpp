@@ -259,6 +259,9 @@ void Visit(A& a, VirtualBodyContact& f) {
 struct GraspSensitivity {
   double kick_deg_s{0.0};
   std::optional<double> post_contact_pos_err_rms_m, post_contact_att_err_rms_deg;
+  // Either at half its post-contact tolerance or more (fidelity.max_tracking_*): a miss of that
+  // figure says as much about the grasp as about the emulation.
+  bool sensitive{false};
 };
 
 template <class A>
@@ -266,6 +269,7 @@ void Visit(A& a, GraspSensitivity& f) {
   a.Field("kick_deg_s", f.kick_deg_s);
   a.Field("post_contact_pos_err_rms_m", f.post_contact_pos_err_rms_m);
   a.Field("post_contact_att_err_rms_deg", f.post_contact_att_err_rms_deg);
+  a.Field("sensitive", f.sensitive);
 }
 
 struct ComparisonFidelity {

@@ -79,9 +79,14 @@ Json Group(const std::vector<const ResultRow*>& rows) {
   std::map<std::string, std::pair<int, int>> captured;  // key → (true, non-null)
   std::vector<std::string> order;
   int faithful = 0, unfaithful = 0;  // trials with a fidelity verdict (the emulation ran)
+  int unfaithful_sensitive = 0;      // of those unfaithful, the grasp itself sensitive
   for (const ResultRow* r : rows) {
     ++status[OutcomeName(r->outcome().outcome)];
-    if (const std::optional<bool> verdict = r->faithful()) ++(*verdict ? faithful : unfaithful);
+    if (const std::optional<bool> verdict = r->faithful()) {
+      ++(*verdict ? faithful : unfaithful);
+      const auto s = r->figures.find("fidelity.sensitivity.sensitive");
+      if (!*verdict && s != r->figures.end() && *s == true) ++unfaithful_sensitive;
+    }
     for (const auto& [k, v] : r->figures.items()) {
       if (CaptureFlag(k) && v.is_boolean()) {
         auto& c = captured[k];
@@ -97,6 +102,7 @@ Json Group(const std::vector<const ResultRow*>& rows) {
   g["by_status"] = status;
   g["faithful"] = faithful;
   g["unfaithful"] = unfaithful;
+  g["unfaithful_sensitive"] = unfaithful_sensitive;
   Json rate = Json::object();
   for (const auto& [k, c] : captured) rate[k] = static_cast<double>(c.first) / c.second;
   g["capture_rate"] = rate;
@@ -237,6 +243,7 @@ void FinalizeBatch(const fs::path& dir) {
   summary["by_status"] = s["by_status"];
   summary["faithful"] = s["faithful"];
   summary["unfaithful"] = s["unfaithful"];
+  summary["unfaithful_sensitive"] = s["unfaithful_sensitive"];
   summary["capture_rate"] = s["capture_rate"];
   summary["figures"] = s["figures"];
   Json by_axis = Json::object();
@@ -256,6 +263,7 @@ void FinalizeBatch(const fs::path& dir) {
       slim["by_status"] = g["by_status"];
       slim["faithful"] = g["faithful"];
       slim["unfaithful"] = g["unfaithful"];
+      slim["unfaithful_sensitive"] = g["unfaithful_sensitive"];
       slim["capture_rate"] = g["capture_rate"];
       Json means = Json::object();
       for (const auto& [k, st] : g["figures"].items()) {

@@ -351,6 +351,37 @@ TEST(Verdict, AGraspMissSaysHowSensitiveTheIdealCaptureIs) {
   EXPECT_EQ(off["faithful"], shipped["faithful"]);
 }
 
+// A campaign's summary counts the misses whose grasp is itself sensitive (fidelity.sensitivity):
+// capture_tumble on pads of 1e3 N/m, sweep seed 1, three trials: one faithful, two not, one of
+// those sensitive. The count is the rows' own, and the sensitive row's reason says so.
+TEST(Verdict, ABatchCountsTheMissesOfASensitiveGrasp) {
+  const fs::path dir = fs::temp_directory_path() / "zerog_verdict_sensitive";
+  fs::remove_all(dir);
+  const Sweep sweep = LoadSweepFromString(
+      "base: capture_tumble.yaml\nmode: both\nseed: 1\nrepeats: 3\n"
+      "set: [\"contact.stiffness_N_m=1e3\"]\n",
+      std::string(ZEROG_SOURCE_DIR) + "/scenes/verdict.yaml");
+  BatchOptions one;
+  one.jobs = 1;
+  one.progress = false;
+  RunBatch(sweep, dir, one);
+  int sensitive = 0;
+  for (const Json& row : Events(dir / "results.jsonl")) {
+    const Json& f = row["figures"];
+    if (f["fidelity.faithful"] != false || f["fidelity.sensitivity.sensitive"] != true) continue;
+    ++sensitive;
+    EXPECT_NE(row["status"].get<std::string>().find("the grasp itself is sensitive"),
+              std::string::npos)
+        << row["status"];
+  }
+  std::ifstream sj(dir / "summary.json");
+  const Json summary = Json::parse(sj);
+  EXPECT_EQ(summary["unfaithful"], 2) << summary.dump();
+  EXPECT_EQ(sensitive, 1);
+  EXPECT_EQ(summary["unfaithful_sensitive"], sensitive);
+  fs::remove_all(dir);
+}
+
 // The contact's figures come from the contact twin: an ideal body that moved as the emulated
 // cage did until its first touch and is free from that step on, so the arm meets both in the same
 // state. capture_static seed 16 meets the gripper off the free reference by what the tracking
