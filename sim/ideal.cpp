@@ -202,4 +202,17 @@ PoseComparison CompareCageLogs(const std::vector<CageSample>& a, const std::vect
   return c;
 }
 
+std::optional<Vec3> MeanRateDiff_Wdeg_s(const std::vector<CageSample>& a,
+                                        const std::vector<CageSample>& b, double t0, double t1) {
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i].t_s < t0 - 1e-9 || a[i].t_s > t1 + 1e-9) continue;
+    sum += a[i].w_W - b[i].w_W;
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return RadToDeg(1.0) * sum / n;
+}
+
 }  // namespace zerog

@@ -85,5 +85,9 @@ struct PoseComparison {
 };
 PoseComparison CompareCageLogs(const std::vector<CageSample>& a, const std::vector<CageSample>& b,
                                double from_s, double to_s);
+// The mean over [t0, t1] of how far log a's angular velocity was off log b's (the same instants,
+// index by index, as CompareCageLogs), °/s, world frame; null where none is inside.
+std::optional<Vec3> MeanRateDiff_Wdeg_s(const std::vector<CageSample>& a,
+                                        const std::vector<CageSample>& b, double t0, double t1);
 
 }  // namespace zerog

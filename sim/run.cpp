@@ -102,6 +102,12 @@ constexpr double kSpinUpFloor_deg_s = 1.0;
 // captures (capture_drift seed 1: 0.23°) and 0.01-0.07° on the 1.5 kg target, 0.02-0.49° on
 // capture_tumble with pads of 1e3 N/m, where seven of the ten emulated runs miss the 0.5°.
 constexpr double kSensitivityKick_deg_s = 0.1;
+// Where the sensitivity twin ends this share of a post-contact tolerance or more off the twin,
+// a miss of that figure says as much about the grasp as about the emulation.
+constexpr double kSensitiveShareOfTolerance = 0.5;
+bool Sensitive(double figure, double tolerance) {
+  return figure >= kSensitiveShareOfTolerance * tolerance;
+}
 
 // How a logged body's angular velocity changed from the last sample at or before t0 to the first
 // at or after t1, °/s, world frame; null where the log does not cover both.
@@ -112,21 +118,6 @@ std::optional<Vec3> RateChange_Wdeg_s(const std::vector<CageSample>& log, double
     if (a && s.t_s >= t1 - 1e-9) return RadToDeg(1.0) * (s.w_W - a->w_W);
   }
   return std::nullopt;
-}
-
-// The mean over [t0, t1] of how far log a's angular velocity was off log b's (the same
-// instants, index by index, as CompareCageLogs), °/s, world frame; null where none is inside.
-std::optional<Vec3> MeanRateDiff_Wdeg_s(const std::vector<CageSample>& a,
-                                        const std::vector<CageSample>& b, double t0, double t1) {
-  Vec3 sum = Vec3::Zero();
-  int n = 0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-    if (a[i].t_s < t0 - 1e-9 || a[i].t_s > t1 + 1e-9) continue;
-    sum += a[i].w_W - b[i].w_W;
-    ++n;
-  }
-  if (n == 0) return std::nullopt;
-  return RadToDeg(1.0) * sum / n;
 }
 
 // The comparison's part of the verdict: the emulated run against the ideal one, each figure
@@ -232,7 +223,7 @@ std::vector<FidelityReason> CompareVerdict(const ComparisonFidelity& f,
     if (s) {
       x.text += "; the ideal body turning " + FormatNumber(f.sensitivity->kick_deg_s, 3) +
                 " deg/s faster after the touch ends " + FormatNumber(*s, 3) + unit + " RMS off it";
-      if (*s >= 0.5 * x.limit) {
+      if (Sensitive(*s, x.limit)) {
         x.text += ": the grasp itself is sensitive, by half this figure's tolerance or more";
       }
     }
@@ -547,8 +538,8 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
     g.post_contact_pos_err_rms_m = If(c.samples > 0, c.pos_err_rms_m);
     g.post_contact_att_err_rms_deg = If(c.samples > 0, c.att_err_rms_deg);
     g.sensitive =
-        c.samples > 0 && (c.pos_err_rms_m >= 0.5 * scene.fidelity.max_tracking_pos_err_m ||
-                          c.att_err_rms_deg >= 0.5 * scene.fidelity.max_tracking_att_err_deg);
+        c.samples > 0 && (Sensitive(c.pos_err_rms_m, scene.fidelity.max_tracking_pos_err_m) ||
+                          Sensitive(c.att_err_rms_deg, scene.fidelity.max_tracking_att_err_deg));
   }
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.

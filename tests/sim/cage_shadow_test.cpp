@@ -41,18 +41,27 @@ TEST(CageShadow, AnUntouchedPathIsEmptyAndAFullOneStopsGrowing) {
   EXPECT_EQ(full.Wait().size(), 2u);
 }
 
+// An emulated trial stepped to its first contact, its shadow path closed there.
+struct ToFirstTouch {
+  explicit ToFirstTouch(const SceneSpec& scene)
+      : trial(scene), shadow(static_cast<std::size_t>(trial.total_steps()) + 1) {
+    trial.ShadowInto(&shadow);
+    while (trial.Step() && trial.contacts().episodes().empty()) {
+    }
+  }
+  Trial trial;
+  CageShadow shadow;
+};
+
 // The twin against the emulated trial it follows: until the touch the arm sees the same cage in
 // both, so its joints are the same to the last bit at the touch, and the touch comes in the same
 // step; after it the twin is free (its own contacts and motion).
 TEST(CageShadow, TheTwinsArmMeetsTheCageInTheEmulatedArmsState) {
   const SceneSpec scene = LoadScene(test::ScenePath("capture_static.yaml"));
-  Trial trial(scene);
-  CageShadow shadow(static_cast<std::size_t>(trial.total_steps()) + 1);
-  trial.ShadowInto(&shadow);
-  while (trial.Step() && trial.contacts().episodes().empty()) {
-  }
+  ToFirstTouch emulated(scene);
+  Trial& trial = emulated.trial;
   ASSERT_FALSE(trial.contacts().episodes().empty());
-  const auto path = shadow.Wait();
+  const auto path = emulated.shadow.Wait();
   ASSERT_FALSE(path.empty());
   IdealTrial twin(scene);
   twin.Follow(path);
@@ -79,12 +88,8 @@ TEST(CageShadow, TheTwinsArmMeetsTheCageInTheEmulatedArmsState) {
 // with no kick the two are the same to the last bit.
 TEST(CageShadow, AKickedTwinLeavesTheTouchTurningFasterByTheKick) {
   const SceneSpec scene = LoadScene(test::ScenePath("capture_static.yaml"));
-  Trial trial(scene);
-  CageShadow shadow(static_cast<std::size_t>(trial.total_steps()) + 1);
-  trial.ShadowInto(&shadow);
-  while (trial.Step() && trial.contacts().episodes().empty()) {
-  }
-  const auto path = shadow.Wait();
+  ToFirstTouch emulated(scene);
+  const auto path = emulated.shadow.Wait();
   ASSERT_FALSE(path.empty());
   const Vec3 kick_W = DegToRad(0.1) * Vec3(0.6, 0.0, 0.8);
   IdealTrial plain(scene), kicked(scene), unkicked(scene);
