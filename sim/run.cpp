@@ -5,12 +5,14 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <span>
 #include <thread>
 
 #include "sim/cage_shadow.hpp"
 #include "sim/contact.hpp"
 #include "sim/file_io.hpp"
 #include "sim/ideal.hpp"
+#include "sim/limits.hpp"
 #include "sim/summary_archive.hpp"
 #include "sim/trial.hpp"
 
@@ -436,6 +438,185 @@ std::optional<std::filesystem::path> Sub(const std::optional<std::filesystem::pa
   if (!dir) return std::nullopt;
   return *dir / name;
 }
+
+// The trials of --mode both: the emulated trial, the free reference, the contact twin (which
+// follows the emulated cage to its first touch, sim/cage_shadow.hpp, and runs once that touch
+// is known, after the free reference on the same thread) and, for a capture, the sensitivity
+// twin.
+struct BothTrials {
+  BothTrials(const SceneSpec& spec, const std::optional<std::filesystem::path>& dir)
+      : scene(spec),
+        out_dir(dir),
+        trial(spec, Sub(dir, "emulated")),
+        ideal(spec, Sub(dir, "ideal")),
+        shadow(static_cast<std::size_t>(trial.total_steps()) + 1) {
+    trial.ShadowInto(&shadow);
+  }
+
+  void RunTwin() {
+    const std::span<const CageShadowSample> path = shadow.Wait();
+    if (path.empty()) return;
+    twin.emplace(scene, Sub(out_dir, "contact_twin"));
+    twin->Follow(path);
+    twin->Run();
+  }
+  // The grasp's sensitivity (fidelity.sensitivity): a second twin, left turning a little
+  // faster at the touch about the axis the emulated cage's touch spun it up. It needs the
+  // emulated trial's log, and runs on the emulated trial's thread once that trial is done.
+  void RunKicked() {
+    const std::span<const CageShadowSample> path = shadow.Wait();
+    if (!scene.fidelity.sensitivity_twin || !scene.arm.enabled || path.empty() ||
+        trial.contacts().episodes().empty())
+      return;
+    const double t1 = trial.contacts().episodes().front().start_s;
+    const std::optional<Vec3> spin =
+        RateChange_Wdeg_s(trial.cage_log(), t1, t1 + CageContacts::kTouchWindow_s);
+    const Vec3 axis = spin && spin->norm() > 1e-9 ? spin->normalized() : Vec3::UnitX();
+    kicked.emplace(scene);
+    kicked->Follow(path, DegToRad(kSensitivityKick_deg_s) * axis);
+    kicked->Run();
+  }
+
+  void Run(bool concurrent, bool with_kicked) {
+    if (!concurrent) {
+      trial.Run();
+      ideal.Run();
+      RunTwin();
+      if (with_kicked) RunKicked();
+      return;
+    }
+    WarmUpContactQueries();  // FCL's tables, built once before two threads query
+    std::exception_ptr ideal_error;
+    std::thread reference([&] {
+      try {
+        ideal.Run();
+        RunTwin();
+      } catch (...) {
+        ideal_error = std::current_exception();
+      }
+    });
+    try {
+      trial.Run();
+      if (with_kicked) RunKicked();
+    } catch (...) {
+      shadow.Close(false);
+      reference.join();
+      throw;
+    }
+    reference.join();
+    if (ideal_error) std::rethrow_exception(ideal_error);
+  }
+
+  // The comparison (fidelity.* but the sensitivity and the verdict) and its reasons, the
+  // contact's figures against the contact twin from the emulated cage's first touch, the free
+  // reference's beside them.
+  void Judge() {
+    // Before contact: from metrics.from_s (after the release) to the first contact of either.
+    const double from = std::max(scene.metrics.from_s, ideal.release_s());
+    to_s = scene.duration_s + 1.0;
+    for (const CageContacts* cc : {&trial.contacts(), &ideal.contacts()}) {
+      if (!cc->episodes().empty()) to_s = std::min(to_s, cc->episodes().front().start_s);
+    }
+    const IdealTrial& contact = contact_ref();
+    touch_s = twin ? trial.contacts().episodes().front().start_s : to_s;
+    f = Compare(scene, trial, ideal, contact, from, to_s, touch_s);
+    if (twin) {
+      f.contact_twin_from_s = touch_s;
+      f.free_reference = FreeReferenceOf(Compare(scene, trial, ideal, ideal, from, to_s, to_s));
+    }
+    if (twin && kicked && !kicked->diverged()) {
+      const double end = std::min(twin->time_s(), kicked->time_s()) + 1e-9;
+      const PoseComparison c = CompareCageLogs(kicked->cage_log(), twin->cage_log(), touch_s, end);
+      GraspSensitivity& g = f.sensitivity.emplace();
+      g.kick_deg_s = kSensitivityKick_deg_s;
+      g.post_contact_pos_err_rms_m = If(c.samples > 0, c.pos_err_rms_m);
+      g.post_contact_att_err_rms_deg = If(c.samples > 0, c.att_err_rms_deg);
+      g.sensitive =
+          c.samples > 0 && (Sensitive(c.pos_err_rms_m, scene.fidelity.max_tracking_pos_err_m) ||
+                            Sensitive(c.att_err_rms_deg, scene.fidelity.max_tracking_att_err_deg));
+    }
+    emulated_any = trial.emulator().released();
+    compared = emulated_any ? CompareVerdict(f, trial.summary(), contact.summary(), scene,
+                                             std::min(to_s, trial.time_s()), trial.time_s())
+                            : std::vector<FidelityReason>();
+  }
+  const IdealTrial& contact_ref() const { return twin ? *twin : ideal; }
+  bool diverged() const {
+    return trial.diverged() || ideal.diverged() || (twin && twin->diverged());
+  }
+
+  const SceneSpec& scene;
+  std::optional<std::filesystem::path> out_dir;
+  Trial trial;
+  IdealTrial ideal;
+  CageShadow shadow;
+  std::optional<IdealTrial> twin, kicked;
+  ComparisonFidelity f;
+  std::vector<FidelityReason> compared;
+  bool emulated_any{false};
+  double to_s{0.0}, touch_s{0.0};
+};
+
+// fidelity.limits: the comparison's misses with the vehicle's limits lifted in turn
+// (sim/limits.hpp), each lifted scene run as a whole without files; every sensor exact first,
+// the rotors and the servos (with exact sensing) only where that does not take every miss
+// within. The reasons gain what each lift made of their figure.
+void LiftLimits(const SceneSpec& scene, bool concurrent, ComparisonFidelity& f,
+                std::vector<FidelityReason>& compared) {
+  if (compared.empty() || !scene.fidelity.limit_lifts) return;
+  auto lift = [&](LimitLift which) {
+    LiftedLimit l;
+    l.limit = LimitLiftName(which);
+    const SceneSpec lifted = Lifted(scene, which, l.set);
+    BothTrials b(lifted, std::nullopt);
+    b.Run(false, false);
+    if (b.diverged()) {
+      for (const FidelityReason& x : compared) l.figures.push_back({x.what, std::nullopt, x.limit});
+      return l;
+    }
+    b.Judge();
+    l.faithful = b.compared.empty();
+    for (const FidelityReason& x : compared) {
+      bool missed = false;
+      for (const FidelityReason& y : b.compared) missed = missed || y.what == x.what;
+      l.figures.push_back({x.what, FigureOf(b.f, b.trial.summary(), x.what), x.limit, !missed});
+    }
+    return l;
+  };
+  std::vector<LiftedLimit>& out = f.limits.emplace();
+  if (scene.sensors.enabled) out.push_back(lift(LimitLift::kSensing));
+  if (!NamedLimit(out)) {
+    // The two dynamics lifts are independent: one on a thread of its own where the run may use
+    // two.
+    std::optional<LiftedLimit> rotors;
+    std::exception_ptr error;
+    std::thread other;
+    if (concurrent) {
+      other = std::thread([&] {
+        try {
+          rotors = lift(LimitLift::kRotors);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      });
+    } else {
+      rotors = lift(LimitLift::kRotors);
+    }
+    LiftedLimit servos;
+    try {
+      servos = lift(LimitLift::kServos);
+    } catch (...) {
+      if (other.joinable()) other.join();
+      throw;
+    }
+    if (other.joinable()) other.join();
+    if (error) std::rethrow_exception(error);
+    out.push_back(std::move(*rotors));
+    out.push_back(std::move(servos));
+  }
+  f.limit = NamedLimit(out);
+  for (FidelityReason& x : compared) x.text += LiftedText(out, x.what, x.unit, scene);
+}
 }  // namespace
 
 RunResult RunScene(const SceneSpec& scene, RunMode mode,
@@ -452,95 +633,21 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   }
 
   const auto start = std::chrono::steady_clock::now();
-  Trial trial(scene, Sub(out_dir, "emulated"));
-  IdealTrial ideal(scene, Sub(out_dir, "ideal"));
-  // The contact twin follows the emulated cage to its first touch (sim/cage_shadow.hpp); it
-  // runs once that touch is known, after the free reference on the same thread.
-  CageShadow shadow(static_cast<std::size_t>(trial.total_steps()) + 1);
-  trial.ShadowInto(&shadow);
-  std::optional<IdealTrial> twin;
-  const auto run_twin = [&] {
-    const std::span<const CageShadowSample> path = shadow.Wait();
-    if (path.empty()) return;
-    twin.emplace(scene, Sub(out_dir, "contact_twin"));
-    twin->Follow(path);
-    twin->Run();
-  };
-  // The grasp's sensitivity (fidelity.sensitivity): a second twin, left turning a little
-  // faster at the touch about the axis the emulated cage's touch spun it up. It needs the
-  // emulated trial's log, and runs on this thread once that trial is done.
-  std::optional<IdealTrial> kicked;
-  const auto run_kicked = [&] {
-    const std::span<const CageShadowSample> path = shadow.Wait();
-    if (!scene.fidelity.sensitivity_twin || !scene.arm.enabled || path.empty() ||
-        trial.contacts().episodes().empty())
-      return;
-    const double t1 = trial.contacts().episodes().front().start_s;
-    const std::optional<Vec3> spin =
-        RateChange_Wdeg_s(trial.cage_log(), t1, t1 + CageContacts::kTouchWindow_s);
-    const Vec3 axis = spin && spin->norm() > 1e-9 ? spin->normalized() : Vec3::UnitX();
-    kicked.emplace(scene);
-    kicked->Follow(path, DegToRad(kSensitivityKick_deg_s) * axis);
-    kicked->Run();
-  };
-  if (concurrent) {
-    WarmUpContactQueries();  // FCL's tables, built once before two threads query
-    std::exception_ptr ideal_error;
-    std::thread reference([&] {
-      try {
-        ideal.Run();
-        run_twin();
-      } catch (...) {
-        ideal_error = std::current_exception();
-      }
-    });
-    try {
-      trial.Run();
-      run_kicked();
-    } catch (...) {
-      shadow.Close(false);
-      reference.join();
-      throw;
-    }
-    reference.join();
-    if (ideal_error) std::rethrow_exception(ideal_error);
-  } else {
-    trial.Run();
-    ideal.Run();
-    run_twin();
-    run_kicked();
-  }
+  BothTrials b(scene, out_dir);
+  b.Run(concurrent, true);
+  b.Judge();
+  LiftLimits(scene, concurrent, b.f, b.compared);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Before contact: from metrics.from_s (after the release) to the first contact of either run.
-  const double from = std::max(scene.metrics.from_s, ideal.release_s());
-  double to = scene.duration_s + 1.0;
-  for (const CageContacts* cc : {&trial.contacts(), &ideal.contacts()}) {
-    if (!cc->episodes().empty()) to = std::min(to, cc->episodes().front().start_s);
-  }
   BothSummary j;
   ComparisonFidelity& f = j.fidelity;
-  // The contact's figures against the contact twin, from the emulated cage's first touch; the
-  // free reference's stay beside them.
-  const IdealTrial& contact_ref = twin ? *twin : ideal;
-  const double touch_s = twin ? trial.contacts().episodes().front().start_s : to;
-  f = Compare(scene, trial, ideal, contact_ref, from, to, touch_s);
-  if (twin) {
-    f.contact_twin_from_s = touch_s;
-    f.free_reference = FreeReferenceOf(Compare(scene, trial, ideal, ideal, from, to, to));
-  }
-  if (twin && kicked && !kicked->diverged()) {
-    const double end = std::min(twin->time_s(), kicked->time_s()) + 1e-9;
-    const PoseComparison c = CompareCageLogs(kicked->cage_log(), twin->cage_log(), touch_s, end);
-    GraspSensitivity& g = f.sensitivity.emplace();
-    g.kick_deg_s = kSensitivityKick_deg_s;
-    g.post_contact_pos_err_rms_m = If(c.samples > 0, c.pos_err_rms_m);
-    g.post_contact_att_err_rms_deg = If(c.samples > 0, c.att_err_rms_deg);
-    g.sensitive =
-        c.samples > 0 && (Sensitive(c.pos_err_rms_m, scene.fidelity.max_tracking_pos_err_m) ||
-                          Sensitive(c.att_err_rms_deg, scene.fidelity.max_tracking_att_err_deg));
-  }
+  f = std::move(b.f);
+  const Trial& trial = b.trial;
+  const IdealTrial& ideal = b.ideal;
+  const std::optional<IdealTrial>& twin = b.twin;
+  const std::vector<FidelityReason>& compared = b.compared;
+  const bool emulated_any = b.emulated_any;
   // The emulated trial's status names the outcome, unless the ideal reference diverged and it
   // did not: then the run as a whole has diverged.
   const bool twin_diverged = twin && twin->diverged();
@@ -548,13 +655,8 @@ RunResult RunScene(const SceneSpec& scene, RunMode mode,
   TrialStatus outcome = !ideal_only_diverged ? trial.outcome()
                         : ideal.diverged()   ? ideal.outcome()
                                              : twin->outcome();
-  // The verdict: the emulated trial's own reasons, and the comparison's; none where nothing
-  // was emulated (a scene that never releases the virtual body).
-  const bool emulated_any = trial.emulator().released();
-  const std::vector<FidelityReason> compared =
-      emulated_any ? CompareVerdict(f, trial.summary(), contact_ref.summary(), scene,
-                                    std::min(to, trial.time_s()), trial.time_s())
-                   : std::vector<FidelityReason>();
+  // The verdict: the emulated trial's own reasons, and the comparison's (none where nothing
+  // was emulated: a scene that never releases the virtual body).
   FidelityVerdict verdict = trial.verdict();
   for (const FidelityReason& x : compared) verdict.reasons.push_back(x);
   verdict.faithful = verdict.reasons.empty();

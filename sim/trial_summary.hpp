@@ -272,6 +272,38 @@ void Visit(A& a, GraspSensitivity& f) {
   a.Field("sensitive", f.sensitive);
 }
 
+// A miss of the comparison, again with a limit of the vehicle lifted (sim/limits.hpp): the
+// figure the same scene reaches then, against the same tolerance.
+struct LiftedFigure {
+  std::string what;             // the figure's key in fidelity.*, as the reason names it
+  std::optional<double> value;  // null where the lifted run has none
+  double limit{0.0};
+  bool within{false};
+};
+
+template <class A>
+void Visit(A& a, LiftedFigure& f) {
+  a.Field("what", f.what);
+  a.Field("value", f.value);
+  a.Field("limit", f.limit);
+  a.Field("within", f.within);
+}
+
+struct LiftedLimit {
+  std::string limit;                  // "sensing", "rotors", "servos"
+  std::vector<std::string> set;       // what it changed in the scene, as `--set` takes it
+  std::optional<bool> faithful;       // its comparison; null where a lifted trial diverged
+  std::vector<LiftedFigure> figures;  // the missed figures
+};
+
+template <class A>
+void Visit(A& a, LiftedLimit& f) {
+  a.Field("limit", f.limit);
+  a.Field("set", f.set);
+  a.Field("faithful", f.faithful);
+  a.List("figures", f.figures);
+}
+
 struct ComparisonFidelity {
   std::array<double, 2> window_s{0.0, 0.0};  // before contact: from the release to the first
   int samples{0};
@@ -312,7 +344,11 @@ struct ComparisonFidelity {
   std::optional<FreeReferenceContact> free_reference;  // the same figures, free reference
   std::optional<VirtualBodyContact> virtual_body;      // a strike's, of the virtual body
   std::optional<GraspSensitivity> sensitivity;         // a capture's
-  std::optional<bool> faithful;                        // null when nothing was emulated
+  // A miss's limits lifted in turn (null where nothing missed or fidelity.limit_lifts is
+  // false), and the one named: the first whose lifted run takes every miss within.
+  std::optional<std::vector<LiftedLimit>> limits;
+  std::optional<std::string> limit;
+  std::optional<bool> faithful;  // null when nothing was emulated
   std::vector<FidelityReason> reasons;
 };
 
@@ -372,6 +408,8 @@ void Visit(A& a, ComparisonFidelity& f) {
   a.Section("free_reference", f.free_reference);
   a.Section("virtual_body", f.virtual_body);
   a.Section("sensitivity", f.sensitivity);
+  a.List("limits", f.limits);
+  a.Field("limit", f.limit);
   a.Field("faithful", f.faithful);
   a.List("reasons", f.reasons);
 }

@@ -47,6 +47,11 @@ struct FidelitySpec {
   // ideal trial more, on the main thread while the reference thread runs the other two (0.18 ->
   // 0.22 s of capture_tumble's wall clock; a batch's trial runs all four in turn).
   bool sensitivity_twin{true};
+  // --mode both: a miss of the comparison runs the scene again with a limit of the vehicle
+  // lifted, to name which one sets it (fidelity.limits, sim/limits.hpp): one comparison more
+  // (every sensor exact), three where that does not take the miss within; nothing where
+  // nothing missed.
+  bool limit_lifts{true};
 };
 
 template <class A>
@@ -64,6 +69,7 @@ void Visit(A& a, FidelitySpec& s) {
   a.Field("max_delta_v_err_rel", s.max_delta_v_err_rel, Check::Positive());
   a.Field("max_delta_w_err_rel", s.max_delta_w_err_rel, Check::Positive());
   a.Field("sensitivity_twin", s.sensitivity_twin);
+  a.Field("limit_lifts", s.limit_lifts);
 }
 
 // One tolerance exceeded: which figure, its value against the limit, and since when.

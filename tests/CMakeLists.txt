@@ -47,6 +47,7 @@ zerog_test_executable(sim_tests
   sim/faults_test.cpp
   sim/file_io_test.cpp
   sim/ideal_test.cpp
+  sim/limits_test.cpp
   sim/scene/scene_test.cpp
   sim/self_collision_test.cpp
   sim/trial_property_test.cpp

@@ -379,6 +379,10 @@ std::vector<KeyRow> SceneKeys() {
       {"fidelity.sensitivity_twin",
        "--mode both of a capture: the ideal twin left turning 0.1 deg/s faster at the touch "
        "(fidelity.sensitivity); false saves that trial; docs/verdicts.md"},
+      {"fidelity.limit_lifts",
+       "--mode both: a miss runs the scene again with every sensor exact, then also with rotors "
+       "of 10 ms motor lag or servos ten times stiffer, and names the limit that takes it within "
+       "(fidelity.limits, fidelity.limit); false saves those trials; docs/verdicts.md"},
       {"arm.planner",
        "the capture law: the shipped planner or the straight-line baseline "
        "(settings: arm.straight_line); docs/capture.md"},
