@@ -80,12 +80,23 @@ Json Group(const std::vector<const ResultRow*>& rows) {
   std::vector<std::string> order;
   int faithful = 0, unfaithful = 0;  // trials with a fidelity verdict (the emulation ran)
   int unfaithful_sensitive = 0;      // of those unfaithful, the grasp itself sensitive
+  // Of those unfaithful, by the limit their lifted runs named (fidelity.limit): "none" where
+  // no lift took every miss within, "not_lifted" where none ran (a miss of the trial's own
+  // figures only, or fidelity.limit_lifts false).
+  std::map<std::string, int> by_limit;
   for (const ResultRow* r : rows) {
     ++status[OutcomeName(r->outcome().outcome)];
     if (const std::optional<bool> verdict = r->faithful()) {
       ++(*verdict ? faithful : unfaithful);
       const auto s = r->figures.find("fidelity.sensitivity.sensitive");
       if (!*verdict && s != r->figures.end() && *s == true) ++unfaithful_sensitive;
+      if (!*verdict) {
+        const auto named = r->figures.find("fidelity.limit");
+        const auto lifted = r->figures.find("fidelity.limits");
+        ++by_limit[named != r->figures.end() && named->is_string()    ? named->get<std::string>()
+                   : lifted != r->figures.end() && lifted->is_array() ? "none"
+                                                                      : "not_lifted"];
+      }
     }
     for (const auto& [k, v] : r->figures.items()) {
       if (CaptureFlag(k) && v.is_boolean()) {
@@ -103,6 +114,7 @@ Json Group(const std::vector<const ResultRow*>& rows) {
   g["faithful"] = faithful;
   g["unfaithful"] = unfaithful;
   g["unfaithful_sensitive"] = unfaithful_sensitive;
+  g["unfaithful_by_limit"] = by_limit.empty() ? Json::object() : Json(by_limit);
   Json rate = Json::object();
   for (const auto& [k, c] : captured) rate[k] = static_cast<double>(c.first) / c.second;
   g["capture_rate"] = rate;
@@ -244,6 +256,7 @@ void FinalizeBatch(const fs::path& dir) {
   summary["faithful"] = s["faithful"];
   summary["unfaithful"] = s["unfaithful"];
   summary["unfaithful_sensitive"] = s["unfaithful_sensitive"];
+  summary["unfaithful_by_limit"] = s["unfaithful_by_limit"];
   summary["capture_rate"] = s["capture_rate"];
   summary["figures"] = s["figures"];
   Json by_axis = Json::object();
@@ -264,6 +277,7 @@ void FinalizeBatch(const fs::path& dir) {
       slim["faithful"] = g["faithful"];
       slim["unfaithful"] = g["unfaithful"];
       slim["unfaithful_sensitive"] = g["unfaithful_sensitive"];
+      slim["unfaithful_by_limit"] = g["unfaithful_by_limit"];
       slim["capture_rate"] = g["capture_rate"];
       Json means = Json::object();
       for (const auto& [k, st] : g["figures"].items()) {

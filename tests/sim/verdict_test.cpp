@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "sim/batch/batch.hpp"
@@ -351,7 +352,8 @@ TEST(Verdict, AGraspMissSaysHowSensitiveTheIdealCaptureIs) {
   EXPECT_EQ(off["faithful"], shipped["faithful"]);
 }
 
-// A campaign's summary counts the misses whose grasp is itself sensitive (fidelity.sensitivity):
+// A campaign's summary counts the misses whose grasp is itself sensitive (fidelity.sensitivity),
+// and the misses by the limit named (fidelity.limit):
 // capture_tumble on pads of 1e3 N/m, sweep seed 1, three trials: one faithful, two not, one of
 // those sensitive. The count is the rows' own, and the sensitive row's reason says so.
 TEST(Verdict, ABatchCountsTheMissesOfASensitiveGrasp) {
@@ -366,8 +368,12 @@ TEST(Verdict, ABatchCountsTheMissesOfASensitiveGrasp) {
   one.progress = false;
   RunBatch(sweep, dir, one);
   int sensitive = 0;
+  std::map<std::string, int> by_limit;
   for (const Json& row : Events(dir / "results.jsonl")) {
     const Json& f = row["figures"];
+    if (f["fidelity.faithful"] == false) {
+      ++by_limit[f["fidelity.limit"].is_string() ? f["fidelity.limit"].get<std::string>() : "none"];
+    }
     if (f["fidelity.faithful"] != false || f["fidelity.sensitivity.sensitive"] != true) continue;
     ++sensitive;
     EXPECT_NE(row["status"].get<std::string>().find("the grasp itself is sensitive"),
@@ -379,6 +385,12 @@ TEST(Verdict, ABatchCountsTheMissesOfASensitiveGrasp) {
   EXPECT_EQ(summary["unfaithful"], 2) << summary.dump();
   EXPECT_EQ(sensitive, 1);
   EXPECT_EQ(summary["unfaithful_sensitive"], sensitive);
+  // And by the limit their lifted runs name (fidelity.limit): the rows' own, each miss counted
+  // once.
+  EXPECT_EQ(summary["unfaithful_by_limit"], Json(by_limit)) << summary.dump();
+  int named = 0;
+  for (const auto& [limit, n] : by_limit) named += n;
+  EXPECT_EQ(named, 2);
   fs::remove_all(dir);
 }
 
