@@ -82,12 +82,7 @@ std::string LiftedText(const std::vector<LiftedLimit>& lifted, const std::string
   std::string sensing, dynamics, named;
   // The base the dynamics lifts are measured from: the run with every sensor exact.
   std::optional<double> base;
-  auto limit_of = [&](const std::string& key) {
-    for (const LiftedFigure& x : lifted.front().figures) {
-      if (x.what == key) return x.limit;
-    }
-    return 0.0;
-  };
+  double tolerance = 0.0;
   const LiftedLimit* best = nullptr;
   double best_value = 0.0;
   for (const LiftedLimit& l : lifted) {
@@ -96,6 +91,7 @@ std::string LiftedText(const std::vector<LiftedLimit>& lifted, const std::string
       if (x.what == what) fig = &x;
     }
     if (fig == nullptr) continue;
+    tolerance = fig->limit;
     const std::string value = !l.faithful.has_value() ? std::string("diverged")
                               : fig->value
                                   ? FormatNumber(*fig->value, 3) + (unit.empty() ? "" : " ") + unit
@@ -131,7 +127,6 @@ std::string LiftedText(const std::vector<LiftedLimit>& lifted, const std::string
   // Where one dynamics lift takes at least half of what exact sensing left over the tolerance,
   // it is named as the largest share (a drift across the approach: the rotors, 13 -> 6.9 mm
   // against 5 mm).
-  const double tolerance = limit_of(what);
   if (best && base && *base > tolerance && *base - best_value >= 0.5 * (*base - tolerance)) {
     text += "; the largest share goes with the " +
             std::string(best->limit == "rotors" ? "rotors' motor lag" : "cage servos' bandwidth") +
