@@ -29,6 +29,7 @@ add_library(zerog_sim
   probe.cpp
   recorder.cpp
   run.cpp
+  comparison.cpp
   limits.cpp
   run_writer.cpp
   script_runner.cpp

@@ -40,7 +40,7 @@ class IdealTrial : public TrialBase {
   // step 0, and is free from its last state on (before Run; the path outlives the trial).
   void Follow(std::span<const CageShadowSample> path) { path_ = path; }
   // And leaves the path's last state turning faster by dw_W (world frame, rad/s): the grasp's
-  // sensitivity to a difference at the touch (fidelity.sensitivity, sim/run.cpp).
+  // sensitivity to a difference at the touch (fidelity.sensitivity, sim/comparison.hpp).
   void Follow(std::span<const CageShadowSample> path, const Vec3& dw_W) {
     path_ = path;
     kick_w_W_ = dw_W;

@@ -53,19 +53,29 @@ SceneSpec Lifted(const SceneSpec& scene, LimitLift lift, std::vector<std::string
   return s;
 }
 
-std::optional<double> FigureOf(const ComparisonFidelity& f, const TrialSummary& emulated,
-                               const std::string& what) {
-  if (what == "final_speed_m_s") return emulated.capture.final_speed_m_s;
-  if (what == "final_rate_deg_s") return emulated.capture.final_rate_deg_s;
-  if (what == "outcomes_agree") {
-    if (!f.outcomes_agree) return std::nullopt;
-    return *f.outcomes_agree ? 1.0 : 0.0;
-  }
+std::vector<LiftedFigure> LiftedFigures(const std::vector<FidelityReason>& missed,
+                                        const ComparisonFidelity* lifted,
+                                        const std::vector<FidelityReason>& lifted_reasons,
+                                        const TrialSummary* emulated) {
+  std::vector<LiftedFigure> out;
   Json flat = Json::object();
-  FlatWriter::Write(f, "", flat);
-  const auto it = flat.find(what);
-  if (it == flat.end() || !it->is_number()) return std::nullopt;
-  return it->get<double>();
+  if (lifted) FlatWriter::Write(*lifted, "", flat);
+  for (const FidelityReason& x : missed) {
+    LiftedFigure& fig = out.emplace_back(LiftedFigure{x.what, std::nullopt, x.limit, false});
+    if (!lifted) continue;
+    if (x.what == "final_speed_m_s") {
+      fig.value = emulated->capture.final_speed_m_s;
+    } else if (x.what == "final_rate_deg_s") {
+      fig.value = emulated->capture.final_rate_deg_s;
+    } else if (x.what == "outcomes_agree") {
+      if (lifted->outcomes_agree) fig.value = *lifted->outcomes_agree ? 1.0 : 0.0;
+    } else if (const auto it = flat.find(x.what); it != flat.end() && it->is_number()) {
+      fig.value = it->get<double>();
+    }
+    fig.within = true;
+    for (const FidelityReason& y : lifted_reasons) fig.within = fig.within && y.what != x.what;
+  }
+  return out;
 }
 
 std::optional<std::string> NamedLimit(const std::vector<LiftedLimit>& lifted) {

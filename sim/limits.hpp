@@ -38,11 +38,14 @@ inline constexpr double kLiftedServoFactor = 10.0;
 // changed is appended to `set` as `--set` takes it.
 SceneSpec Lifted(const SceneSpec& scene, LimitLift lift, std::vector<std::string>& set);
 
-// A figure of the comparison by the key its reason names (FidelityReason::what): a field of
-// fidelity.*, or the held target's final speed and rate (capture.* of the emulated trial);
-// null where the run has none.
-std::optional<double> FigureOf(const ComparisonFidelity& f, const TrialSummary& emulated,
-                               const std::string& what);
+// fidelity.limits[].figures: each of the comparison's misses (`missed`) as a lifted run has it,
+// by the key its reason names (a field of fidelity.*, or the held target's final speed and rate
+// of the emulated trial's capture.*), within where `lifted_reasons` do not name it; `lifted`
+// null where that run diverged (no values, none within).
+std::vector<LiftedFigure> LiftedFigures(const std::vector<FidelityReason>& missed,
+                                        const ComparisonFidelity* lifted,
+                                        const std::vector<FidelityReason>& lifted_reasons,
+                                        const TrialSummary* emulated);
 
 // The limit named (fidelity.limit): the first lifted whose run takes every missed figure
 // within; null where none does.

@@ -206,8 +206,8 @@ void Visit(A& a, IdealSummary& s) {
   a.Section("capture", s.capture);
 }
 
-// fidelity.* of --mode both: the emulated run against the ideal one (sim/run.cpp; null where a
-// figure has no data), the capture's figures with an arm, and the verdict of both.
+// fidelity.* of --mode both: the emulated run against the ideal one (sim/comparison.hpp; null
+// where a figure has no data), the capture's figures with an arm, and the verdict of both.
 // The contact's figures against the free reference, the ideal body that followed nobody: what
 // it says of the contact includes the vehicle's tracking before it, which the contact twin's
 // figures leave out (sim/cage_shadow.hpp). Kept so that both can be read.

@@ -2,7 +2,7 @@
 // faithfully, decided from what the testbed knows in every emulated trial (the passivity
 // observer's energy, the cage's tracking of the virtual body before and through contact,
 // rotor saturation, the envelope), and in `--mode both` also from the comparison with the
-// ideal run (sim/run.cpp). Every tolerance is a scene key (`fidelity.*`) with a documented
+// ideal run (sim/comparison.hpp). Every tolerance is a scene key (`fidelity.*`) with a documented
 // default; a trial that exceeds one reads `unfaithful` in its status, with every reason in
 // summary.json (`fidelity.faithful`, `fidelity.reasons`) and an event when it is first exceeded.
 #pragma once

@@ -258,7 +258,7 @@ TEST_F(ProbeScenes, IdealBodyTakesTheContactImpulse) {
   }
   // A central strike does not spin the free reference. The contact twin is struck where the
   // emulated cage was, off centre by its tracking (1–2 mm): a spin-up, but below 1°/s, the
-  // floor under which the spin-up is not judged (sim/run.cpp).
+  // floor under which the spin-up is not judged (sim/comparison.cpp).
   EXPECT_LT(free["delta_w_ideal_deg_s"].get<double>(), 1e-6);
   EXPECT_GT(f["delta_w_ideal_deg_s"].get<double>(), 1e-3);
   EXPECT_LT(f["delta_w_ideal_deg_s"].get<double>(), 1.0);
